@@ -1,0 +1,261 @@
+//! The syntax tree: what the parser read, with the byte range of every part.
+//!
+//! The AST keeps the text as written (keywords may be unknown, counts unchecked);
+//! [`crate::resolve`] turns it into the checked [`crate::ir`].
+
+/// A byte range in the source text.
+pub type Span = std::ops::Range<usize>;
+
+/// A name as written, with its span.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Ident {
+    /// The name.
+    pub name: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// A whole source: a `.bt` file or the input of one `bt!` call.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct File {
+    /// The items, in source order.
+    pub items: Vec<Item>,
+}
+
+/// A top-level item.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    /// `leaves Name { ... }`
+    Leaves(LeavesBlock),
+    /// `tree Name { ... }`
+    Tree(TreeDef),
+}
+
+/// A Rust visibility as written: `pub`, `pub(crate)`, `pub(in crate::a)`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Visibility {
+    /// The text, normalised to single spaces between tokens.
+    pub text: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// `[vis] leaves Name { decl* }`
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeavesBlock {
+    /// The visibility of the generated trait.
+    pub vis: Option<Visibility>,
+    /// The span of the `leaves` keyword.
+    pub keyword: Span,
+    /// The trait's name.
+    pub name: Ident,
+    /// The declarations, in source order.
+    pub decls: Vec<LeafDecl>,
+    /// The whole block.
+    pub span: Span,
+}
+
+/// Whether a leaf is a condition or an action.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LeafKind {
+    /// Returns Success or Failure, never Running.
+    Condition,
+    /// Returns any status, and can be halted while Running.
+    Action,
+}
+
+/// `condition name(params)` or `action name(params)`
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeafDecl {
+    /// Condition or action.
+    pub kind: LeafKind,
+    /// The leaf's name, which is also its method's name.
+    pub name: Ident,
+    /// The typed parameters.
+    pub params: Vec<Param>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `name: Type`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    /// The parameter's name.
+    pub name: Ident,
+    /// The Rust type, as text.
+    pub ty: TypeText,
+    /// The whole parameter.
+    pub span: Span,
+}
+
+/// A Rust type written in a declaration, kept as text for the code generator.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TypeText {
+    /// The type, normalised to the tokens' text joined by single spaces where needed.
+    pub text: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// `[vis] tree Name { node }`
+#[derive(Debug, Clone, PartialEq)]
+pub struct TreeDef {
+    /// The visibility of the generated struct.
+    pub vis: Option<Visibility>,
+    /// The span of the `tree` keyword.
+    pub keyword: Span,
+    /// The tree's name.
+    pub name: Ident,
+    /// The nodes of the body: exactly one when the tree is well formed.
+    pub body: Vec<Node>,
+    /// The braces of the body and what they hold.
+    pub body_span: Span,
+    /// The whole definition.
+    pub span: Span,
+}
+
+/// A node of a tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    /// What the node is.
+    pub kind: NodeKind,
+    /// The whole node, its children included.
+    pub span: Span,
+}
+
+/// The kinds of node as written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NodeKind {
+    /// A word followed by a braced block: `sequence { ... }`, `fallback* { ... }`,
+    /// `parallel(2) { ... }`, or a word that is not one of ours (`selector { ... }`).
+    Control(Control),
+    /// A decorator keyword and its child, if any: `invert x`, `retry(3) x`.
+    Decorator(Decorator),
+    /// A leaf or subtree use: `name` or `name(args)`.
+    Use(Use),
+}
+
+/// A control node as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Control {
+    /// The keyword (`sequence`, `fallback`, `parallel`, or anything else).
+    pub keyword: Ident,
+    /// The span of the `*` after the keyword, for the memory forms.
+    pub star: Option<Span>,
+    /// The arguments in parentheses after the keyword, if any.
+    pub args: Option<Args>,
+    /// The children, in order.
+    pub children: Vec<Node>,
+    /// The braces and what they hold.
+    pub body: Span,
+}
+
+/// The decorators of the language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DecoratorKind {
+    /// `invert`
+    Invert,
+    /// `force_success`
+    ForceSuccess,
+    /// `force_failure`
+    ForceFailure,
+    /// `retry(n)`
+    Retry,
+    /// `repeat(n)`
+    Repeat,
+}
+
+impl DecoratorKind {
+    /// The keyword.
+    pub const fn keyword(self) -> &'static str {
+        match self {
+            DecoratorKind::Invert => "invert",
+            DecoratorKind::ForceSuccess => "force_success",
+            DecoratorKind::ForceFailure => "force_failure",
+            DecoratorKind::Retry => "retry",
+            DecoratorKind::Repeat => "repeat",
+        }
+    }
+
+    /// The decorator named by `word`, if it is one.
+    pub fn from_keyword(word: &str) -> Option<Self> {
+        Some(match word {
+            "invert" => DecoratorKind::Invert,
+            "force_success" => DecoratorKind::ForceSuccess,
+            "force_failure" => DecoratorKind::ForceFailure,
+            "retry" => DecoratorKind::Retry,
+            "repeat" => DecoratorKind::Repeat,
+            _ => return None,
+        })
+    }
+}
+
+/// A decorator as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decorator {
+    /// Which decorator.
+    pub kind: DecoratorKind,
+    /// The span of the keyword.
+    pub keyword: Span,
+    /// The arguments in parentheses after the keyword, if any.
+    pub args: Option<Args>,
+    /// The decorated node; `None` when it is missing.
+    pub child: Option<Box<Node>>,
+}
+
+/// A leaf or subtree use as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Use {
+    /// The name used.
+    pub name: Ident,
+    /// The arguments, when parentheses follow the name.
+    pub args: Option<Args>,
+}
+
+/// A parenthesised argument list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Args {
+    /// The arguments, in order.
+    pub items: Vec<Arg>,
+    /// The parentheses and what they hold.
+    pub span: Span,
+}
+
+/// One argument.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arg {
+    /// What kind of literal or path it is.
+    pub kind: ArgKind,
+    /// The argument as Rust source text (`-5`, `"a\n"`, `Hand::Left`).
+    pub text: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// The kinds of argument.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ArgKind {
+    /// An integer literal, possibly negative, with its type suffix if any.
+    /// `value` is `None` when the magnitude does not fit in 128 bits.
+    Int {
+        /// Written with a leading `-`.
+        negative: bool,
+        /// The magnitude.
+        value: Option<u128>,
+        /// A type suffix such as `u8`.
+        suffix: Option<String>,
+    },
+    /// A floating-point literal, possibly negative, with its suffix if any.
+    Float {
+        /// A type suffix such as `f32`.
+        suffix: Option<String>,
+    },
+    /// A string literal.
+    Str,
+    /// A character literal.
+    Char,
+    /// `true` or `false`.
+    Bool(bool),
+    /// A path such as `Hand::Left` or `MAX`.
+    Path,
+}

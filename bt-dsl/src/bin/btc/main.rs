@@ -1,0 +1,2 @@
+//! `btc`, the behavior-tree compiler.
+fn main() {}

@@ -1,0 +1,1 @@
+//! Code generation: a checked program to Rust tokens.

@@ -1,0 +1,166 @@
+//! Diagnostics: what the compiler says about a source, with a stable code, a label on
+//! the exact span, and a help line where one helps.
+
+use std::fmt;
+
+use crate::ast::Span;
+
+/// How serious a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Severity {
+    /// The source compiles, but probably not to what was meant.
+    Warning,
+    /// The source cannot be compiled.
+    Error,
+}
+
+macro_rules! codes {
+    ($($(#[$doc:meta])* $variant:ident = $code:literal, $severity:ident, $title:literal;)*) => {
+        /// Every diagnostic the compiler can emit. The code (`E0101`) never changes
+        /// meaning; the language reference lists each with an example.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Code {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl Code {
+            /// Every code, in order.
+            pub const ALL: &'static [Code] = &[$(Code::$variant,)*];
+
+            /// The code as printed: `E0101`, `W0201`.
+            pub const fn as_str(self) -> &'static str {
+                match self { $(Code::$variant => $code,)* }
+            }
+
+            /// Whether diagnostics with this code are errors or warnings.
+            pub const fn severity(self) -> Severity {
+                match self { $(Code::$variant => Severity::$severity,)* }
+            }
+
+            /// A short title, as in the language reference.
+            pub const fn title(self) -> &'static str {
+                match self { $(Code::$variant => $title,)* }
+            }
+        }
+    };
+}
+
+codes! {
+    /// The text does not follow the grammar.
+    Syntax = "E0001", Error, "syntax error";
+    /// Nodes are nested deeper than [`crate::MAX_DEPTH`].
+    TooDeep = "E0002", Error, "nesting too deep";
+    /// A name that is neither a declared leaf nor a tree.
+    UnknownName = "E0101", Error, "unknown leaf or tree";
+    /// A word in the place of a control node or decorator that is not one of ours.
+    UnknownKeyword = "E0102", Error, "unknown keyword";
+    /// Two leaf declarations with one name.
+    DuplicateLeaf = "E0103", Error, "duplicate leaf declaration";
+    /// Two trees with one name.
+    DuplicateTree = "E0104", Error, "duplicate tree";
+    /// A second leaves block in one source.
+    SecondLeavesBlock = "E0105", Error, "more than one leaves block";
+    /// A name declared both as a leaf and as a tree.
+    LeafAndTree = "E0106", Error, "name is both a leaf and a tree";
+    /// A use with more or fewer arguments than the declaration has parameters.
+    ArgumentCount = "E0107", Error, "wrong number of arguments";
+    /// A literal argument that no value of the parameter's type can hold.
+    ArgumentType = "E0108", Error, "argument does not fit the parameter type";
+    /// `parallel(M)` with `M` outside `1..=N`.
+    ParallelThreshold = "E0109", Error, "parallel threshold out of range";
+    /// `retry` or `repeat` without a count of at least 1.
+    BadCount = "E0110", Error, "invalid decorator count";
+    /// A control node with no children.
+    EmptyControl = "E0111", Error, "empty control node";
+    /// A decorator with nothing to decorate.
+    MissingChild = "E0112", Error, "decorator without a child";
+    /// A tree whose body is not exactly one node.
+    TreeRoot = "E0113", Error, "tree needs exactly one root node";
+    /// Arguments where none are taken (`sequence(2)`, `invert(1)`, a subtree use).
+    UnexpectedArguments = "E0114", Error, "unexpected arguments";
+    /// A tree that uses itself, directly or through other trees.
+    RecursiveTree = "E0115", Error, "recursive tree";
+    /// A parameter type that is not a Rust type.
+    InvalidType = "E0116", Error, "invalid parameter type";
+    /// Two parameters of one leaf with one name.
+    DuplicateParam = "E0117", Error, "duplicate parameter";
+    /// A leaf declared and never used.
+    UnusedLeaf = "W0201", Warning, "unused leaf";
+    /// A name that does not follow the naming style.
+    NamingStyle = "W0202", Warning, "naming style";
+    /// A child that can never be ticked.
+    UnreachableChild = "W0203", Warning, "unreachable child";
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A label: a span of the source and what to say about it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Label {
+    /// The byte range the label points at.
+    pub span: Span,
+    /// The text shown next to it.
+    pub message: String,
+}
+
+/// One diagnostic.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// The stable code; its severity is the diagnostic's.
+    pub code: Code,
+    /// The main message, one line.
+    pub message: String,
+    /// The primary label first, then secondary ones.
+    pub labels: Vec<Label>,
+    /// What to do about it.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// A diagnostic with one primary label.
+    pub fn new(code: Code, message: impl Into<String>, span: Span, label: impl Into<String>) -> Self {
+        Diagnostic {
+            code,
+            message: message.into(),
+            labels: vec![Label { span, message: label.into() }],
+            help: None,
+        }
+    }
+
+    /// Adds a secondary label.
+    pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
+        self.labels.push(Label { span, message: message.into() });
+        self
+    }
+
+    /// Sets the help line.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// The severity, which follows from the code.
+    pub fn severity(&self) -> Severity {
+        self.code.severity()
+    }
+
+    /// Whether this is an error.
+    pub fn is_error(&self) -> bool {
+        self.severity() == Severity::Error
+    }
+
+    /// The primary span.
+    pub fn span(&self) -> Span {
+        self.labels.first().map(|label| label.span.clone()).unwrap_or(0..0)
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}

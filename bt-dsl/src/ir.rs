@@ -1,0 +1,164 @@
+//! The checked program: names resolved, counts validated, every node in its final form.
+//!
+//! The code generator and the interpreter both read this, never the AST.
+
+use crate::ast::{Arg, Ident, LeafKind, Span, TypeText, Visibility};
+
+/// A program that passed every check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    /// The leaves block; `None` when the source declares no leaves.
+    pub leaves: Option<Leaves>,
+    /// The trees, in source order; [`Node::Subtree`] indexes into this.
+    pub trees: Vec<Tree>,
+}
+
+impl Program {
+    /// The tree called `name`.
+    pub fn tree(&self, name: &str) -> Option<&Tree> {
+        self.trees.iter().find(|tree| tree.name.name == name)
+    }
+
+    /// The declaration of leaf number `index`.
+    ///
+    /// # Panics
+    /// When the program has no leaves block or `index` is out of range; a checked
+    /// program never refers to a leaf that is not declared.
+    pub fn leaf(&self, index: usize) -> &LeafDecl {
+        &self.leaves.as_ref().expect("a program that uses leaves declares them").decls[index]
+    }
+}
+
+/// The leaves block: the trait the trees are generic over.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Leaves {
+    /// The trait's visibility.
+    pub vis: Option<Visibility>,
+    /// The trait's name.
+    pub name: Ident,
+    /// The declarations; [`Node::Leaf`] indexes into this.
+    pub decls: Vec<LeafDecl>,
+}
+
+/// One declared leaf.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeafDecl {
+    /// Condition or action.
+    pub kind: LeafKind,
+    /// The name, which is also the method's name.
+    pub name: Ident,
+    /// The parameters: names and Rust types.
+    pub params: Vec<(Ident, TypeText)>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// One tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tree {
+    /// The struct's visibility.
+    pub vis: Option<Visibility>,
+    /// The struct's name.
+    pub name: Ident,
+    /// The root node.
+    pub root: Node,
+    /// The whole definition.
+    pub span: Span,
+}
+
+/// A checked node. Every variant carries the span of the node as written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Node {
+    /// `sequence { .. }` (`memory: false`) or `sequence* { .. }` (`memory: true`).
+    Sequence {
+        /// The memory form.
+        memory: bool,
+        /// One or more children.
+        children: Vec<Node>,
+        /// The node as written.
+        span: Span,
+    },
+    /// `fallback { .. }` or `fallback* { .. }`.
+    Fallback {
+        /// The memory form.
+        memory: bool,
+        /// One or more children.
+        children: Vec<Node>,
+        /// The node as written.
+        span: Span,
+    },
+    /// `parallel(threshold) { .. }`, with `1 <= threshold <= children.len()`.
+    Parallel {
+        /// How many children must succeed.
+        threshold: usize,
+        /// One or more children.
+        children: Vec<Node>,
+        /// The node as written.
+        span: Span,
+    },
+    /// A decorator and its child.
+    Decorator {
+        /// Which decorator, with its count.
+        kind: Decorator,
+        /// The decorated node.
+        child: Box<Node>,
+        /// The node as written.
+        span: Span,
+    },
+    /// A use of a declared leaf.
+    Leaf {
+        /// Index into [`Leaves::decls`].
+        decl: usize,
+        /// The arguments, one per parameter.
+        args: Vec<Arg>,
+        /// The node as written.
+        span: Span,
+    },
+    /// A use of another tree, which runs with its own state.
+    Subtree {
+        /// Index into [`Program::trees`].
+        tree: usize,
+        /// The node as written.
+        span: Span,
+    },
+}
+
+/// A decorator with its count where it has one (always at least 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Decorator {
+    /// Swaps Success and Failure.
+    Invert,
+    /// Turns Failure into Success.
+    ForceSuccess,
+    /// Turns Success into Failure.
+    ForceFailure,
+    /// Up to `n` attempts, one per tick.
+    Retry(u32),
+    /// Up to `n` successful runs, one per tick.
+    Repeat(u32),
+}
+
+impl Node {
+    /// The span of the node as written.
+    pub fn span(&self) -> &Span {
+        match self {
+            Node::Sequence { span, .. }
+            | Node::Fallback { span, .. }
+            | Node::Parallel { span, .. }
+            | Node::Decorator { span, .. }
+            | Node::Leaf { span, .. }
+            | Node::Subtree { span, .. } => span,
+        }
+    }
+
+    /// The node's children, left to right.
+    pub fn children(&self) -> &[Node] {
+        match self {
+            Node::Sequence { children, .. }
+            | Node::Fallback { children, .. }
+            | Node::Parallel { children, .. } => children,
+            Node::Decorator { child, .. } => std::slice::from_ref(child),
+            Node::Leaf { .. } | Node::Subtree { .. } => &[],
+        }
+    }
+}

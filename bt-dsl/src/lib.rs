@@ -1,0 +1,53 @@
+//! The behavior-tree language: parser, checker, code generator and interpreter.
+//!
+//! Everything reads through one pipeline, [`compile`]: [`parse`] the text into a
+//! spanned [`ast`], [`resolve`] names into the checked [`ir`], and [`check`] what the
+//! structure implies (cycles, unreachable children, unused leaves, naming). The
+//! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
+//! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
+//! over these.
+#![warn(missing_docs)]
+
+pub mod ast;
+pub mod check;
+pub mod codegen;
+pub mod diagnostic;
+pub mod interpret;
+pub mod ir;
+pub mod names;
+pub mod parse;
+pub mod report;
+pub mod resolve;
+
+pub use diagnostic::{Code, Diagnostic, Label, Severity};
+
+/// How deeply nodes may nest: each control node, decorator and leaf is one level.
+///
+/// Deeper sources get [`Code::TooDeep`] instead of a stack overflow in the parser.
+pub const MAX_DEPTH: usize = 256;
+
+/// The outcome of compiling one source.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compilation {
+    /// The checked program; `None` when any error was found.
+    pub program: Option<ir::Program>,
+    /// Every error and warning, in source order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Compilation {
+    /// Whether any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// Parses, resolves and checks `source`, collecting every diagnostic on the way.
+pub fn compile(source: &str) -> Compilation {
+    let (file, mut diagnostics) = parse::parse(source, MAX_DEPTH);
+    let resolved = resolve::resolve(&file, &mut diagnostics);
+    check::check(&file, &resolved, &mut diagnostics);
+    diagnostics.sort_by_key(|d| (d.span().start, d.code));
+    let ok = !diagnostics.iter().any(Diagnostic::is_error);
+    Compilation { program: ok.then_some(resolved.program).flatten(), diagnostics }
+}

@@ -1,0 +1,295 @@
+//! Building the AST from pest's pairs.
+//!
+//! The grammar has already accepted the text, so the shapes here are known; the
+//! builder only records names, spans and literal values, and counts how deep nodes
+//! nest (decorator chains are flat in the grammar but nested in the AST).
+
+use pest::iterators::Pair;
+
+use super::Rule;
+use crate::ast::*;
+use crate::diagnostic::{Code, Diagnostic};
+
+/// Builds one item; `base` is the chunk's offset in the whole source.
+pub struct Builder<'d> {
+    /// Where the chunk starts in the source.
+    pub base: usize,
+    /// The deepest nesting of nodes allowed.
+    pub max_depth: usize,
+    /// Where problems found while building go.
+    pub diagnostics: &'d mut Vec<Diagnostic>,
+}
+
+impl Builder<'_> {
+    fn span(&self, pair: &Pair<'_, Rule>) -> Span {
+        let span = pair.as_span();
+        self.base + span.start()..self.base + span.end()
+    }
+
+    fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
+        Ident { name: pair.as_str().to_owned(), span: self.span(&pair) }
+    }
+
+    /// `item = { SOI ~ visibility? ~ (leaves_block | tree_def) ~ EOI }`; `None` when the
+    /// item nests too deeply (already reported).
+    pub fn item(&mut self, pair: Pair<'_, Rule>) -> Option<Item> {
+        let mut vis = None;
+        for inner in pair.into_inner() {
+            match inner.as_rule() {
+                Rule::visibility => vis = Some(self.visibility(inner)),
+                Rule::leaves_block => return Some(Item::Leaves(self.leaves_block(vis, inner))),
+                Rule::tree_def => return self.tree_def(vis, inner).map(Item::Tree),
+                _ => {}
+            }
+        }
+        None
+    }
+
+    fn visibility(&self, pair: Pair<'_, Rule>) -> Visibility {
+        let span = self.span(&pair);
+        let text = pair
+            .into_inner()
+            .flat_map(|p| if p.as_rule() == Rule::vis_restriction { p.into_inner().collect() } else { vec![p] })
+            .map(|p| p.as_str().split_whitespace().collect::<String>())
+            .collect::<Vec<_>>();
+        let text = match text.as_slice() {
+            [pub_] => pub_.clone(),
+            [pub_, rest @ ..] => {
+                let inner: Vec<&str> = rest.iter().map(String::as_str).filter(|t| *t != "(" && *t != ")").collect();
+                format!("{pub_}({})", inner.join(" "))
+            }
+            [] => "pub".to_owned(),
+        };
+        Visibility { text, span }
+    }
+
+    fn leaves_block(&mut self, vis: Option<Visibility>, pair: Pair<'_, Rule>) -> LeavesBlock {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let keyword = self.span(&inner.next().expect("kw_leaves"));
+        let name = self.ident(inner.next().expect("ident"));
+        let decls = inner.filter(|p| p.as_rule() == Rule::leaf_decl).map(|p| self.leaf_decl(p)).collect();
+        LeavesBlock { vis, keyword, name, decls, span }
+    }
+
+    fn leaf_decl(&self, pair: Pair<'_, Rule>) -> LeafDecl {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let kind = match inner.next().expect("leaf_kind").as_str().trim() {
+            "condition" => LeafKind::Condition,
+            _ => LeafKind::Action,
+        };
+        let name = self.ident(inner.next().expect("ident"));
+        let params = inner
+            .next()
+            .map(|params| {
+                params.into_inner().filter(|p| p.as_rule() == Rule::param).map(|p| self.param(p)).collect()
+            })
+            .unwrap_or_default();
+        LeafDecl { kind, name, params, span }
+    }
+
+    fn param(&self, pair: Pair<'_, Rule>) -> Param {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let name = self.ident(inner.next().expect("ident"));
+        let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
+        let ty = TypeText { text: normalise_type(ty.as_str()), span: self.span(&ty) };
+        Param { name, ty, span }
+    }
+
+    fn tree_def(&mut self, vis: Option<Visibility>, pair: Pair<'_, Rule>) -> Option<TreeDef> {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let keyword = self.span(&inner.next().expect("kw_tree"));
+        let name = self.ident(inner.next().expect("ident"));
+        let body_pair = inner.next().expect("tree_body");
+        let body_span = self.span(&body_pair);
+        let mut body = Vec::new();
+        for node in body_pair.into_inner().filter(|p| p.as_rule() == Rule::node) {
+            body.push(self.node(node, 1)?);
+        }
+        Some(TreeDef { vis, keyword, name, body, body_span, span })
+    }
+
+    fn too_deep(&mut self, span: Span) {
+        self.diagnostics.push(
+            Diagnostic::new(
+                Code::TooDeep,
+                format!("nodes are nested more than {} levels deep", self.max_depth),
+                span,
+                "this node is too deep",
+            )
+            .with_help("split the tree into smaller trees and use them by name"),
+        );
+    }
+
+    /// `node = { decorator_prefix+ ~ node_base? | node_base }`, at nesting `depth`.
+    fn node(&mut self, pair: Pair<'_, Rule>, depth: usize) -> Option<Node> {
+        let span = self.span(&pair);
+        let mut prefixes = Vec::new();
+        let mut base = None;
+        for inner in pair.into_inner() {
+            match inner.as_rule() {
+                Rule::decorator_prefix => prefixes.push(inner),
+                Rule::node_base => base = Some(inner),
+                _ => {}
+            }
+        }
+        let depth_of_base = depth + prefixes.len();
+        if depth_of_base > self.max_depth {
+            let deepest = prefixes.get(self.max_depth.saturating_sub(depth)).map_or(span, |p| self.span(p));
+            self.too_deep(deepest);
+            return None;
+        }
+        let mut node = match base {
+            Some(base) => Some(self.node_base(base, depth_of_base)?),
+            None => None,
+        };
+        // Fold the chain from the inside out: `invert retry(2) a` is invert(retry(2)(a)).
+        for prefix in prefixes.into_iter().rev() {
+            let prefix_span = self.span(&prefix);
+            let end = node.as_ref().map_or(prefix_span.end, |child| child.span.end);
+            let mut inner = prefix.into_inner();
+            let keyword_pair = inner.next().expect("decorator_kw");
+            let keyword = self.span(&keyword_pair);
+            let kind = DecoratorKind::from_keyword(keyword_pair.as_str()).expect("decorator keyword");
+            let args = inner.next().map(|p| self.args(p));
+            node = Some(Node {
+                kind: NodeKind::Decorator(Decorator { kind, keyword, args, child: node.map(Box::new) }),
+                span: prefix_span.start..end,
+            });
+        }
+        node
+    }
+
+    fn node_base(&mut self, pair: Pair<'_, Rule>, depth: usize) -> Option<Node> {
+        let inner = pair.into_inner().next().expect("control or use");
+        let span = self.span(&inner);
+        let kind = match inner.as_rule() {
+            Rule::control => {
+                let mut keyword = None;
+                let mut star = None;
+                let mut args = None;
+                let mut children = Vec::new();
+                let mut body = span.clone();
+                for part in inner.into_inner() {
+                    match part.as_rule() {
+                        Rule::ident => keyword = Some(self.ident(part)),
+                        Rule::star => star = Some(self.span(&part)),
+                        Rule::args => args = Some(self.args(part)),
+                        Rule::block => {
+                            body = self.span(&part);
+                            for child in part.into_inner().filter(|p| p.as_rule() == Rule::node) {
+                                children.push(self.node(child, depth + 1)?);
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                NodeKind::Control(Control { keyword: keyword.expect("keyword"), star, args, children, body })
+            }
+            _ => {
+                let mut parts = inner.into_inner();
+                let name = self.ident(parts.next().expect("ident"));
+                let args = parts.next().map(|p| self.args(p));
+                NodeKind::Use(Use { name, args })
+            }
+        };
+        Some(Node { kind, span })
+    }
+
+    fn args(&self, pair: Pair<'_, Rule>) -> Args {
+        let span = self.span(&pair);
+        let items = pair.into_inner().filter(|p| p.as_rule() == Rule::arg).map(|p| self.arg(p)).collect();
+        Args { items, span }
+    }
+
+    fn arg(&self, pair: Pair<'_, Rule>) -> Arg {
+        let literal = pair.into_inner().next().expect("literal");
+        let span = self.span(&literal);
+        let text: String = literal.as_str().to_owned();
+        let kind = match literal.as_rule() {
+            Rule::int_lit | Rule::float_lit => {
+                let negative = text.starts_with('-');
+                let token = literal.into_inner().find(|p| p.as_rule() != Rule::minus).expect("number");
+                let mut parts = token.into_inner();
+                let body = parts.next().expect("number body").as_str();
+                let suffix = parts.next().map(|p| p.as_str().to_owned());
+                if token_is_float(body) {
+                    ArgKind::Float { suffix }
+                } else {
+                    ArgKind::Int { negative, value: parse_int(body), suffix }
+                }
+            }
+            Rule::string_lit => ArgKind::Str,
+            Rule::char_lit => ArgKind::Char,
+            Rule::bool_lit => ArgKind::Bool(text == "true"),
+            _ => ArgKind::Path,
+        };
+        // `- 5` (as rendered from macro tokens) and `Hand :: Left` become `-5`, `Hand::Left`.
+        let text = match kind {
+            ArgKind::Str | ArgKind::Char => text,
+            _ => text.split_whitespace().collect(),
+        };
+        Arg { kind, text, span }
+    }
+}
+
+fn token_is_float(body: &str) -> bool {
+    !body.starts_with("0x") && !body.starts_with("0b") && !body.starts_with("0o") && body.contains(['.', 'e', 'E'])
+}
+
+fn parse_int(body: &str) -> Option<u128> {
+    let digits: String = body.chars().filter(|&c| c != '_').collect();
+    let (radix, digits) = match digits.get(..2) {
+        Some("0x") => (16, &digits[2..]),
+        Some("0o") => (8, &digits[2..]),
+        Some("0b") => (2, &digits[2..]),
+        _ => (10, &digits[..]),
+    };
+    u128::from_str_radix(digits, radix).ok()
+}
+
+/// Joins a type's tokens the way Rust prints them: no spaces around `::`, `<`, `>`, `&`
+/// and inside brackets, one after `,` and `;`.
+fn normalise_type(text: &str) -> String {
+    let mut out = String::new();
+    let mut pending_space = false;
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c.is_whitespace() {
+            pending_space = true;
+            continue;
+        }
+        let previous = out.chars().last();
+        let glue = matches!(c, ':' | '<' | '>' | ',' | ';' | ')' | ']')
+            || matches!(previous, Some(':' | '<' | '&' | '(' | '[' | '\'') | None);
+        if pending_space && !glue {
+            out.push(' ');
+        }
+        pending_space = false;
+        out.push(c);
+        if matches!(c, ',' | ';') && chars.peek().is_some() {
+            out.push(' ');
+            while chars.peek().is_some_and(|c| c.is_whitespace()) {
+                chars.next();
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalise_type;
+
+    #[test]
+    fn types_are_normalised() {
+        assert_eq!(normalise_type("Vec < u8 >"), "Vec<u8>");
+        assert_eq!(normalise_type("& 'a mut [ u8 ; 4 ]"), "&'a mut [u8; 4]");
+        assert_eq!(normalise_type("( u8 , Hand )"), "(u8, Hand)");
+        assert_eq!(normalise_type("std :: collections :: HashMap < K , V >"), "std::collections::HashMap<K, V>");
+        assert_eq!(normalise_type("&&str"), "&&str");
+    }
+}

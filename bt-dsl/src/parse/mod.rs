@@ -1,0 +1,124 @@
+//! Parsing: source text to the spanned [`crate::ast`], with syntax errors collected
+//! item by item.
+
+mod build;
+mod errors;
+pub mod split;
+
+use pest::Parser as _;
+
+use crate::ast::File;
+use crate::diagnostic::{Code, Diagnostic};
+
+mod grammar {
+    #![allow(missing_docs)]
+    //! The pest parser generated from `grammar.pest`.
+
+    /// The parser of the language's grammar.
+    #[derive(pest_derive::Parser)]
+    #[grammar = "parse/grammar.pest"]
+    pub struct Grammar;
+}
+
+pub(crate) use grammar::Rule;
+use grammar::Grammar;
+
+
+/// Parses `source`. Items that fail to parse are reported and left out; the others are
+/// returned, so later passes can still check them.
+pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
+    let mut diagnostics = Vec::new();
+    let mut file = File::default();
+    for chunk in split::split(source, max_depth) {
+        if !chunk.has_tokens {
+            continue;
+        }
+        if let Some(at) = chunk.too_deep_at {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::TooDeep,
+                    format!("nodes are nested more than {max_depth} levels deep"),
+                    at..at + 1,
+                    "this opens one level too many",
+                )
+                .with_help("split the tree into smaller trees and use them by name"),
+            );
+            continue;
+        }
+        let text = &source[chunk.span.clone()];
+        match Grammar::parse(Rule::item, text) {
+            Ok(mut pairs) => {
+                let pair = pairs.next().expect("the item rule yields one pair");
+                let mut builder =
+                    build::Builder { base: chunk.span.start, max_depth, diagnostics: &mut diagnostics };
+                if let Some(item) = builder.item(pair) {
+                    file.items.push(item);
+                }
+            }
+            Err(error) => diagnostics.push(errors::syntax_error(&error, source, chunk.span.start)),
+        }
+    }
+    (file, diagnostics)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse;
+    use crate::ast::{Item, NodeKind};
+
+    const EXAMPLE: &str = r#"
+// Leaves are the interface.
+pub leaves Manipulator {
+    condition object_close
+    action approach_object
+    action grasp(hand: Hand, speed: f32, names: &'a [Vec<u8>; 3])
+}
+pub(crate) tree PickAndPlace {
+    sequence {
+        fallback { object_close approach_object }
+        fallback* { invert retry(3) grasp(Hand::Left, -1.5, "a\"b") }
+        parallel(2) { grasp(Hand::Right, 2, 'x') object_close approach_object }
+    }
+}
+"#;
+
+    #[test]
+    fn the_example_parses() {
+        let (file, diagnostics) = parse(EXAMPLE, 256);
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        assert_eq!(file.items.len(), 2);
+        let Item::Leaves(leaves) = &file.items[0] else { panic!("leaves first") };
+        assert_eq!(leaves.vis.as_ref().unwrap().text, "pub");
+        assert_eq!(leaves.decls[2].params[2].ty.text, "&'a [Vec<u8>; 3]");
+        let Item::Tree(tree) = &file.items[1] else { panic!("tree second") };
+        assert_eq!(tree.vis.as_ref().unwrap().text, "pub(crate)");
+        let NodeKind::Control(root) = &tree.body[0].kind else { panic!("control root") };
+        assert_eq!(root.children.len(), 3);
+        let NodeKind::Control(memory) = &root.children[1].kind else { panic!() };
+        assert!(memory.star.is_some());
+        let NodeKind::Decorator(invert) = &memory.children[0].kind else { panic!() };
+        let NodeKind::Decorator(retry) = &invert.child.as_ref().unwrap().kind else { panic!() };
+        let NodeKind::Use(grasp) = &retry.child.as_ref().unwrap().kind else { panic!() };
+        let texts: Vec<&str> = grasp.args.as_ref().unwrap().items.iter().map(|a| a.text.as_str()).collect();
+        assert_eq!(texts, ["Hand::Left", "-1.5", "\"a\\\"b\""]);
+        assert_eq!(&EXAMPLE[grasp.name.span.clone()], "grasp");
+    }
+
+    #[test]
+    fn errors_are_collected_per_item() {
+        let (file, diagnostics) = parse("tree A { sequence { a ) } }\ntree B { b }\ntre C { c }", 256);
+        assert_eq!(file.items.len(), 1, "B still parses: {diagnostics:#?}");
+        assert_eq!(diagnostics.len(), 2, "{diagnostics:#?}");
+        assert!(diagnostics[0].message.contains("found `)`"), "{}", diagnostics[0].message);
+        assert_eq!(diagnostics[1].help.as_deref(), Some("did you mean `tree`?"), "{}", diagnostics[1].message);
+    }
+
+    #[test]
+    fn deep_decorator_chains_are_rejected_not_overflowed() {
+        let source = format!("tree A {{ {} a }}", "invert ".repeat(10_000));
+        let (file, diagnostics) = parse(&source, 256);
+        assert!(file.items.is_empty());
+        assert_eq!(diagnostics.len(), 1);
+        assert_eq!(diagnostics[0].code, crate::Code::TooDeep);
+    }
+}

@@ -1,0 +1,235 @@
+//! Cutting a source into items before parsing, so that one broken item does not hide
+//! the others, and measuring how deeply each item nests before pest (which recurses)
+//! sees it.
+//!
+//! `tree`, `leaves` and `pub` can only begin an item, so each of them (outside comments
+//! and literals) starts a new chunk, whatever the braces around it: an unclosed brace
+//! costs the one item it is in.
+
+use crate::ast::Span;
+
+/// A run of the source that should hold exactly one item.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Chunk {
+    /// The byte range of the chunk.
+    pub span: Span,
+    /// The deepest nesting of `{`, `(` and `[` in the chunk.
+    pub depth: usize,
+    /// Where nesting first went deeper than the limit given to [`split`].
+    pub too_deep_at: Option<usize>,
+    /// Whether the chunk holds any token at all (a chunk of only comments does not).
+    pub has_tokens: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Vis {
+    /// The chunk so far holds nothing but a visibility: `pub` or `pub(...)` complete.
+    Complete,
+    /// Inside the parentheses of `pub(...)`, at this depth.
+    Open(usize),
+    /// Anything else.
+    No,
+}
+
+/// Splits `source` into chunks; nesting deeper than `max_depth` is flagged.
+pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
+    let bytes = source.as_bytes();
+    let mut chunks = Vec::new();
+    let mut current = Chunk { span: 0..0, depth: 0, too_deep_at: None, has_tokens: false };
+    let mut depth = 0usize;
+    let mut vis = Vis::No;
+    // Set when a `}` closes the outermost brace: the item is complete, and whatever
+    // follows is the next one, even if it does not begin with a keyword.
+    let mut item_closed = false;
+    let mut braces = 0usize;
+    let mut i = 0;
+    while i < bytes.len() {
+        let b = bytes[i];
+        let start = i;
+        if item_closed && !b.is_ascii_whitespace() && !bytes[i..].starts_with(b"//") && !bytes[i..].starts_with(b"/*") {
+            item_closed = false;
+            current.span.end = start;
+            chunks.push(current);
+            current = Chunk { span: start..start, depth: 0, too_deep_at: None, has_tokens: false };
+            depth = 0;
+            braces = 0;
+        }
+        match b {
+            b' ' | b'\t' | b'\r' | b'\n' => {
+                i += 1;
+                continue;
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                i = skip_block_comment(bytes, i);
+                continue;
+            }
+            b'"' => {
+                i = skip_quoted(bytes, i, b'"');
+            }
+            b'\'' => {
+                i = skip_char_or_lifetime(bytes, i);
+            }
+            b'{' | b'(' | b'[' => {
+                braces += usize::from(b == b'{');
+                depth += 1;
+                current.depth = current.depth.max(depth);
+                if depth > max_depth && current.too_deep_at.is_none() {
+                    current.too_deep_at = Some(i);
+                }
+                i += 1;
+            }
+            b'}' | b')' | b']' => {
+                if b == b'}' {
+                    item_closed = braces == 1;
+                    braces = braces.saturating_sub(1);
+                }
+                depth = depth.saturating_sub(1);
+                i += 1;
+            }
+            _ if is_word_start(source, i) => {
+                i = word_end(source, i);
+                let word = &source[start..i];
+                let begins_item = match word {
+                    "pub" => true,
+                    "tree" | "leaves" => vis != Vis::Complete,
+                    _ => false,
+                };
+                if begins_item {
+                    if current.has_tokens {
+                        current.span.end = start;
+                        chunks.push(current);
+                    }
+                    current = Chunk { span: start..start, depth: 0, too_deep_at: None, has_tokens: false };
+                    depth = 0;
+                    braces = 0;
+                    item_closed = false;
+                }
+                current.has_tokens = true;
+                vis = match (word, vis) {
+                    ("pub", _) => Vis::Complete,
+                    (_, Vis::Open(d)) => Vis::Open(d),
+                    _ => Vis::No,
+                };
+                continue;
+            }
+            _ => {
+                i += source[i..].chars().next().map_or(1, char::len_utf8);
+            }
+        }
+        current.has_tokens = true;
+        vis = match (b, vis) {
+            (b'(', Vis::Complete) => Vis::Open(depth),
+            (b')', Vis::Open(d)) if depth + 1 == d => Vis::Complete,
+            (_, Vis::Open(d)) => Vis::Open(d),
+            _ => Vis::No,
+        };
+    }
+    current.span.end = source.len();
+    if current.has_tokens || chunks.is_empty() {
+        chunks.push(current);
+    }
+    chunks
+}
+
+fn is_word_start(source: &str, i: usize) -> bool {
+    source[i..].chars().next().is_some_and(|c| c == '_' || c.is_alphabetic())
+}
+
+fn word_end(source: &str, i: usize) -> usize {
+    source[i..]
+        .char_indices()
+        .find(|&(_, c)| !(c == '_' || c.is_alphanumeric()))
+        .map_or(source.len(), |(j, _)| i + j)
+}
+
+fn skip_block_comment(bytes: &[u8], mut i: usize) -> usize {
+    let mut level = 0usize;
+    while i < bytes.len() {
+        if bytes[i] == b'/' && bytes.get(i + 1) == Some(&b'*') {
+            level += 1;
+            i += 2;
+        } else if bytes[i] == b'*' && bytes.get(i + 1) == Some(&b'/') {
+            level -= 1;
+            i += 2;
+            if level == 0 {
+                return i;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    i
+}
+
+fn skip_quoted(bytes: &[u8], mut i: usize, quote: u8) -> usize {
+    i += 1;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\\' => i += 2,
+            b if b == quote => return i + 1,
+            _ => i += 1,
+        }
+    }
+    bytes.len()
+}
+
+/// `'a'`, `'\n'` and `'\u{1F600}'` are characters; `'a` in `&'a str` is a lifetime.
+fn skip_char_or_lifetime(bytes: &[u8], i: usize) -> usize {
+    if bytes.get(i + 1) == Some(&b'\\') {
+        return skip_quoted(bytes, i, b'\'');
+    }
+    // One character (of up to four bytes) and a closing quote make a char literal.
+    for len in 1..=4 {
+        if bytes.get(i + 1 + len) == Some(&b'\'') {
+            return i + 2 + len;
+        }
+    }
+    i + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn texts(source: &str) -> Vec<&str> {
+        split(source, 64).into_iter().map(|c| source[c.span].trim()).collect()
+    }
+
+    #[test]
+    fn each_item_is_a_chunk() {
+        let source = "leaves L { action a }\npub(crate) tree A { a }\n// c\npub tree B { a }";
+        assert_eq!(
+            texts(source),
+            ["leaves L { action a }", "pub(crate) tree A { a }\n// c", "pub tree B { a }"]
+        );
+    }
+
+    #[test]
+    fn an_unclosed_brace_costs_one_item() {
+        assert_eq!(texts("tree A { sequence { a }\ntree B { b }"), ["tree A { sequence { a }", "tree B { b }"]);
+    }
+
+    #[test]
+    fn keywords_in_comments_and_strings_do_not_split() {
+        assert_eq!(texts("tree A { say(\"tree\") /* tree */ }"), ["tree A { say(\"tree\") /* tree */ }"]);
+    }
+
+    #[test]
+    fn leading_junk_is_its_own_chunk() {
+        assert_eq!(texts("junk } tree A { a }"), ["junk }", "tree A { a }"]);
+    }
+
+    #[test]
+    fn deep_nesting_is_flagged() {
+        let source = format!("tree A {}{}", "{".repeat(100), "}".repeat(100));
+        let chunks = split(&source, 64);
+        assert_eq!(chunks[0].too_deep_at, Some(7 + 64));
+        assert_eq!(chunks[0].depth, 100);
+    }
+}
