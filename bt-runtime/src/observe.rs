@@ -63,6 +63,13 @@ pub struct NodeInfo {
     pub column: u32,
 }
 
+impl NodeInfo {
+    /// A node's entry; generated tables are lists of these.
+    pub const fn new(kind: NodeKind, name: &'static str, parent: Option<u16>, line: u32, column: u32) -> Self {
+        NodeInfo { kind, name, parent, line, column }
+    }
+}
+
 /// What kind of node a [`NodeInfo`] describes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum NodeKind {

@@ -1,9 +1,24 @@
 //! Code generation: a checked program to Rust tokens.
+//!
+//! The leaves block becomes a trait ([`leaves`]), each tree a struct whose `tick_with`
+//! is straight-line code ([`tree`]) over a state laid out in [`layout`], with a static
+//! node table for observers ([`info`]). When a source has errors, [`skeleton`] gives the
+//! same items with no behaviour, so code around a `bt!` call keeps type-checking.
+
+mod info;
+mod layout;
+mod leaves;
+mod skeleton;
+mod tokens;
+mod tree;
 
 use proc_macro2::{Span, TokenStream};
+use quote::quote;
 
 use crate::ast;
 use crate::ir::Program;
+
+pub use skeleton::skeleton;
 
 /// Where generated tokens get their spans: the macro maps byte ranges of its input back
 /// to the tokens they came from; elsewhere every token gets [`Span::call_site`].
@@ -24,8 +39,44 @@ impl SpanMap for CallSite {
 
 /// Generates the trait for the leaves and one struct per tree.
 pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenStream {
-    let _ = (program, source, spans);
-    TokenStream::new()
+    let trees: Vec<&str> = program.trees.iter().map(|tree| tree.name.name.as_str()).collect();
+    let leaves = program.leaves.as_ref().map(|block| {
+        let sigs: Vec<leaves::LeafSig<'_>> = block
+            .decls
+            .iter()
+            .map(|decl| leaves::LeafSig {
+                kind: decl.kind,
+                name: &decl.name,
+                params: decl.params.iter().map(|(name, ty)| (name, ty)).collect(),
+            })
+            .collect();
+        leaves::leaves_trait(block.vis.as_ref(), &block.name, &sigs, &trees, spans)
+    });
+    let trees = (0..program.trees.len()).map(|index| tree::tree(program, index, source, spans));
+    quote! {
+        #leaves
+        #(#trees)*
+    }
+}
+
+/// The lints that generated code allows, on the items that hold code.
+///
+/// - `clippy::manual_range_contains`, `clippy::nonminimal_bool`: "was this node Running"
+///   is written as plain comparisons on an element id, which read well in `btc emit`.
+/// - `clippy::single_match`: `__bt_halt` has one arm per element that can be halted,
+///   even when there is just one.
+/// - `clippy::too_many_lines`, `clippy::cognitive_complexity`: `tick_with` is the whole
+///   tree, inlined; its length follows the tree's.
+pub(crate) fn allowed_lints() -> TokenStream {
+    quote! {
+        #[allow(
+            clippy::manual_range_contains,
+            clippy::nonminimal_bool,
+            clippy::single_match,
+            clippy::too_many_lines,
+            clippy::cognitive_complexity
+        )]
+    }
 }
 
 /// The generated code for `program`, formatted as Rust source (what `btc emit` prints).

@@ -1,0 +1,82 @@
+//! The leaves trait: one method per condition, two per action (tick and halt).
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use super::SpanMap;
+use super::tokens::{ident, user_text, visibility};
+use crate::ast::{self, LeafKind};
+
+/// What the trait needs to know about one declared leaf; built from the checked program
+/// or, for the skeleton emitted on errors, straight from the syntax tree.
+pub(crate) struct LeafSig<'a> {
+    pub kind: LeafKind,
+    pub name: &'a ast::Ident,
+    pub params: Vec<(&'a ast::Ident, &'a ast::TypeText)>,
+}
+
+/// The trait `name` with the methods of `leaves`. Leaves whose parameter types are not
+/// Rust tokens are left out: that was reported, and leaving them out keeps one mistake
+/// to one error.
+pub(crate) fn leaves_trait(
+    vis: Option<&ast::Visibility>,
+    name: &ast::Ident,
+    leaves: &[LeafSig<'_>],
+    trees: &[&str],
+    spans: &dyn SpanMap,
+) -> TokenStream {
+    let vis = visibility(vis, spans);
+    let trait_name = ident(&name.name, spans.span(&name.span));
+    let methods = leaves.iter().filter_map(|leaf| method(leaf, spans));
+    let used_by = match trees {
+        [] => String::new(),
+        trees => format!(
+            " of {}",
+            trees.iter().map(|t| format!("[`{t}`]")).collect::<Vec<_>>().join(", ")
+        ),
+    };
+    let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
+    quote! {
+        #[doc = #doc]
+        #vis trait #trait_name {
+            #(#methods)*
+        }
+    }
+}
+
+fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
+    let name = ident(&leaf.name.name, spans.span(&leaf.name.span));
+    let mut params = Vec::new();
+    for (param, ty) in &leaf.params {
+        let param = ident(&param.name, spans.span(&param.span));
+        let ty = user_text(&ty.text, &ty.span, spans)?;
+        params.push(quote! { #param: #ty });
+    }
+    Some(match leaf.kind {
+        LeafKind::Condition => {
+            let doc = format!(" The condition `{}`: whether it holds now.", leaf.name.name);
+            quote! {
+                #[doc = #doc]
+                fn #name(&mut self, #(#params),*) -> bool;
+            }
+        }
+        LeafKind::Action => {
+            let doc = format!(" The action `{}`: one step of it.", leaf.name.name);
+            let halt = format_ident!("halt_{}", leaf.name.name, span = name.span());
+            let halt_doc = format!(
+                " Stops the action `{}`, called once when a tree no longer ticks it while it \
+                 is Running. The default does nothing.",
+                leaf.name.name
+            );
+            // The default body ignores its parameters, and naming them keeps the docs readable.
+            let allow = (!params.is_empty()).then(|| quote! { #[allow(unused_variables)] });
+            quote! {
+                #[doc = #doc]
+                fn #name(&mut self, #(#params),*) -> ::bt_runtime::Status;
+                #[doc = #halt_doc]
+                #allow
+                fn #halt(&mut self, #(#params),*) {}
+            }
+        }
+    })
+}

@@ -1,0 +1,66 @@
+//! Small builders for generated tokens: identifiers, literals and user text with spans.
+
+use proc_macro2::{Ident, Literal, Span, TokenStream, TokenTree};
+
+use super::SpanMap;
+use crate::ast;
+
+/// An identifier for a name the parser accepted; a raw identifier for Rust keywords.
+pub(crate) fn ident(name: &str, span: Span) -> Ident {
+    match syn::parse_str::<Ident>(name) {
+        Ok(mut ident) => {
+            ident.set_span(span);
+            ident
+        }
+        Err(_) => Ident::new_raw(name, span),
+    }
+}
+
+/// An internal identifier such as `__bt_r0`.
+pub(crate) fn internal(prefix: &str, index: impl std::fmt::Display) -> Ident {
+    Ident::new(&format!("{prefix}{index}"), Span::call_site())
+}
+
+/// An unsuffixed integer literal, so its type comes from where it is used.
+pub(crate) fn int(value: impl Into<u64>) -> Literal {
+    Literal::u64_unsuffixed(value.into())
+}
+
+/// The user's text written at `range` (an argument, a type), as tokens. The first token
+/// gets the span of the range's start and the others the span of its end, so rustc
+/// underlines the whole range when it reports an error there (as `syn::Error` does).
+/// `None` when the text is not Rust tokens.
+pub(crate) fn user_text(text: &str, range: &ast::Span, spans: &dyn SpanMap) -> Option<TokenStream> {
+    let tokens: TokenStream = text.parse().ok()?;
+    let first = spans.span(&(range.start..range.start + 1));
+    let last = spans.span(&(range.end.saturating_sub(1).max(range.start)..range.end.max(range.start + 1)));
+    let mut is_first = true;
+    Some(respan(tokens, &mut |_| {
+        let span = if is_first { first } else { last };
+        is_first = false;
+        span
+    }))
+}
+
+fn respan(tokens: TokenStream, next: &mut dyn FnMut(&TokenTree) -> Span) -> TokenStream {
+    tokens
+        .into_iter()
+        .map(|mut token| {
+            let span = next(&token);
+            if let TokenTree::Group(group) = &token {
+                let inner = respan(group.stream(), next);
+                let mut new = proc_macro2::Group::new(group.delimiter(), inner);
+                new.set_span(span);
+                token = TokenTree::Group(new);
+            } else {
+                token.set_span(span);
+            }
+            token
+        })
+        .collect()
+}
+
+/// A visibility as written (`pub`, `pub(crate)`); nothing for private items.
+pub(crate) fn visibility(vis: Option<&ast::Visibility>, spans: &dyn SpanMap) -> TokenStream {
+    vis.and_then(|vis| user_text(&vis.text, &vis.span, spans)).unwrap_or_default()
+}

@@ -1,0 +1,528 @@
+//! One tree: its struct, and the straight-line code of `tick_with` and `halt_with`.
+//!
+//! Every node compiles to statements that leave its status in a local `__bt_s` and then
+//! report it to the observer. A sequence or fallback is a labeled block that breaks out
+//! at its deciding child; nothing loops and nothing recurses at tick time.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::SpanMap;
+use super::info::tree_info;
+use super::layout::{Layout, Range, UInt};
+use super::tokens::{ident, int, internal, user_text, visibility};
+use crate::ast::LeafKind;
+use crate::ir::{Decorator, Node, Program, Tree};
+
+/// The struct and impls of `program.trees[index]`.
+pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn SpanMap) -> TokenStream {
+    let tree = &program.trees[index];
+    let layout = Layout::new(program, &tree.root);
+    let generator = Generator { program, layout: &layout, spans };
+    let name = ident(&tree.name.name, spans.span(&tree.name.span));
+    let bound = leaves_bound(program, spans);
+    let id_ty = uint(layout.id_type());
+
+    let mut fields = Vec::new();
+    let mut inits = Vec::new();
+    for region in (0..layout.regions.len()).filter(|&r| layout.regions[r]) {
+        let field = internal("__bt_r", region);
+        fields.push(quote! { #field: #id_ty });
+        inits.push(quote! { #field: 0 });
+    }
+    for (element, count) in layout.counters() {
+        let field = internal("__bt_c", element);
+        let ty = uint(UInt::fitting(u64::from(count)));
+        fields.push(quote! { #field: #ty });
+        inits.push(quote! { #field: 0 });
+    }
+    for (element, subtree) in layout.subtrees() {
+        let field = internal("__bt_s", element);
+        let ty = ident(&program.trees[subtree].name.name, proc_macro2::Span::call_site());
+        fields.push(quote! { #field: #ty });
+        inits.push(quote! { #field: #ty::new() });
+    }
+    if fields.is_empty() {
+        // Keeps the struct impossible to build except through `new`.
+        fields.push(quote! { __bt_private: () });
+        inits.push(quote! { __bt_private: () });
+    }
+
+    let root = generator.node(0);
+    let tick_body = match layout.regions[0] {
+        true => quote! {
+            let __bt_p0 = self.__bt_r0;
+            self.__bt_r0 = 0;
+            #root
+            __bt_s
+        },
+        false => quote! { #root __bt_s },
+    };
+    let (halt_body, halt_fn) = if layout.elements == 0 {
+        (quote! { let _ = (leaves, observer); }, TokenStream::new())
+    } else {
+        let body = quote! {
+            let __bt_id = self.__bt_r0;
+            self.__bt_r0 = 0;
+            if __bt_id != 0 {
+                self.__bt_halt(leaves, observer, __bt_id);
+            }
+        };
+        (body, generator.halt_fn(&bound, &id_ty))
+    };
+
+    let vis = visibility(tree.vis.as_ref(), spans);
+    let info = tree_info(program, &tree.name.name, &layout, source);
+    let doc = struct_doc(tree, source);
+    let allow = super::allowed_lints();
+    quote! {
+        #[doc = #doc]
+        #[derive(Debug, Clone)]
+        #vis struct #name {
+            #(#fields,)*
+        }
+
+        #allow
+        const _: () = {
+            static __BT_INFO: ::bt_runtime::TreeInfo = #info;
+
+            impl #name {
+                /// The nodes of this tree in depth-first pre-order: what observers are told about.
+                pub const INFO: &'static ::bt_runtime::TreeInfo = &__BT_INFO;
+
+                /// A tree that nothing has ticked yet.
+                pub const fn new() -> Self {
+                    #name { #(#inits,)* }
+                }
+
+                /// Ticks the tree once from its root.
+                #[inline]
+                pub fn tick<L: #bound>(&mut self, leaves: &mut L) -> ::bt_runtime::Status {
+                    self.tick_with(leaves, &mut ::bt_runtime::NoObserver)
+                }
+
+                /// Ticks the tree once, reporting each node's status to `observer`.
+                pub fn tick_with<L: #bound, O: ::bt_runtime::Observer>(
+                    &mut self,
+                    leaves: &mut L,
+                    observer: &mut O,
+                ) -> ::bt_runtime::Status {
+                    #tick_body
+                }
+
+                /// Halts the Running leaves, if any, and resets every counter and memory.
+                #[inline]
+                pub fn halt<L: #bound>(&mut self, leaves: &mut L) {
+                    self.halt_with(leaves, &mut ::bt_runtime::NoObserver)
+                }
+
+                /// Halts the tree like `halt`, reporting each halted leaf to `observer`.
+                pub fn halt_with<L: #bound, O: ::bt_runtime::Observer>(
+                    &mut self,
+                    leaves: &mut L,
+                    observer: &mut O,
+                ) {
+                    #halt_body
+                }
+
+                #halt_fn
+            }
+
+            #[automatically_derived]
+            impl ::core::default::Default for #name {
+                #[inline]
+                fn default() -> Self {
+                    Self::new()
+                }
+            }
+
+            #[automatically_derived]
+            impl<L: #bound> ::bt_runtime::Tree<L> for #name {
+                #[inline]
+                fn tick(&mut self, leaves: &mut L) -> ::bt_runtime::Status {
+                    Self::tick(self, leaves)
+                }
+
+                #[inline]
+                fn tick_with<O: ::bt_runtime::Observer>(
+                    &mut self,
+                    leaves: &mut L,
+                    observer: &mut O,
+                ) -> ::bt_runtime::Status {
+                    Self::tick_with(self, leaves, observer)
+                }
+
+                #[inline]
+                fn halt(&mut self, leaves: &mut L) {
+                    Self::halt(self, leaves)
+                }
+
+                #[inline]
+                fn halt_with<O: ::bt_runtime::Observer>(&mut self, leaves: &mut L, observer: &mut O) {
+                    Self::halt_with(self, leaves, observer)
+                }
+
+                #[inline]
+                fn info(&self) -> &'static ::bt_runtime::TreeInfo {
+                    Self::INFO
+                }
+            }
+        };
+    }
+}
+
+fn struct_doc(tree: &Tree, source: &str) -> String {
+    let (line, _) = crate::report::line_col(source, tree.span.start);
+    format!(
+        " The behavior tree `{}` (line {line} of its source): create it with `new`, then \
+         `tick` it with the leaves.",
+        tree.name.name
+    )
+}
+
+/// `Leaves + ?Sized`, or `?Sized` when the program declares no leaves.
+pub(crate) fn leaves_bound(program: &Program, spans: &dyn SpanMap) -> TokenStream {
+    match &program.leaves {
+        Some(leaves) => {
+            let name = ident(&leaves.name.name, spans.span(&leaves.name.span));
+            quote! { #name + ?Sized }
+        }
+        None => quote! { ?Sized },
+    }
+}
+
+fn uint(ty: UInt) -> proc_macro2::Ident {
+    proc_macro2::Ident::new(ty.name(), proc_macro2::Span::call_site())
+}
+
+struct Generator<'a> {
+    program: &'a Program,
+    layout: &'a Layout<'a>,
+    spans: &'a dyn SpanMap,
+}
+
+const SUCCESS: &str = "Success";
+const FAILURE: &str = "Failure";
+
+fn status(name: &str) -> TokenStream {
+    let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
+    quote! { ::bt_runtime::Status::#name }
+}
+
+impl Generator<'_> {
+    /// The statements of node `id`: they leave its status in `__bt_s` and report it.
+    fn node(&self, id: usize) -> TokenStream {
+        let slot = &self.layout.nodes[id];
+        let body = match slot.node {
+            Node::Leaf { decl, args, span } => {
+                let decl_info = self.program.leaf(*decl);
+                let method = ident(&decl_info.name.name, self.spans.span(span));
+                let args = self.args(args);
+                match decl_info.kind {
+                    LeafKind::Condition => quote! {
+                        let __bt_s = ::bt_runtime::Status::from_bool(leaves.#method(#(#args),*));
+                    },
+                    LeafKind::Action => {
+                        let store = self.store(id);
+                        quote! {
+                            let __bt_s = leaves.#method(#(#args),*);
+                            #store
+                        }
+                    }
+                }
+            }
+            Node::Subtree { .. } => {
+                let field = internal("__bt_s", slot.element.expect("subtree uses are elements"));
+                let store = self.store(id);
+                quote! {
+                    let __bt_s = self.#field.tick_with(leaves, observer);
+                    #store
+                }
+            }
+            Node::Sequence { memory, .. } => self.sequence(id, *memory, SUCCESS),
+            Node::Fallback { memory, .. } => self.sequence(id, *memory, FAILURE),
+            Node::Parallel { threshold, .. } => self.parallel(id, *threshold),
+            Node::Decorator { kind, .. } => self.decorator(id, *kind),
+        };
+        let node = int(id as u64);
+        quote! {
+            #body
+            observer.on_tick(Self::INFO, #node, __bt_s);
+        }
+    }
+
+    fn args(&self, args: &[crate::ast::Arg]) -> Vec<TokenStream> {
+        args.iter()
+            .map(|arg| {
+                user_text(&arg.text, &arg.span, self.spans)
+                    .expect("the parser accepts only literals and paths as arguments")
+            })
+            .collect()
+    }
+
+    /// Records element `id` as its region's Running element when `__bt_s` is Running.
+    fn store(&self, id: usize) -> TokenStream {
+        let slot = &self.layout.nodes[id];
+        let field = internal("__bt_r", slot.region);
+        let element = int(slot.element.expect("only elements are stored"));
+        quote! {
+            if __bt_s == ::bt_runtime::Status::Running {
+                self.#field = #element;
+            }
+        }
+    }
+
+    fn prev(&self, id: usize) -> proc_macro2::Ident {
+        internal("__bt_p", self.layout.nodes[id].region)
+    }
+
+    /// `prev` lies in `range`: plain comparisons, leaving out those the type makes true.
+    fn in_range(&self, id: usize, (lo, hi): Range) -> TokenStream {
+        let prev = self.prev(id);
+        let max = match self.layout.id_type() {
+            UInt::U8 => u32::from(u8::MAX),
+            UInt::U16 => u32::from(u16::MAX),
+            UInt::U32 => u32::MAX,
+        };
+        let (lo_lit, hi_lit) = (int(lo), int(hi));
+        match (lo == hi, hi == max) {
+            (true, _) => quote! { #prev == #lo_lit },
+            (false, true) => quote! { #prev >= #lo_lit },
+            (false, false) => quote! { #prev >= #lo_lit && #prev <= #hi_lit },
+        }
+    }
+
+    /// A sequence (`pass` = Success) or a fallback (`pass` = Failure): the first child
+    /// that does not return `pass` decides.
+    fn sequence(&self, id: usize, memory: bool, pass: &str) -> TokenStream {
+        let children = &self.layout.nodes[id].children;
+        let pass = status(pass);
+        let label = syn::Lifetime::new(&format!("'__bt_n{id}"), proc_macro2::Span::call_site());
+        let last = children.len() - 1;
+        let mut body = TokenStream::new();
+        for (i, &child) in children.iter().enumerate() {
+            let code = self.node(child);
+            if i == last {
+                body.extend(code);
+                break;
+            }
+            let later = self.layout.children_range(id, i + 1);
+            // A reactive node halts the element that was Running to the right of the
+            // deciding child. A memory node never needs to: it resumed at the child that
+            // held the Running element, so nothing to the right of it can be Running.
+            let halt = match later {
+                Some(range) if !memory => {
+                    let check = self.in_range(id, range);
+                    let prev = self.prev(id);
+                    quote! {
+                        if #check {
+                            self.__bt_halt(leaves, observer, #prev);
+                        }
+                    }
+                }
+                _ => TokenStream::new(),
+            };
+            let step = quote! {
+                #code
+                if __bt_s != #pass {
+                    #halt
+                    break #label __bt_s;
+                }
+            };
+            // A memory node skips the children before the one it resumes at.
+            match later {
+                Some(range) if memory => {
+                    let check = self.in_range(id, range);
+                    body.extend(quote! {
+                        if !(#check) {
+                            #step
+                        }
+                    });
+                }
+                _ => body.extend(step),
+            }
+        }
+        if children.len() == 1 {
+            return body;
+        }
+        quote! {
+            let __bt_s = #label: {
+                #body
+                __bt_s
+            };
+        }
+    }
+
+    fn parallel(&self, id: usize, threshold: usize) -> TokenStream {
+        let slot = &self.layout.nodes[id];
+        let mut body = TokenStream::new();
+        for (&child, &region) in slot.children.iter().zip(&slot.child_regions) {
+            if self.layout.regions[region] {
+                let (prev, field) = (internal("__bt_p", region), internal("__bt_r", region));
+                body.extend(quote! {
+                    let #prev = self.#field;
+                    self.#field = 0;
+                });
+            }
+            let code = self.node(child);
+            body.extend(quote! {
+                #code
+                match __bt_s {
+                    ::bt_runtime::Status::Success => __bt_ok += 1,
+                    ::bt_runtime::Status::Failure => __bt_ko += 1,
+                    ::bt_runtime::Status::Running => {}
+                }
+            });
+        }
+        let element = int(slot.element.expect("parallel nodes are elements"));
+        let halt = slot
+            .child_regions
+            .iter()
+            .any(|&r| self.layout.regions[r])
+            .then(|| quote! { self.__bt_halt(leaves, observer, #element); });
+        let needed = int(threshold as u64);
+        let tolerated = int((slot.children.len() - threshold) as u64);
+        let store = internal("__bt_r", slot.region);
+        // A block, so that a nested parallel's counts do not shadow these.
+        quote! {
+            let __bt_s = {
+                let mut __bt_ok: usize = 0;
+                let mut __bt_ko: usize = 0;
+                #body
+                if __bt_ok >= #needed {
+                    #halt
+                    ::bt_runtime::Status::Success
+                } else if __bt_ko > #tolerated {
+                    #halt
+                    ::bt_runtime::Status::Failure
+                } else {
+                    self.#store = #element;
+                    ::bt_runtime::Status::Running
+                }
+            };
+        }
+    }
+
+    fn decorator(&self, id: usize, kind: Decorator) -> TokenStream {
+        let slot = &self.layout.nodes[id];
+        let child = self.node(slot.children[0]);
+        let (counted, again, n) = match kind {
+            Decorator::Invert => {
+                return quote! {
+                    #child
+                    let __bt_s = match __bt_s {
+                        ::bt_runtime::Status::Success => ::bt_runtime::Status::Failure,
+                        ::bt_runtime::Status::Failure => ::bt_runtime::Status::Success,
+                        ::bt_runtime::Status::Running => ::bt_runtime::Status::Running,
+                    };
+                };
+            }
+            Decorator::ForceSuccess | Decorator::ForceFailure => {
+                let to = status(if kind == Decorator::ForceSuccess { SUCCESS } else { FAILURE });
+                return quote! {
+                    #child
+                    let __bt_s = match __bt_s {
+                        ::bt_runtime::Status::Running => ::bt_runtime::Status::Running,
+                        _ => #to,
+                    };
+                };
+            }
+            Decorator::Retry(n) => (status(FAILURE), status(FAILURE), n),
+            Decorator::Repeat(n) => (status(SUCCESS), status(SUCCESS), n),
+        };
+        let element = slot.element.expect("retry and repeat are elements");
+        let counter = internal("__bt_c", element);
+        let store = internal("__bt_r", slot.region);
+        let range = slot.range.expect("an element's range holds it");
+        let running_before = self.in_range(id, range);
+        let (element, n) = (int(element), int(n));
+        // The count belongs to a run that is over unless this node was Running.
+        quote! {
+            if !(#running_before) {
+                self.#counter = 0;
+            }
+            #child
+            let __bt_s = if __bt_s == #counted {
+                self.#counter += 1;
+                if self.#counter < #n {
+                    self.#store = #element;
+                    ::bt_runtime::Status::Running
+                } else {
+                    #again
+                }
+            } else {
+                __bt_s
+            };
+        }
+    }
+
+    /// `__bt_halt(id)`: halts element `id`, which was Running.
+    fn halt_fn(&self, bound: &TokenStream, id_ty: &proc_macro2::Ident) -> TokenStream {
+        let arms: Vec<TokenStream> = self
+            .layout
+            .nodes
+            .iter()
+            .enumerate()
+            .filter_map(|(node, slot)| {
+                let element = int(slot.element?);
+                let body = match slot.node {
+                    Node::Leaf { decl, args, span } => {
+                        let decl = self.program.leaf(*decl);
+                        if decl.kind == LeafKind::Condition {
+                            return None;
+                        }
+                        let halt = ident(&format!("halt_{}", decl.name.name), self.spans.span(span));
+                        let args = self.args(args);
+                        let node = int(node as u64);
+                        quote! {
+                            leaves.#halt(#(#args),*);
+                            observer.on_halt(Self::INFO, #node);
+                        }
+                    }
+                    Node::Subtree { .. } => {
+                        let field = internal("__bt_s", slot.element?);
+                        quote! { self.#field.halt_with(leaves, observer); }
+                    }
+                    Node::Parallel { .. } => {
+                        let regions = slot.child_regions.iter().filter(|&&r| self.layout.regions[r]);
+                        let halts = regions.map(|&r| {
+                            let field = internal("__bt_r", r);
+                            quote! {
+                                let __bt_child = self.#field;
+                                self.#field = 0;
+                                if __bt_child != 0 {
+                                    self.__bt_halt(leaves, observer, __bt_child);
+                                }
+                            }
+                        });
+                        quote! { #(#halts)* }
+                    }
+                    // A retry or repeat waiting for its next attempt has nothing Running.
+                    _ => return None,
+                };
+                Some(quote! { #element => { #body } })
+            })
+            .collect();
+        let body = if arms.is_empty() {
+            quote! { let _ = (leaves, observer, __bt_id); }
+        } else {
+            quote! {
+                match __bt_id {
+                    #(#arms)*
+                    _ => {}
+                }
+            }
+        };
+        quote! {
+            /// Halts element `__bt_id`, the Running one of its region.
+            fn __bt_halt<L: #bound, O: ::bt_runtime::Observer>(
+                &mut self,
+                leaves: &mut L,
+                observer: &mut O,
+                __bt_id: #id_ty,
+            ) {
+                #body
+            }
+        }
+    }
+}
