@@ -84,6 +84,10 @@ codes! {
     InvalidType = "E0116", Error, "invalid parameter type";
     /// Two parameters of one leaf with one name.
     DuplicateParam = "E0117", Error, "duplicate parameter";
+    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`).
+    RustKeyword = "E0118", Error, "name is a Rust keyword";
+    /// A visibility that is not Rust visibility syntax.
+    InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A leaf declared and never used.
     UnusedLeaf = "W0201", Warning, "unused leaf";
     /// A name that does not follow the naming style.
@@ -122,18 +126,29 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     /// A diagnostic with one primary label.
-    pub fn new(code: Code, message: impl Into<String>, span: Span, label: impl Into<String>) -> Self {
+    pub fn new(
+        code: Code,
+        message: impl Into<String>,
+        span: Span,
+        label: impl Into<String>,
+    ) -> Self {
         Diagnostic {
             code,
             message: message.into(),
-            labels: vec![Label { span, message: label.into() }],
+            labels: vec![Label {
+                span,
+                message: label.into(),
+            }],
             help: None,
         }
     }
 
     /// Adds a secondary label.
     pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
-        self.labels.push(Label { span, message: message.into() });
+        self.labels.push(Label {
+            span,
+            message: message.into(),
+        });
         self
     }
 
@@ -155,7 +170,10 @@ impl Diagnostic {
 
     /// The primary span.
     pub fn span(&self) -> Span {
-        self.labels.first().map(|label| label.span.clone()).unwrap_or(0..0)
+        self.labels
+            .first()
+            .map(|label| label.span.clone())
+            .unwrap_or(0..0)
     }
 }
 

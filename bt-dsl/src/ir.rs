@@ -25,7 +25,11 @@ impl Program {
     /// When the program has no leaves block or `index` is out of range; a checked
     /// program never refers to a leaf that is not declared.
     pub fn leaf(&self, index: usize) -> &LeafDecl {
-        &self.leaves.as_ref().expect("a program that uses leaves declares them").decls[index]
+        &self
+            .leaves
+            .as_ref()
+            .expect("a program that uses leaves declares them")
+            .decls[index]
     }
 }
 

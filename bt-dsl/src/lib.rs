@@ -49,5 +49,8 @@ pub fn compile(source: &str) -> Compilation {
     check::check(&file, &resolved, &mut diagnostics);
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
-    Compilation { program: ok.then_some(resolved.program).flatten(), diagnostics }
+    Compilation {
+        program: ok.then_some(resolved.program),
+        diagnostics,
+    }
 }

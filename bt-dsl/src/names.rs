@@ -5,12 +5,40 @@
 pub const CONTROL_KEYWORDS: &[&str] = &["sequence", "fallback", "parallel"];
 
 /// The decorator keywords.
-pub const DECORATOR_KEYWORDS: &[&str] = &["invert", "force_success", "force_failure", "retry", "repeat"];
+pub const DECORATOR_KEYWORDS: &[&str] = &[
+    "invert",
+    "force_success",
+    "force_failure",
+    "retry",
+    "repeat",
+];
 
 /// Words that cannot name a leaf or a tree.
 pub const RESERVED: &[&str] = &[
-    "tree", "leaves", "pub", "condition", "action", "sequence", "fallback", "parallel", "invert",
-    "force_success", "force_failure", "retry", "repeat", "true", "false",
+    "tree",
+    "leaves",
+    "pub",
+    "condition",
+    "action",
+    "sequence",
+    "fallback",
+    "parallel",
+    "invert",
+    "force_success",
+    "force_failure",
+    "retry",
+    "repeat",
+    "true",
+    "false",
+];
+
+/// Rust's strict and reserved keywords: they cannot name a method, parameter or type.
+pub const RUST_KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
+    "false", "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub",
+    "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "type",
+    "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "gen", "macro",
+    "override", "priv", "try", "typeof", "unsized", "virtual", "yield",
 ];
 
 /// What other behavior-tree libraries call our nodes, in lower case without `_`, and our word.
@@ -49,7 +77,11 @@ const FOREIGN: &[(&str, &str)] = &[
 /// Our word for a keyword of another library or a differently-cased one of ours
 /// (`selector`, `ReactiveSequence`, `Sequence` → `fallback`, `sequence`, `sequence`).
 pub fn foreign_keyword(word: &str) -> Option<&'static str> {
-    let folded: String = word.chars().filter(|&c| c != '_').flat_map(char::to_lowercase).collect();
+    let folded: String = word
+        .chars()
+        .filter(|&c| c != '_')
+        .flat_map(char::to_lowercase)
+        .collect();
     if let Some(&(_, ours)) = FOREIGN.iter().find(|(theirs, _)| *theirs == folded) {
         return Some(ours);
     }
@@ -69,7 +101,11 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
         row[0] = i + 1;
         for (j, &cb) in b.iter().enumerate() {
             let above = row[j + 1];
-            row[j + 1] = if ca == cb { diagonal } else { 1 + diagonal.min(above).min(row[j]) };
+            row[j + 1] = if ca == cb {
+                diagonal
+            } else {
+                1 + diagonal.min(above).min(row[j])
+            };
             diagonal = above;
         }
     }
@@ -78,13 +114,20 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 
 /// The candidate closest to `word`, if it is close enough to be a likely typo: at most
 /// a third of the word's length away (at least one edit), or equal ignoring case.
-pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (word.chars().count() / 3).max(1);
     candidates
         .into_iter()
         .filter(|candidate| *candidate != word)
         .map(|candidate| {
-            let distance = if candidate.eq_ignore_ascii_case(word) { 0 } else { edit_distance(word, candidate) };
+            let distance = if candidate.eq_ignore_ascii_case(word) {
+                0
+            } else {
+                edit_distance(word, candidate)
+            };
             (distance, candidate)
         })
         .filter(|&(distance, _)| distance <= limit)
@@ -97,7 +140,9 @@ pub fn is_snake_case(name: &str) -> bool {
     let trimmed = name.trim_start_matches('_');
     !trimmed.is_empty()
         && !trimmed.contains("__")
-        && trimmed.chars().all(|c| c.is_lowercase() || c.is_ascii_digit() || c == '_' || !c.is_alphabetic())
+        && trimmed
+            .chars()
+            .all(|c| c.is_lowercase() || c.is_ascii_digit() || c == '_' || !c.is_alphabetic())
 }
 
 /// Whether `name` is UpperCamelCase: starts with a capital and has no underscores.
@@ -130,7 +175,10 @@ pub fn to_upper_camel_case(name: &str) -> String {
         .filter(|part| !part.is_empty())
         .map(|part| {
             let mut chars = part.chars();
-            chars.next().map(|first| first.to_uppercase().chain(chars).collect::<String>()).unwrap_or_default()
+            chars
+                .next()
+                .map(|first| first.to_uppercase().chain(chars).collect::<String>())
+                .unwrap_or_default()
         })
         .collect()
 }
@@ -153,7 +201,10 @@ mod tests {
 
     #[test]
     fn suggestions_are_close_words_only() {
-        assert_eq!(did_you_mean("objct_close", ["object_close", "pick"]), Some("object_close"));
+        assert_eq!(
+            did_you_mean("objct_close", ["object_close", "pick"]),
+            Some("object_close")
+        );
         assert_eq!(did_you_mean("xyz", ["object_close"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
     }

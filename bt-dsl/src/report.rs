@@ -18,7 +18,10 @@ pub enum Style {
 
 fn to_miette(diagnostic: &Diagnostic) -> MietteDiagnostic {
     let labels = diagnostic.labels.iter().enumerate().map(|(i, label)| {
-        let span = (label.span.start, label.span.end.saturating_sub(label.span.start));
+        let span = (
+            label.span.start,
+            label.span.end.saturating_sub(label.span.start),
+        );
         if i == 0 {
             LabeledSpan::new_primary_with_span(Some(label.message.clone()), span)
         } else {
@@ -54,7 +57,12 @@ pub fn render(diagnostic: &Diagnostic, name: &str, source: &str, style: Style) -
     let mut out = String::new();
     let report = report(diagnostic, name, source);
     if handler.render_report(&mut out, report.as_ref()).is_err() {
-        out = format!("{}[{}]: {}", severity_word(diagnostic), diagnostic.code, diagnostic.message);
+        out = format!(
+            "{}[{}]: {}",
+            severity_word(diagnostic),
+            diagnostic.code,
+            diagnostic.message
+        );
     }
     out
 }
@@ -63,9 +71,13 @@ pub fn render(diagnostic: &Diagnostic, name: &str, source: &str, style: Style) -
 pub fn render_json(diagnostic: &Diagnostic, name: &str, source: &str) -> String {
     let mut out = String::new();
     let report = report(diagnostic, name, source);
-    if JSONReportHandler::new().render_report(&mut out, report.as_ref()).is_err() {
-        out = serde_json::json!({ "message": diagnostic.message, "code": diagnostic.code.as_str() })
-            .to_string();
+    if JSONReportHandler::new()
+        .render_report(&mut out, report.as_ref())
+        .is_err()
+    {
+        out =
+            serde_json::json!({ "message": diagnostic.message, "code": diagnostic.code.as_str() })
+                .to_string();
     }
     out
 }

@@ -47,7 +47,11 @@ impl Status {
     /// `Success` for `true`, `Failure` for `false`: how a condition's answer becomes a status.
     #[inline(always)]
     pub const fn from_bool(holds: bool) -> Status {
-        if holds { Status::Success } else { Status::Failure }
+        if holds {
+            Status::Success
+        } else {
+            Status::Failure
+        }
     }
 }
 

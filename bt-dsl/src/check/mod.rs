@@ -1,11 +1,26 @@
 //! Checks of what the resolved structure implies: recursive trees, unreachable
 //! children, unused leaves and naming style.
 
+mod cycles;
+mod reachability;
+mod style;
+
 use crate::ast::File;
 use crate::diagnostic::Diagnostic;
 use crate::resolve::Resolved;
 
+pub use reachability::{Statuses, statuses};
+
 /// Runs every check, reporting into `diagnostics`.
 pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>) {
-    let _ = (file, resolved, diagnostics);
+    let _ = file;
+    let program = &resolved.program;
+    // Uses that failed to resolve are missing from the program, so the warnings that
+    // depend on seeing every use wait until the errors are fixed.
+    let complete = !diagnostics.iter().any(Diagnostic::is_error);
+    let recursive = cycles::check(program, diagnostics);
+    if complete {
+        reachability::check(program, &recursive, diagnostics);
+    }
+    style::check(program, complete, diagnostics);
 }

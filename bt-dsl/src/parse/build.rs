@@ -27,7 +27,10 @@ impl Builder<'_> {
     }
 
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
-        Ident { name: pair.as_str().to_owned(), span: self.span(&pair) }
+        Ident {
+            name: pair.as_str().to_owned(),
+            span: self.span(&pair),
+        }
     }
 
     /// `item = { SOI ~ visibility? ~ (leaves_block | tree_def) ~ EOI }`; `None` when the
@@ -49,13 +52,23 @@ impl Builder<'_> {
         let span = self.span(&pair);
         let text = pair
             .into_inner()
-            .flat_map(|p| if p.as_rule() == Rule::vis_restriction { p.into_inner().collect() } else { vec![p] })
+            .flat_map(|p| {
+                if p.as_rule() == Rule::vis_restriction {
+                    p.into_inner().collect()
+                } else {
+                    vec![p]
+                }
+            })
             .map(|p| p.as_str().split_whitespace().collect::<String>())
             .collect::<Vec<_>>();
         let text = match text.as_slice() {
             [pub_] => pub_.clone(),
             [pub_, rest @ ..] => {
-                let inner: Vec<&str> = rest.iter().map(String::as_str).filter(|t| *t != "(" && *t != ")").collect();
+                let inner: Vec<&str> = rest
+                    .iter()
+                    .map(String::as_str)
+                    .filter(|t| *t != "(" && *t != ")")
+                    .collect();
                 format!("{pub_}({})", inner.join(" "))
             }
             [] => "pub".to_owned(),
@@ -68,8 +81,17 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let keyword = self.span(&inner.next().expect("kw_leaves"));
         let name = self.ident(inner.next().expect("ident"));
-        let decls = inner.filter(|p| p.as_rule() == Rule::leaf_decl).map(|p| self.leaf_decl(p)).collect();
-        LeavesBlock { vis, keyword, name, decls, span }
+        let decls = inner
+            .filter(|p| p.as_rule() == Rule::leaf_decl)
+            .map(|p| self.leaf_decl(p))
+            .collect();
+        LeavesBlock {
+            vis,
+            keyword,
+            name,
+            decls,
+            span,
+        }
     }
 
     fn leaf_decl(&self, pair: Pair<'_, Rule>) -> LeafDecl {
@@ -83,10 +105,19 @@ impl Builder<'_> {
         let params = inner
             .next()
             .map(|params| {
-                params.into_inner().filter(|p| p.as_rule() == Rule::param).map(|p| self.param(p)).collect()
+                params
+                    .into_inner()
+                    .filter(|p| p.as_rule() == Rule::param)
+                    .map(|p| self.param(p))
+                    .collect()
             })
             .unwrap_or_default();
-        LeafDecl { kind, name, params, span }
+        LeafDecl {
+            kind,
+            name,
+            params,
+            span,
+        }
     }
 
     fn param(&self, pair: Pair<'_, Rule>) -> Param {
@@ -94,7 +125,10 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let name = self.ident(inner.next().expect("ident"));
         let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
-        let ty = TypeText { text: normalise_type(ty.as_str()), span: self.span(&ty) };
+        let ty = TypeText {
+            text: normalise_type(ty.as_str()),
+            span: self.span(&ty),
+        };
         Param { name, ty, span }
     }
 
@@ -109,7 +143,14 @@ impl Builder<'_> {
         for node in body_pair.into_inner().filter(|p| p.as_rule() == Rule::node) {
             body.push(self.node(node, 1)?);
         }
-        Some(TreeDef { vis, keyword, name, body, body_span, span })
+        Some(TreeDef {
+            vis,
+            keyword,
+            name,
+            body,
+            body_span,
+            span,
+        })
     }
 
     fn too_deep(&mut self, span: Span) {
@@ -138,7 +179,9 @@ impl Builder<'_> {
         }
         let depth_of_base = depth + prefixes.len();
         if depth_of_base > self.max_depth {
-            let deepest = prefixes.get(self.max_depth.saturating_sub(depth)).map_or(span, |p| self.span(p));
+            let deepest = prefixes
+                .get(self.max_depth.saturating_sub(depth))
+                .map_or(span, |p| self.span(p));
             self.too_deep(deepest);
             return None;
         }
@@ -149,14 +192,22 @@ impl Builder<'_> {
         // Fold the chain from the inside out: `invert retry(2) a` is invert(retry(2)(a)).
         for prefix in prefixes.into_iter().rev() {
             let prefix_span = self.span(&prefix);
-            let end = node.as_ref().map_or(prefix_span.end, |child| child.span.end);
+            let end = node
+                .as_ref()
+                .map_or(prefix_span.end, |child| child.span.end);
             let mut inner = prefix.into_inner();
             let keyword_pair = inner.next().expect("decorator_kw");
             let keyword = self.span(&keyword_pair);
-            let kind = DecoratorKind::from_keyword(keyword_pair.as_str()).expect("decorator keyword");
+            let kind =
+                DecoratorKind::from_keyword(keyword_pair.as_str()).expect("decorator keyword");
             let args = inner.next().map(|p| self.args(p));
             node = Some(Node {
-                kind: NodeKind::Decorator(Decorator { kind, keyword, args, child: node.map(Box::new) }),
+                kind: NodeKind::Decorator(Decorator {
+                    kind,
+                    keyword,
+                    args,
+                    child: node.map(Box::new),
+                }),
                 span: prefix_span.start..end,
             });
         }
@@ -187,7 +238,13 @@ impl Builder<'_> {
                         _ => {}
                     }
                 }
-                NodeKind::Control(Control { keyword: keyword.expect("keyword"), star, args, children, body })
+                NodeKind::Control(Control {
+                    keyword: keyword.expect("keyword"),
+                    star,
+                    args,
+                    children,
+                    body,
+                })
             }
             _ => {
                 let mut parts = inner.into_inner();
@@ -201,7 +258,11 @@ impl Builder<'_> {
 
     fn args(&self, pair: Pair<'_, Rule>) -> Args {
         let span = self.span(&pair);
-        let items = pair.into_inner().filter(|p| p.as_rule() == Rule::arg).map(|p| self.arg(p)).collect();
+        let items = pair
+            .into_inner()
+            .filter(|p| p.as_rule() == Rule::arg)
+            .map(|p| self.arg(p))
+            .collect();
         Args { items, span }
     }
 
@@ -212,14 +273,21 @@ impl Builder<'_> {
         let kind = match literal.as_rule() {
             Rule::int_lit | Rule::float_lit => {
                 let negative = text.starts_with('-');
-                let token = literal.into_inner().find(|p| p.as_rule() != Rule::minus).expect("number");
+                let token = literal
+                    .into_inner()
+                    .find(|p| p.as_rule() != Rule::minus)
+                    .expect("number");
                 let mut parts = token.into_inner();
                 let body = parts.next().expect("number body").as_str();
                 let suffix = parts.next().map(|p| p.as_str().to_owned());
                 if token_is_float(body) {
                     ArgKind::Float { suffix }
                 } else {
-                    ArgKind::Int { negative, value: parse_int(body), suffix }
+                    ArgKind::Int {
+                        negative,
+                        value: parse_int(body),
+                        suffix,
+                    }
                 }
             }
             Rule::string_lit => ArgKind::Str,
@@ -237,7 +305,10 @@ impl Builder<'_> {
 }
 
 fn token_is_float(body: &str) -> bool {
-    !body.starts_with("0x") && !body.starts_with("0b") && !body.starts_with("0o") && body.contains(['.', 'e', 'E'])
+    !body.starts_with("0x")
+        && !body.starts_with("0b")
+        && !body.starts_with("0o")
+        && body.contains(['.', 'e', 'E'])
 }
 
 fn parse_int(body: &str) -> Option<u128> {
@@ -289,7 +360,10 @@ mod tests {
         assert_eq!(normalise_type("Vec < u8 >"), "Vec<u8>");
         assert_eq!(normalise_type("& 'a mut [ u8 ; 4 ]"), "&'a mut [u8; 4]");
         assert_eq!(normalise_type("( u8 , Hand )"), "(u8, Hand)");
-        assert_eq!(normalise_type("std :: collections :: HashMap < K , V >"), "std::collections::HashMap<K, V>");
+        assert_eq!(
+            normalise_type("std :: collections :: HashMap < K , V >"),
+            "std::collections::HashMap<K, V>"
+        );
         assert_eq!(normalise_type("&&str"), "&&str");
     }
 }

@@ -12,7 +12,12 @@ const NODE: &str = "a node — `sequence`, `fallback`, `parallel(M)`, a decorato
 /// that only ever appear together with a better-worded one.
 fn expected_words(rule: Rule) -> Option<&'static str> {
     Some(match rule {
-        Rule::node | Rule::node_base | Rule::control | Rule::use_ | Rule::decorator_prefix | Rule::decorator_kw => NODE,
+        Rule::node
+        | Rule::node_base
+        | Rule::control
+        | Rule::use_
+        | Rule::decorator_prefix
+        | Rule::decorator_kw => NODE,
         Rule::lbrace => "`{`",
         Rule::rbrace => "`}`",
         Rule::lparen | Rule::args | Rule::params => "`(`",
@@ -72,7 +77,8 @@ fn found_token(source: &str, offset: usize) -> (String, usize) {
         return ("the end of the input".to_owned(), 0);
     };
     let len = if first.is_alphanumeric() || first == '_' {
-        rest.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(rest.len())
+        rest.find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len())
     } else {
         first.len_utf8()
     };
@@ -120,11 +126,15 @@ pub fn syntax_error(error: &pest::error::Error<Rule>, source: &str, base: usize)
     let mut diagnostic = Diagnostic::new(Code::Syntax, message, span, label);
 
     let word = found.trim_matches('`');
-    let keywords: Vec<&str> = positives.iter().flat_map(|&rule| expected_keywords(rule).iter().copied()).collect();
+    let keywords: Vec<&str> = positives
+        .iter()
+        .flat_map(|&rule| expected_keywords(rule).iter().copied())
+        .collect();
     if let Some(suggestion) = names::did_you_mean(word, keywords.iter().copied()) {
         diagnostic = diagnostic.with_help(format!("did you mean `{suggestion}`?"));
     } else if words.contains(&NODE) && (word == "}" || word == ")") {
-        diagnostic = diagnostic.with_help("every `{ .. }` of a control node holds one or more nodes");
+        diagnostic =
+            diagnostic.with_help("every `{ .. }` of a control node holds one or more nodes");
     } else if word.starts_with('"') || word.starts_with('\'') {
         diagnostic = diagnostic.with_help("is a quote left open?");
     }

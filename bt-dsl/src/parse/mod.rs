@@ -20,9 +20,8 @@ mod grammar {
     pub struct Grammar;
 }
 
-pub(crate) use grammar::Rule;
 use grammar::Grammar;
-
+pub(crate) use grammar::Rule;
 
 /// Parses `source`. Items that fail to parse are reported and left out; the others are
 /// returned, so later passes can still check them.
@@ -49,8 +48,11 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
         match Grammar::parse(Rule::item, text) {
             Ok(mut pairs) => {
                 let pair = pairs.next().expect("the item rule yields one pair");
-                let mut builder =
-                    build::Builder { base: chunk.span.start, max_depth, diagnostics: &mut diagnostics };
+                let mut builder = build::Builder {
+                    base: chunk.span.start,
+                    max_depth,
+                    diagnostics: &mut diagnostics,
+                };
                 if let Some(item) = builder.item(pair) {
                     file.items.push(item);
                 }
@@ -87,30 +89,63 @@ pub(crate) tree PickAndPlace {
         let (file, diagnostics) = parse(EXAMPLE, 256);
         assert!(diagnostics.is_empty(), "{diagnostics:?}");
         assert_eq!(file.items.len(), 2);
-        let Item::Leaves(leaves) = &file.items[0] else { panic!("leaves first") };
+        let Item::Leaves(leaves) = &file.items[0] else {
+            panic!("leaves first")
+        };
         assert_eq!(leaves.vis.as_ref().unwrap().text, "pub");
         assert_eq!(leaves.decls[2].params[2].ty.text, "&'a [Vec<u8>; 3]");
-        let Item::Tree(tree) = &file.items[1] else { panic!("tree second") };
+        let Item::Tree(tree) = &file.items[1] else {
+            panic!("tree second")
+        };
         assert_eq!(tree.vis.as_ref().unwrap().text, "pub(crate)");
-        let NodeKind::Control(root) = &tree.body[0].kind else { panic!("control root") };
+        let NodeKind::Control(root) = &tree.body[0].kind else {
+            panic!("control root")
+        };
         assert_eq!(root.children.len(), 3);
-        let NodeKind::Control(memory) = &root.children[1].kind else { panic!() };
+        let NodeKind::Control(memory) = &root.children[1].kind else {
+            panic!()
+        };
         assert!(memory.star.is_some());
-        let NodeKind::Decorator(invert) = &memory.children[0].kind else { panic!() };
-        let NodeKind::Decorator(retry) = &invert.child.as_ref().unwrap().kind else { panic!() };
-        let NodeKind::Use(grasp) = &retry.child.as_ref().unwrap().kind else { panic!() };
-        let texts: Vec<&str> = grasp.args.as_ref().unwrap().items.iter().map(|a| a.text.as_str()).collect();
+        let NodeKind::Decorator(invert) = &memory.children[0].kind else {
+            panic!()
+        };
+        let NodeKind::Decorator(retry) = &invert.child.as_ref().unwrap().kind else {
+            panic!()
+        };
+        let NodeKind::Use(grasp) = &retry.child.as_ref().unwrap().kind else {
+            panic!()
+        };
+        let texts: Vec<&str> = grasp
+            .args
+            .as_ref()
+            .unwrap()
+            .items
+            .iter()
+            .map(|a| a.text.as_str())
+            .collect();
         assert_eq!(texts, ["Hand::Left", "-1.5", "\"a\\\"b\""]);
         assert_eq!(&EXAMPLE[grasp.name.span.clone()], "grasp");
     }
 
     #[test]
     fn errors_are_collected_per_item() {
-        let (file, diagnostics) = parse("tree A { sequence { a ) } }\ntree B { b }\ntre C { c }", 256);
+        let (file, diagnostics) = parse(
+            "tree A { sequence { a ) } }\ntree B { b }\ntre C { c }",
+            256,
+        );
         assert_eq!(file.items.len(), 1, "B still parses: {diagnostics:#?}");
         assert_eq!(diagnostics.len(), 2, "{diagnostics:#?}");
-        assert!(diagnostics[0].message.contains("found `)`"), "{}", diagnostics[0].message);
-        assert_eq!(diagnostics[1].help.as_deref(), Some("did you mean `tree`?"), "{}", diagnostics[1].message);
+        assert!(
+            diagnostics[0].message.contains("found `)`"),
+            "{}",
+            diagnostics[0].message
+        );
+        assert_eq!(
+            diagnostics[1].help.as_deref(),
+            Some("did you mean `tree`?"),
+            "{}",
+            diagnostics[1].message
+        );
     }
 
     #[test]

@@ -35,7 +35,12 @@ enum Vis {
 pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
     let bytes = source.as_bytes();
     let mut chunks = Vec::new();
-    let mut current = Chunk { span: 0..0, depth: 0, too_deep_at: None, has_tokens: false };
+    let mut current = Chunk {
+        span: 0..0,
+        depth: 0,
+        too_deep_at: None,
+        has_tokens: false,
+    };
     let mut depth = 0usize;
     let mut vis = Vis::No;
     // Set when a `}` closes the outermost brace: the item is complete, and whatever
@@ -46,11 +51,20 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
     while i < bytes.len() {
         let b = bytes[i];
         let start = i;
-        if item_closed && !b.is_ascii_whitespace() && !bytes[i..].starts_with(b"//") && !bytes[i..].starts_with(b"/*") {
+        if item_closed
+            && !b.is_ascii_whitespace()
+            && !bytes[i..].starts_with(b"//")
+            && !bytes[i..].starts_with(b"/*")
+        {
             item_closed = false;
             current.span.end = start;
             chunks.push(current);
-            current = Chunk { span: start..start, depth: 0, too_deep_at: None, has_tokens: false };
+            current = Chunk {
+                span: start..start,
+                depth: 0,
+                too_deep_at: None,
+                has_tokens: false,
+            };
             depth = 0;
             braces = 0;
         }
@@ -105,7 +119,12 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                         current.span.end = start;
                         chunks.push(current);
                     }
-                    current = Chunk { span: start..start, depth: 0, too_deep_at: None, has_tokens: false };
+                    current = Chunk {
+                        span: start..start,
+                        depth: 0,
+                        too_deep_at: None,
+                        has_tokens: false,
+                    };
                     depth = 0;
                     braces = 0;
                     item_closed = false;
@@ -138,7 +157,10 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
 }
 
 fn is_word_start(source: &str, i: usize) -> bool {
-    source[i..].chars().next().is_some_and(|c| c == '_' || c.is_alphabetic())
+    source[i..]
+        .chars()
+        .next()
+        .is_some_and(|c| c == '_' || c.is_alphabetic())
 }
 
 fn word_end(source: &str, i: usize) -> usize {
@@ -198,7 +220,10 @@ mod tests {
     use super::*;
 
     fn texts(source: &str) -> Vec<&str> {
-        split(source, 64).into_iter().map(|c| source[c.span].trim()).collect()
+        split(source, 64)
+            .into_iter()
+            .map(|c| source[c.span].trim())
+            .collect()
     }
 
     #[test]
@@ -206,18 +231,28 @@ mod tests {
         let source = "leaves L { action a }\npub(crate) tree A { a }\n// c\npub tree B { a }";
         assert_eq!(
             texts(source),
-            ["leaves L { action a }", "pub(crate) tree A { a }\n// c", "pub tree B { a }"]
+            [
+                "leaves L { action a }",
+                "pub(crate) tree A { a }\n// c",
+                "pub tree B { a }"
+            ]
         );
     }
 
     #[test]
     fn an_unclosed_brace_costs_one_item() {
-        assert_eq!(texts("tree A { sequence { a }\ntree B { b }"), ["tree A { sequence { a }", "tree B { b }"]);
+        assert_eq!(
+            texts("tree A { sequence { a }\ntree B { b }"),
+            ["tree A { sequence { a }", "tree B { b }"]
+        );
     }
 
     #[test]
     fn keywords_in_comments_and_strings_do_not_split() {
-        assert_eq!(texts("tree A { say(\"tree\") /* tree */ }"), ["tree A { say(\"tree\") /* tree */ }"]);
+        assert_eq!(
+            texts("tree A { say(\"tree\") /* tree */ }"),
+            ["tree A { say(\"tree\") /* tree */ }"]
+        );
     }
 
     #[test]

@@ -1,20 +1,289 @@
 //! Resolution: names to declarations, arguments to parameters, counts validated; the
 //! AST becomes the checked [`crate::ir`].
+//!
+//! Resolution never stops at the first problem: a node that cannot be resolved is
+//! reported and left out of its parent, so the checks after it still see the rest.
 
-use crate::ast::File;
-use crate::diagnostic::Diagnostic;
-use crate::ir::Program;
+mod args;
+mod nodes;
+
+use std::collections::HashMap;
+
+use crate::ast::{self, File, Ident, Item};
+use crate::diagnostic::{Code, Diagnostic};
+use crate::ir::{self, Program};
+use crate::names;
 
 /// What resolution made of a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Resolved {
-    /// The program, as complete as the errors allow: a node that could not be resolved
-    /// is left out of its parent, so later checks still see the rest.
-    pub program: Option<Program>,
+    /// The program, as complete as the errors allow. It is only handed to the code
+    /// generator when no error was found anywhere.
+    pub program: Program,
 }
 
 /// Resolves `file`, reporting into `diagnostics`.
 pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
-    let _ = (file, diagnostics);
-    Resolved { program: None }
+    let leaves = leaves(file, diagnostics);
+    let (trees, kept) = tree_names(file, leaves.as_ref(), diagnostics);
+    let scope = nodes::Scope {
+        leaves: leaves.as_ref(),
+        trees: &trees,
+    };
+    let mut program_trees = Vec::new();
+    // Trees keep their source order; a duplicate is left out (uses resolve to the first).
+    for def in kept {
+        check_visibility(def.vis.as_ref(), diagnostics);
+        let root = root(def, &scope, diagnostics);
+        program_trees.push(ir::Tree {
+            vis: def.vis.clone(),
+            name: def.name.clone(),
+            root,
+            span: def.span.clone(),
+        });
+    }
+    Resolved {
+        program: Program {
+            leaves,
+            trees: program_trees,
+        },
+    }
+}
+
+fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
+    file.items
+        .iter()
+        .filter_map(|item| match item {
+            Item::Tree(tree) => Some(tree),
+            Item::Leaves(_) => None,
+        })
+        .collect()
+}
+
+/// The leaves block. A second block is an error, but its declarations still count, so
+/// that uses of them are not reported as unknown as well.
+fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> {
+    let mut blocks = file.items.iter().filter_map(|item| match item {
+        Item::Leaves(block) => Some(block),
+        Item::Tree(_) => None,
+    });
+    let first = blocks.next()?;
+    check_visibility(first.vis.as_ref(), diagnostics);
+    check_not_keyword(&first.name, "a leaves block", diagnostics);
+    let mut decls: Vec<ir::LeafDecl> = Vec::new();
+    let mut by_name: HashMap<&str, usize> = HashMap::new();
+    for block in std::iter::once(first).chain(blocks) {
+        if !std::ptr::eq(block, first) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::SecondLeavesBlock,
+                    "a source can have only one leaves block",
+                    block.keyword.start..block.name.span.end,
+                    "second leaves block",
+                )
+                .with_label(
+                    first.keyword.start..first.name.span.end,
+                    "the first is here",
+                )
+                .with_help(format!(
+                    "move these declarations into `leaves {}`",
+                    first.name.name
+                )),
+            );
+        }
+        for decl in &block.decls {
+            if let Some(&previous) = by_name.get(decl.name.name.as_str()) {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::DuplicateLeaf,
+                        format!("the leaf `{}` is declared twice", decl.name.name),
+                        decl.name.span.clone(),
+                        "declared again here",
+                    )
+                    .with_label(decls[previous].name.span.clone(), "first declared here")
+                    .with_help("remove one of the declarations, or rename one"),
+                );
+                continue;
+            }
+            check_not_keyword(&decl.name, "a leaf", diagnostics);
+            let params = params(decl, diagnostics);
+            by_name.insert(&decl.name.name, decls.len());
+            decls.push(ir::LeafDecl {
+                kind: decl.kind,
+                name: decl.name.clone(),
+                params,
+                span: decl.span.clone(),
+            });
+        }
+    }
+    Some(ir::Leaves {
+        vis: first.vis.clone(),
+        name: first.name.clone(),
+        decls,
+    })
+}
+
+fn params(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Vec<(Ident, ast::TypeText)> {
+    let mut out: Vec<(Ident, ast::TypeText)> = Vec::new();
+    for param in &decl.params {
+        if let Some((first, _)) = out.iter().find(|(name, _)| name.name == param.name.name) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::DuplicateParam,
+                    format!(
+                        "`{}` has two parameters named `{}`",
+                        decl.name.name, param.name.name
+                    ),
+                    param.name.span.clone(),
+                    "used again here",
+                )
+                .with_label(first.span.clone(), "first used here")
+                .with_help("give each parameter its own name"),
+            );
+        }
+        check_not_keyword(&param.name, "a parameter", diagnostics);
+        if let Err(error) = syn::parse_str::<syn::Type>(&param.ty.text) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::InvalidType,
+                    format!("`{}` is not a Rust type", param.ty.text),
+                    param.ty.span.clone(),
+                    error.to_string(),
+                )
+                .with_help("parameter types are Rust types in scope where the trees are generated"),
+            );
+        }
+        out.push((param.name.clone(), param.ty.clone()));
+    }
+    out
+}
+
+/// The trees that are not duplicates, and each one's index among them by name.
+fn tree_names<'a>(
+    file: &'a File,
+    leaves: Option<&ir::Leaves>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> (HashMap<&'a str, usize>, Vec<&'a ast::TreeDef>) {
+    let mut names: HashMap<&str, usize> = HashMap::new();
+    let mut kept: Vec<&ast::TreeDef> = Vec::new();
+    for def in tree_defs(file) {
+        let name = def.name.name.as_str();
+        if let Some(&first) = names.get(name) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::DuplicateTree,
+                    format!("the tree `{name}` is defined twice"),
+                    def.name.span.clone(),
+                    "defined again here",
+                )
+                .with_label(kept[first].name.span.clone(), "first defined here")
+                .with_help("rename one of the trees"),
+            );
+            continue;
+        }
+        check_not_keyword(&def.name, "a tree", diagnostics);
+        if let Some(leaves) = leaves {
+            if let Some(leaf) = leaves.decls.iter().find(|leaf| leaf.name.name == name) {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::LeafAndTree,
+                        format!("`{name}` is both a leaf and a tree"),
+                        def.name.span.clone(),
+                        "the tree",
+                    )
+                    .with_label(leaf.name.span.clone(), "the leaf")
+                    .with_help("a use of the name could mean either: rename one of them"),
+                );
+            } else if leaves.name.name == name {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::LeafAndTree,
+                        format!("`{name}` names both the leaves trait and a tree"),
+                        def.name.span.clone(),
+                        "the tree's struct",
+                    )
+                    .with_label(leaves.name.span.clone(), "the leaves trait")
+                    .with_help("the trait and the struct would clash in Rust: rename one of them"),
+                );
+            }
+        }
+        names.insert(name, kept.len());
+        kept.push(def);
+    }
+    (names, kept)
+}
+
+fn root(
+    def: &ast::TreeDef,
+    scope: &nodes::Scope<'_>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> ir::Node {
+    match def.body.as_slice() {
+        [] => diagnostics.push(
+            Diagnostic::new(
+                Code::TreeRoot,
+                format!("the tree `{}` is empty", def.name.name),
+                def.body_span.clone(),
+                "no root node",
+            )
+            .with_help("a tree holds exactly one node, such as `sequence { .. }`"),
+        ),
+        [_] => {}
+        [_, second, ..] => diagnostics.push(
+            Diagnostic::new(
+                Code::TreeRoot,
+                format!("the tree `{}` has {} root nodes", def.name.name, def.body.len()),
+                second.span.clone(),
+                "a second root node",
+            )
+            .with_help("a tree holds exactly one node: wrap these in `sequence { .. }` or `fallback { .. }`"),
+        ),
+    }
+    let mut roots: Vec<ir::Node> = def
+        .body
+        .iter()
+        .filter_map(|node| scope.node(node, diagnostics))
+        .collect();
+    if roots.len() == 1 {
+        roots.remove(0)
+    } else {
+        // Stands in for a broken body so the checks can go on; never generated.
+        ir::Node::Sequence {
+            memory: false,
+            children: roots,
+            span: def.body_span.clone(),
+        }
+    }
+}
+
+fn check_visibility(vis: Option<&ast::Visibility>, diagnostics: &mut Vec<Diagnostic>) {
+    let Some(vis) = vis else { return };
+    if let Err(error) = syn::parse_str::<syn::Visibility>(&vis.text) {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::InvalidVisibility,
+                format!("`{}` is not a Rust visibility", vis.text),
+                vis.span.clone(),
+                error.to_string(),
+            )
+            .with_help("write `pub`, `pub(crate)`, `pub(super)` or `pub(in path)`"),
+        );
+    }
+}
+
+fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
+    if names::RUST_KEYWORDS.contains(&name.name.as_str()) {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::RustKeyword,
+                format!("`{}` is a Rust keyword and cannot name {what}", name.name),
+                name.span.clone(),
+                "a Rust keyword",
+            )
+            .with_help(format!(
+                "the generated code uses this name as a Rust identifier: try `{}_`",
+                name.name
+            )),
+        );
+    }
 }

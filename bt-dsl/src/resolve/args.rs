@@ -1,0 +1,163 @@
+//! Checking literal arguments against primitive parameter types.
+//!
+//! Only what is certain is checked here: a literal that no value of a primitive type
+//! can hold (a string for `u32`, `-1` for `u8`, `300` for `u8`, a float for `bool`).
+//! Paths (`Hand::Left`, `MAX`) and non-primitive types are left to rustc, whose errors
+//! land on the argument's tokens.
+
+use crate::ast::{Arg, ArgKind, Ident, TypeText};
+use crate::diagnostic::{Code, Diagnostic};
+use crate::ir::LeafDecl;
+
+/// The primitive types an argument literal can be checked against.
+enum Primitive {
+    /// An integer type: signed or not, and its width in bits.
+    Int {
+        signed: bool,
+        bits: u32,
+    },
+    Float,
+    Bool,
+    Char,
+    Str,
+}
+
+fn primitive(ty: &str) -> Option<Primitive> {
+    let ty = ty
+        .trim_start_matches("::core::primitive::")
+        .trim_start_matches("core::primitive::");
+    let ty = ty
+        .trim_start_matches("::std::primitive::")
+        .trim_start_matches("std::primitive::");
+    Some(match ty {
+        "u8" => Primitive::Int {
+            signed: false,
+            bits: 8,
+        },
+        "u16" => Primitive::Int {
+            signed: false,
+            bits: 16,
+        },
+        "u32" => Primitive::Int {
+            signed: false,
+            bits: 32,
+        },
+        "u64" | "usize" => Primitive::Int {
+            signed: false,
+            bits: 64,
+        },
+        "u128" => Primitive::Int {
+            signed: false,
+            bits: 128,
+        },
+        "i8" => Primitive::Int {
+            signed: true,
+            bits: 8,
+        },
+        "i16" => Primitive::Int {
+            signed: true,
+            bits: 16,
+        },
+        "i32" => Primitive::Int {
+            signed: true,
+            bits: 32,
+        },
+        "i64" | "isize" => Primitive::Int {
+            signed: true,
+            bits: 64,
+        },
+        "i128" => Primitive::Int {
+            signed: true,
+            bits: 128,
+        },
+        "f32" | "f64" => Primitive::Float,
+        "bool" => Primitive::Bool,
+        "char" => Primitive::Char,
+        "&str" | "&'static str" => Primitive::Str,
+        _ => return None,
+    })
+}
+
+fn describe(arg: &Arg) -> &'static str {
+    match arg.kind {
+        ArgKind::Int { negative: true, .. } => "a negative integer",
+        ArgKind::Int { .. } => "an integer",
+        ArgKind::Float { .. } => "a floating-point number",
+        ArgKind::Str => "a string",
+        ArgKind::Char => "a character",
+        ArgKind::Bool(_) => "a boolean",
+        ArgKind::Path => "a path",
+    }
+}
+
+fn fits(arg: &Arg, ty: &str, primitive: &Primitive) -> Result<(), String> {
+    let suffix_ok = |suffix: &Option<String>| match suffix {
+        Some(suffix) if suffix != ty => Err(format!("the suffix says `{suffix}`")),
+        _ => Ok(()),
+    };
+    match (primitive, &arg.kind) {
+        (_, ArgKind::Path) => Ok(()),
+        (
+            Primitive::Int { signed, bits },
+            ArgKind::Int {
+                negative,
+                value,
+                suffix,
+            },
+        ) => {
+            suffix_ok(suffix)?;
+            let max = |bits: u32| {
+                if bits == 128 {
+                    u128::MAX
+                } else {
+                    (1u128 << bits) - 1
+                }
+            };
+            let limit = match (signed, negative) {
+                (false, true) if *value != Some(0) => return Err(format!("`{ty}` is unsigned")),
+                (false, _) => max(*bits),
+                (true, false) => max(bits - 1),
+                (true, true) => max(bits - 1) + 1,
+            };
+            match value {
+                Some(value) if *value <= limit => Ok(()),
+                _ => {
+                    let high = max(bits - u32::from(*signed));
+                    let low = if *signed {
+                        format!("-{}", high + 1)
+                    } else {
+                        "0".to_owned()
+                    };
+                    Err(format!("a `{ty}` holds {low} to {high}"))
+                }
+            }
+        }
+        (Primitive::Float, ArgKind::Float { suffix }) => suffix_ok(suffix),
+        (Primitive::Float, ArgKind::Int { .. }) => {
+            Err(format!("write `{}.0` for a `{ty}`", arg.text))
+        }
+        (Primitive::Bool, ArgKind::Bool(_))
+        | (Primitive::Char, ArgKind::Char)
+        | (Primitive::Str, ArgKind::Str) => Ok(()),
+        _ => Err(format!("{} cannot be a `{ty}`", describe(arg))),
+    }
+}
+
+/// A diagnostic when the literal `arg` cannot be a value of `param`'s type.
+pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, decl: &LeafDecl) -> Option<Diagnostic> {
+    let primitive = primitive(&ty.text)?;
+    let reason = fits(arg, &ty.text, &primitive).err()?;
+    Some(
+        Diagnostic::new(
+            Code::ArgumentType,
+            format!(
+                "`{}` does not fit the parameter `{}: {}` of `{}`",
+                arg.text, param.name, ty.text, decl.name.name
+            ),
+            arg.span.clone(),
+            format!("{} here", describe(arg)),
+        )
+        .with_label(ty.span.clone(), "the parameter's type")
+        .with_help(reason),
+    )
+}

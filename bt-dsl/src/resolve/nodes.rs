@@ -1,0 +1,478 @@
+//! Resolving nodes: keywords, counts, leaf and subtree uses.
+
+use std::collections::HashMap;
+
+use crate::ast::{self, ArgKind, LeafKind, NodeKind};
+use crate::diagnostic::{Code, Diagnostic};
+use crate::ir::{self, Decorator};
+use crate::names;
+
+/// What names mean inside trees.
+pub struct Scope<'a> {
+    /// The declared leaves.
+    pub leaves: Option<&'a ir::Leaves>,
+    /// Tree names and their index in the program.
+    pub trees: &'a HashMap<&'a str, usize>,
+}
+
+impl Scope<'_> {
+    fn leaf(&self, name: &str) -> Option<(usize, &ir::LeafDecl)> {
+        self.leaves?
+            .decls
+            .iter()
+            .enumerate()
+            .find(|(_, decl)| decl.name.name == name)
+    }
+
+    /// Resolves `node`; `None` when it cannot be (already reported).
+    pub fn node(&self, node: &ast::Node, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Node> {
+        let span = node.span.clone();
+        match &node.kind {
+            NodeKind::Control(control) => self.control(control, span, diagnostics),
+            NodeKind::Decorator(decorator) => self.decorator(decorator, span, diagnostics),
+            NodeKind::Use(use_) => self.use_(use_, span, diagnostics),
+        }
+    }
+
+    fn children(&self, control: &ast::Control, diagnostics: &mut Vec<Diagnostic>) -> Vec<ir::Node> {
+        if control.children.is_empty() {
+            let word = control.keyword.name.as_str();
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::EmptyControl,
+                    format!("`{word}` has no children"),
+                    control.body.clone(),
+                    "nothing here",
+                )
+                .with_help(format!("a `{word}` holds one or more nodes")),
+            );
+        }
+        control
+            .children
+            .iter()
+            .filter_map(|child| self.node(child, diagnostics))
+            .collect()
+    }
+
+    fn control(
+        &self,
+        control: &ast::Control,
+        span: ast::Span,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<ir::Node> {
+        let word = control.keyword.name.as_str();
+        let memory = control.star.is_some();
+        match word {
+            "sequence" | "fallback" => {
+                if let Some(args) = &control.args {
+                    diagnostics.push(unexpected_arguments(
+                        args,
+                        &format!("`{word}` takes no arguments"),
+                    ));
+                }
+                let children = self.children(control, diagnostics);
+                Some(if word == "sequence" {
+                    ir::Node::Sequence {
+                        memory,
+                        children,
+                        span,
+                    }
+                } else {
+                    ir::Node::Fallback {
+                        memory,
+                        children,
+                        span,
+                    }
+                })
+            }
+            "parallel" => {
+                if let Some(star) = &control.star {
+                    diagnostics.push(
+                        Diagnostic::new(
+                            Code::UnknownKeyword,
+                            "`parallel*` does not exist",
+                            star.clone(),
+                            "remove this",
+                        )
+                        .with_help(
+                            "a parallel ticks every child on every tick, so it has no memory form",
+                        ),
+                    );
+                }
+                let children = self.children(control, diagnostics);
+                let threshold = self.threshold(control, control.children.len(), diagnostics)?;
+                (!children.is_empty()).then_some(ir::Node::Parallel {
+                    threshold,
+                    children,
+                    span,
+                })
+            }
+            _ => {
+                diagnostics.push(self.unknown_control(control));
+                // Check the children anyway: their errors are independent of this one.
+                let _ = self.children(control, diagnostics);
+                None
+            }
+        }
+    }
+
+    fn unknown_control(&self, control: &ast::Control) -> Diagnostic {
+        let word = control.keyword.name.as_str();
+        let span = control.keyword.span.clone();
+        if self.leaf(word).is_some() || self.trees.contains_key(word) {
+            let what = if self.leaf(word).is_some() {
+                "a leaf"
+            } else {
+                "a tree"
+            };
+            return Diagnostic::new(
+                Code::UnknownKeyword,
+                format!("`{word}` is {what} and cannot have children"),
+                span,
+                "followed by `{ .. }`",
+            )
+            .with_help("only `sequence`, `fallback` and `parallel(M)` take children in braces");
+        }
+        let diagnostic = Diagnostic::new(
+            Code::UnknownKeyword,
+            format!("`{word}` is not a control node"),
+            span,
+            "unknown keyword",
+        );
+        let ours = names::foreign_keyword(word).or_else(|| {
+            names::did_you_mean(
+                word,
+                ["sequence", "fallback", "parallel"]
+                    .into_iter()
+                    .chain(names::DECORATOR_KEYWORDS.iter().copied()),
+            )
+        });
+        match ours {
+            Some(ours) => diagnostic.with_help(format!("did you mean `{ours}`?")),
+            None => diagnostic.with_help("the control nodes are `sequence`, `fallback`, `sequence*`, `fallback*` and `parallel(M)`"),
+        }
+    }
+
+    fn threshold(
+        &self,
+        control: &ast::Control,
+        count: usize,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<usize> {
+        let help = format!(
+            "with {count} children, M is between 1 and {count}: `parallel({count})` needs all to succeed"
+        );
+        let Some(args) = &control.args else {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::ParallelThreshold,
+                    "`parallel` needs a success threshold",
+                    control.keyword.span.clone(),
+                    "write `parallel(M)`",
+                )
+                .with_help(help),
+            );
+            return None;
+        };
+        let value = match args.items.as_slice() {
+            [arg] => match arg.kind {
+                ArgKind::Int {
+                    negative: false,
+                    value: Some(value),
+                    suffix: None,
+                } => Some((value, arg)),
+                _ => None,
+            },
+            _ => None,
+        };
+        match value {
+            Some((m, _)) if m >= 1 && m <= count as u128 => Some(m as usize),
+            Some((m, arg)) => {
+                if count > 0 {
+                    diagnostics.push(
+                        Diagnostic::new(
+                            Code::ParallelThreshold,
+                            format!(
+                                "`parallel({m})` with {count} children can never succeed as written"
+                            ),
+                            arg.span.clone(),
+                            format!("must be between 1 and {count}"),
+                        )
+                        .with_help(help),
+                    );
+                }
+                None
+            }
+            None => {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::ParallelThreshold,
+                        "the threshold of `parallel` is one whole number",
+                        args.span.clone(),
+                        "expected a number such as `(2)`",
+                    )
+                    .with_help(help),
+                );
+                None
+            }
+        }
+    }
+
+    fn decorator(
+        &self,
+        decorator: &ast::Decorator,
+        span: ast::Span,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<ir::Node> {
+        let word = decorator.kind.keyword();
+        let kind = match decorator.kind {
+            ast::DecoratorKind::Retry | ast::DecoratorKind::Repeat => {
+                let count = count(decorator, diagnostics);
+                match decorator.kind {
+                    ast::DecoratorKind::Retry => count.map(Decorator::Retry),
+                    _ => count.map(Decorator::Repeat),
+                }
+            }
+            other => {
+                if let Some(args) = &decorator.args {
+                    diagnostics.push(unexpected_arguments(
+                        args,
+                        &format!("`{word}` takes no arguments"),
+                    ));
+                }
+                Some(match other {
+                    ast::DecoratorKind::Invert => Decorator::Invert,
+                    ast::DecoratorKind::ForceSuccess => Decorator::ForceSuccess,
+                    _ => Decorator::ForceFailure,
+                })
+            }
+        };
+        let Some(child) = &decorator.child else {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::MissingChild,
+                    format!("`{word}` has nothing to decorate"),
+                    decorator.keyword.clone(),
+                    "no node after this",
+                )
+                .with_help(format!(
+                    "a decorator applies to the one node after it: `{word} object_close`"
+                )),
+            );
+            return None;
+        };
+        let child = self.node(child, diagnostics)?;
+        Some(ir::Node::Decorator {
+            kind: kind?,
+            child: Box::new(child),
+            span,
+        })
+    }
+
+    fn use_(
+        &self,
+        use_: &ast::Use,
+        span: ast::Span,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<ir::Node> {
+        let name = use_.name.name.as_str();
+        if let Some((index, decl)) = self.leaf(name) {
+            let given = use_.args.as_ref().map_or(&[][..], |args| &args.items[..]);
+            if given.len() != decl.params.len() {
+                diagnostics.push(argument_count(use_, decl));
+                return None;
+            }
+            let mut ok = true;
+            for (arg, (param, ty)) in given.iter().zip(&decl.params) {
+                if let Some(diagnostic) = super::args::check(arg, param, ty, decl) {
+                    diagnostics.push(diagnostic);
+                    ok = false;
+                }
+            }
+            return ok.then(|| ir::Node::Leaf {
+                decl: index,
+                args: given.to_vec(),
+                span,
+            });
+        }
+        if let Some(&tree) = self.trees.get(name) {
+            if let Some(args) = &use_.args {
+                diagnostics.push(
+                    unexpected_arguments(args, &format!("the tree `{name}` takes no arguments"))
+                        .with_help(
+                            "trees have no parameters; declare a leaf with parameters instead",
+                        ),
+                );
+                return None;
+            }
+            return Some(ir::Node::Subtree { tree, span });
+        }
+        diagnostics.push(self.unknown_name(use_));
+        None
+    }
+
+    fn unknown_name(&self, use_: &ast::Use) -> Diagnostic {
+        let name = use_.name.name.as_str();
+        let span = use_.name.span.clone();
+        if names::CONTROL_KEYWORDS.contains(&name) {
+            return Diagnostic::new(
+                Code::EmptyControl,
+                format!("`{name}` has no children"),
+                span,
+                "expected `{ .. }` after this",
+            )
+            .with_help(format!(
+                "a `{name}` holds one or more nodes in braces: `{name} {{ a b }}`"
+            ));
+        }
+        let diagnostic = Diagnostic::new(
+            Code::UnknownName,
+            format!("no leaf or tree is called `{name}`"),
+            span,
+            "not declared",
+        );
+        if let Some(ours) = names::foreign_keyword(name) {
+            return diagnostic.with_help(format!(
+                "`{name}` is not a keyword here; did you mean `{ours}`?"
+            ));
+        }
+        let leaf_names = self
+            .leaves
+            .into_iter()
+            .flat_map(|leaves| leaves.decls.iter().map(|d| d.name.name.as_str()));
+        let candidates = leaf_names.chain(self.trees.keys().copied());
+        match names::did_you_mean(name, candidates) {
+            Some(close) => diagnostic.with_help(format!("did you mean `{close}`?")),
+            None => match self.leaves {
+                Some(leaves) => diagnostic.with_help(format!(
+                    "declare it in `leaves {}`: `action {name}` or `condition {name}`",
+                    leaves.name.name
+                )),
+                None => diagnostic.with_help(format!(
+                    "declare it in a leaves block: `leaves Robot {{ action {name} }}`"
+                )),
+            },
+        }
+    }
+}
+
+fn count(decorator: &ast::Decorator, diagnostics: &mut Vec<Diagnostic>) -> Option<u32> {
+    let word = decorator.kind.keyword();
+    let what = match decorator.kind {
+        ast::DecoratorKind::Retry => "attempts",
+        _ => "runs",
+    };
+    let Some(args) = &decorator.args else {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::BadCount,
+                format!("`{word}` needs a count"),
+                decorator.keyword.clone(),
+                format!("write `{word}(n)`"),
+            )
+            .with_help(format!("`{word}(3)` allows 3 {what}")),
+        );
+        return None;
+    };
+    let problem = match args.items.as_slice() {
+        [arg] => match arg.kind {
+            ArgKind::Int {
+                negative: false,
+                value: Some(0),
+                ..
+            } => Some((
+                arg.span.clone(),
+                format!("`{word}(0)` would never tick its child"),
+                "zero",
+            )),
+            ArgKind::Int {
+                negative: false,
+                value: Some(n),
+                suffix: None,
+            } if n <= u32::MAX as u128 => {
+                return Some(n as u32);
+            }
+            ArgKind::Int {
+                negative: false,
+                value: Some(_),
+                suffix: None,
+            }
+            | ArgKind::Int { value: None, .. } => Some((
+                arg.span.clone(),
+                format!("the count of `{word}` is too large"),
+                "at most 4294967295",
+            )),
+            _ => Some((
+                arg.span.clone(),
+                format!("the count of `{word}` is a whole number"),
+                "not a count",
+            )),
+        },
+        _ => Some((
+            args.span.clone(),
+            format!("`{word}` takes one count"),
+            "expected one number",
+        )),
+    };
+    if let Some((span, message, label)) = problem {
+        diagnostics.push(
+            Diagnostic::new(Code::BadCount, message, span, label).with_help(format!(
+                "the count is the number of {what}, at least 1: `{word}(3)`"
+            )),
+        );
+    }
+    None
+}
+
+fn unexpected_arguments(args: &ast::Args, message: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::UnexpectedArguments,
+        message,
+        args.span.clone(),
+        "remove these arguments",
+    )
+}
+
+fn argument_count(use_: &ast::Use, decl: &ir::LeafDecl) -> Diagnostic {
+    let given = use_.args.as_ref().map_or(0, |args| args.items.len());
+    let expected = decl.params.len();
+    let plural = |n: usize| if n == 1 { "argument" } else { "arguments" };
+    let span = use_
+        .args
+        .as_ref()
+        .map_or(use_.name.span.clone(), |args| args.span.clone());
+    let signature = decl
+        .params
+        .iter()
+        .map(|(name, ty)| format!("{}: {}", name.name, ty.text))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let kind = match decl.kind {
+        LeafKind::Condition => "condition",
+        LeafKind::Action => "action",
+    };
+    let help = if expected == 0 {
+        format!(
+            "`{}` takes no arguments: write `{}`",
+            decl.name.name, decl.name.name
+        )
+    } else {
+        format!(
+            "the declaration is `{kind} {}({signature})`",
+            decl.name.name
+        )
+    };
+    Diagnostic::new(
+        Code::ArgumentCount,
+        format!(
+            "`{}` takes {expected} {} but {given} {} given",
+            decl.name.name,
+            plural(expected),
+            if given == 1 { "was" } else { "were" }
+        ),
+        span,
+        format!("{given} {}", plural(given)),
+    )
+    .with_label(decl.name.span.clone(), "declared here")
+    .with_help(help)
+}
