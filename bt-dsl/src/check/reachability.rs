@@ -212,7 +212,10 @@ fn warn_unreachable(
             diagnostics.push(
                 Diagnostic::new(
                     Code::UnreachableChild,
-                    format!("{} after this never tick", if children.len() - index - 1 == 1 { "the child" } else { "the children" }),
+                    match children.len() - index - 1 {
+                        1 => "this child can never be ticked".to_owned(),
+                        n => format!("these {n} children can never be ticked"),
+                    },
                     next.span().start..last,
                     "never ticked",
                 )

@@ -21,9 +21,15 @@ pub struct Builder<'d> {
 }
 
 impl Builder<'_> {
+    /// The pair's span, ending at its last token rather than at any whitespace or
+    /// comment that pest skipped after it.
     fn span(&self, pair: &Pair<'_, Rule>) -> Span {
-        let span = pair.as_span();
-        self.base + span.start()..self.base + span.end()
+        let start = pair.as_span().start();
+        let mut last = pair.clone();
+        while let Some(inner) = last.clone().into_inner().last() {
+            last = inner;
+        }
+        self.base + start..self.base + last.as_span().end()
     }
 
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {

@@ -23,6 +23,8 @@ fn expected_words(rule: Rule) -> Option<&'static str> {
         Rule::lparen | Rule::args | Rule::params => "`(`",
         Rule::rparen => "`)`",
         Rule::comma => "`,`",
+        Rule::rangle => "`>`",
+        Rule::rbracket => "`]`",
         Rule::colon => "`:`",
         Rule::star => "`*`",
         Rule::ident => "a name",
