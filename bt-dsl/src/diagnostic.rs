@@ -182,3 +182,30 @@ impl fmt::Display for Diagnostic {
         f.write_str(&self.message)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Code;
+
+    #[test]
+    fn every_code_is_in_the_language_reference() {
+        let reference = include_str!("../docs/language.md");
+        let missing: Vec<&str> = Code::ALL
+            .iter()
+            .map(|code| code.as_str())
+            .filter(|code| !reference.contains(&format!("| {code} |")))
+            .collect();
+        assert!(
+            missing.is_empty(),
+            "codes missing from docs/language.md: {missing:?}"
+        );
+    }
+
+    #[test]
+    fn codes_are_unique() {
+        let mut codes: Vec<&str> = Code::ALL.iter().map(|code| code.as_str()).collect();
+        codes.sort_unstable();
+        codes.dedup();
+        assert_eq!(codes.len(), Code::ALL.len());
+    }
+}
