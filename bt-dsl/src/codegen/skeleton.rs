@@ -77,29 +77,29 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                     }
 
                     /// Ticks the tree once from its root.
-                    pub fn tick<L: #bound>(&mut self, _leaves: &mut L) -> ::bt_runtime::Status {
+                    pub fn tick<__BtL: #bound>(&mut self, _leaves: &mut __BtL) -> ::bt_runtime::Status {
                         ::core::unreachable!()
                     }
 
                     /// Ticks the tree once, reporting each node's status to `observer`.
-                    pub fn tick_with<L: #bound, O: ::bt_runtime::Observer>(
+                    pub fn tick_with<__BtL: #bound, __BtO: ::bt_runtime::Observer>(
                         &mut self,
-                        _leaves: &mut L,
-                        _observer: &mut O,
+                        _leaves: &mut __BtL,
+                        _observer: &mut __BtO,
                     ) -> ::bt_runtime::Status {
                         ::core::unreachable!()
                     }
 
                     /// Halts the Running leaves, if any.
-                    pub fn halt<L: #bound>(&mut self, _leaves: &mut L) {
+                    pub fn halt<__BtL: #bound>(&mut self, _leaves: &mut __BtL) {
                         ::core::unreachable!()
                     }
 
                     /// Halts the tree, reporting each halted leaf to `observer`.
-                    pub fn halt_with<L: #bound, O: ::bt_runtime::Observer>(
+                    pub fn halt_with<__BtL: #bound, __BtO: ::bt_runtime::Observer>(
                         &mut self,
-                        _leaves: &mut L,
-                        _observer: &mut O,
+                        _leaves: &mut __BtL,
+                        _observer: &mut __BtO,
                     ) {
                         ::core::unreachable!()
                     }
@@ -113,24 +113,24 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                 }
 
                 #[automatically_derived]
-                impl<L: #bound> ::bt_runtime::Tree<L> for #name {
-                    fn tick(&mut self, _leaves: &mut L) -> ::bt_runtime::Status {
+                impl<__BtL: #bound> ::bt_runtime::Tree<__BtL> for #name {
+                    fn tick(&mut self, _leaves: &mut __BtL) -> ::bt_runtime::Status {
                         ::core::unreachable!()
                     }
 
-                    fn tick_with<O: ::bt_runtime::Observer>(
+                    fn tick_with<__BtO: ::bt_runtime::Observer>(
                         &mut self,
-                        _leaves: &mut L,
-                        _observer: &mut O,
+                        _leaves: &mut __BtL,
+                        _observer: &mut __BtO,
                     ) -> ::bt_runtime::Status {
                         ::core::unreachable!()
                     }
 
-                    fn halt(&mut self, _leaves: &mut L) {
+                    fn halt(&mut self, _leaves: &mut __BtL) {
                         ::core::unreachable!()
                     }
 
-                    fn halt_with<O: ::bt_runtime::Observer>(&mut self, _leaves: &mut L, _observer: &mut O) {
+                    fn halt_with<__BtO: ::bt_runtime::Observer>(&mut self, _leaves: &mut __BtL, _observer: &mut __BtO) {
                         ::core::unreachable!()
                     }
 

@@ -22,6 +22,7 @@ pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn Sp
     let name = ident(&tree.name.name, spans.span(&tree.name.span));
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
+    let (gl, go) = generic_names(program);
 
     let mut fields = Vec::new();
     let mut inits = Vec::new();
@@ -68,7 +69,7 @@ pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn Sp
                 self.__bt_halt(leaves, observer, __bt_id);
             }
         };
-        (body, generator.halt_fn(&bound, &id_ty))
+        (body, generator.halt_fn(&bound, &id_ty, (&gl, &go)))
     };
 
     let vis = visibility(tree.vis.as_ref(), spans);
@@ -97,30 +98,30 @@ pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn Sp
 
                 /// Ticks the tree once from its root.
                 #[inline]
-                pub fn tick<L: #bound>(&mut self, leaves: &mut L) -> ::bt_runtime::Status {
+                pub fn tick<#gl: #bound>(&mut self, leaves: &mut #gl) -> ::bt_runtime::Status {
                     self.tick_with(leaves, &mut ::bt_runtime::NoObserver)
                 }
 
                 /// Ticks the tree once, reporting each node's status to `observer`.
-                pub fn tick_with<L: #bound, O: ::bt_runtime::Observer>(
+                pub fn tick_with<#gl: #bound, #go: ::bt_runtime::Observer>(
                     &mut self,
-                    leaves: &mut L,
-                    observer: &mut O,
+                    leaves: &mut #gl,
+                    observer: &mut #go,
                 ) -> ::bt_runtime::Status {
                     #tick_body
                 }
 
                 /// Halts the Running leaves, if any, and resets every counter and memory.
                 #[inline]
-                pub fn halt<L: #bound>(&mut self, leaves: &mut L) {
+                pub fn halt<#gl: #bound>(&mut self, leaves: &mut #gl) {
                     self.halt_with(leaves, &mut ::bt_runtime::NoObserver)
                 }
 
                 /// Halts the tree like `halt`, reporting each halted leaf to `observer`.
-                pub fn halt_with<L: #bound, O: ::bt_runtime::Observer>(
+                pub fn halt_with<#gl: #bound, #go: ::bt_runtime::Observer>(
                     &mut self,
-                    leaves: &mut L,
-                    observer: &mut O,
+                    leaves: &mut #gl,
+                    observer: &mut #go,
                 ) {
                     #halt_body
                 }
@@ -137,28 +138,28 @@ pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn Sp
             }
 
             #[automatically_derived]
-            impl<L: #bound> ::bt_runtime::Tree<L> for #name {
+            impl<#gl: #bound> ::bt_runtime::Tree<#gl> for #name {
                 #[inline]
-                fn tick(&mut self, leaves: &mut L) -> ::bt_runtime::Status {
+                fn tick(&mut self, leaves: &mut #gl) -> ::bt_runtime::Status {
                     Self::tick(self, leaves)
                 }
 
                 #[inline]
-                fn tick_with<O: ::bt_runtime::Observer>(
+                fn tick_with<#go: ::bt_runtime::Observer>(
                     &mut self,
-                    leaves: &mut L,
-                    observer: &mut O,
+                    leaves: &mut #gl,
+                    observer: &mut #go,
                 ) -> ::bt_runtime::Status {
                     Self::tick_with(self, leaves, observer)
                 }
 
                 #[inline]
-                fn halt(&mut self, leaves: &mut L) {
+                fn halt(&mut self, leaves: &mut #gl) {
                     Self::halt(self, leaves)
                 }
 
                 #[inline]
-                fn halt_with<O: ::bt_runtime::Observer>(&mut self, leaves: &mut L, observer: &mut O) {
+                fn halt_with<#go: ::bt_runtime::Observer>(&mut self, leaves: &mut #gl, observer: &mut #go) {
                     Self::halt_with(self, leaves, observer)
                 }
 
@@ -188,6 +189,36 @@ pub(crate) fn leaves_bound(program: &Program, spans: &dyn SpanMap) -> TokenStrea
             quote! { #name + ?Sized }
         }
         None => quote! { ?Sized },
+    }
+}
+
+/// The names of the leaves and observer type parameters: `L` and `O`, as in the docs,
+/// unless the program uses one of those names itself (a trait `L`, an argument `O::X`),
+/// which the type parameter would shadow.
+fn generic_names(program: &Program) -> (proc_macro2::Ident, proc_macro2::Ident) {
+    let mut used: Vec<&str> = program.trees.iter().map(|t| t.name.name.as_str()).collect();
+    used.extend(program.leaves.iter().map(|l| l.name.name.as_str()));
+    let mut args = String::new();
+    for tree in &program.trees {
+        collect_args(&tree.root, &mut args);
+    }
+    used.extend(args.split(|c: char| !(c.is_alphanumeric() || c == '_')));
+    let pick = |short: &str, long: &str| {
+        let name = if used.contains(&short) { long } else { short };
+        proc_macro2::Ident::new(name, proc_macro2::Span::call_site())
+    };
+    (pick("L", "__BtL"), pick("O", "__BtO"))
+}
+
+fn collect_args(node: &Node, out: &mut String) {
+    if let Node::Leaf { args, .. } = node {
+        for arg in args {
+            out.push_str(&arg.text);
+            out.push(' ');
+        }
+    }
+    for child in node.children() {
+        collect_args(child, out);
     }
 }
 
@@ -457,7 +488,12 @@ impl Generator<'_> {
     }
 
     /// `__bt_halt(id)`: halts element `id`, which was Running.
-    fn halt_fn(&self, bound: &TokenStream, id_ty: &proc_macro2::Ident) -> TokenStream {
+    fn halt_fn(
+        &self,
+        bound: &TokenStream,
+        id_ty: &proc_macro2::Ident,
+        (gl, go): (&proc_macro2::Ident, &proc_macro2::Ident),
+    ) -> TokenStream {
         let arms: Vec<TokenStream> = self
             .layout
             .nodes
@@ -515,10 +551,10 @@ impl Generator<'_> {
         };
         quote! {
             /// Halts element `__bt_id`, the Running one of its region.
-            fn __bt_halt<L: #bound, O: ::bt_runtime::Observer>(
+            fn __bt_halt<#gl: #bound, #go: ::bt_runtime::Observer>(
                 &mut self,
-                leaves: &mut L,
-                observer: &mut O,
+                leaves: &mut #gl,
+                observer: &mut #go,
                 __bt_id: #id_ty,
             ) {
                 #body

@@ -1,0 +1,103 @@
+//! The macro's input as text, and the way back from byte ranges of that text to spans.
+
+use proc_macro2::{Delimiter, Spacing, Span, TokenStream, TokenTree};
+
+/// The text of a token stream, with the byte range and span of every token.
+pub struct Rendered {
+    /// The tokens rendered: a space between tokens, none after a joint punctuation.
+    pub text: String,
+    /// For every token in text order, its byte range and its span.
+    tokens: Vec<(std::ops::Range<usize>, Span)>,
+}
+
+impl Rendered {
+    /// Renders `input`.
+    pub fn new(input: TokenStream) -> Self {
+        let mut rendered = Rendered { text: String::new(), tokens: Vec::new() };
+        rendered.stream(input);
+        rendered
+    }
+
+    fn push(&mut self, text: &str, span: Span, joint: bool) {
+        let start = self.text.len();
+        self.text.push_str(text);
+        self.tokens.push((start..self.text.len(), span));
+        if !joint {
+            self.text.push(' ');
+        }
+    }
+
+    fn stream(&mut self, input: TokenStream) {
+        for token in input {
+            match token {
+                TokenTree::Group(group) => {
+                    let (open, close) = match group.delimiter() {
+                        Delimiter::Parenthesis => ("(", ")"),
+                        Delimiter::Brace => ("{", "}"),
+                        Delimiter::Bracket => ("[", "]"),
+                        Delimiter::None => ("", ""),
+                    };
+                    if group.delimiter() == Delimiter::None {
+                        self.stream(group.stream());
+                        continue;
+                    }
+                    self.push(open, group.span_open(), false);
+                    self.stream(group.stream());
+                    self.push(close, group.span_close(), false);
+                }
+                TokenTree::Punct(punct) => {
+                    let joint = punct.spacing() == Spacing::Joint;
+                    self.push(&punct.as_char().to_string(), punct.span(), joint);
+                }
+                TokenTree::Ident(ident) => self.push(&ident.to_string(), ident.span(), false),
+                TokenTree::Literal(literal) => self.push(&literal.to_string(), literal.span(), false),
+            }
+        }
+    }
+
+    /// The index of the token that holds byte `offset`, or the next one when `offset`
+    /// falls between tokens.
+    fn token_at(&self, offset: usize) -> Option<usize> {
+        if self.tokens.is_empty() {
+            return None;
+        }
+        let after = self.tokens.partition_point(|(range, _)| range.start <= offset);
+        let index = match after.checked_sub(1) {
+            Some(i) if offset < self.tokens[i].0.end => i,
+            Some(i) => (i + 1).min(self.tokens.len() - 1),
+            None => 0,
+        };
+        Some(index)
+    }
+
+    /// The spans of the first and the last token of `range`.
+    pub fn ends(&self, range: &std::ops::Range<usize>) -> (Span, Span) {
+        let first = self.token_at(range.start);
+        let last = self.token_at(range.end.saturating_sub(1).max(range.start));
+        let span = |i: Option<usize>| i.map_or_else(Span::call_site, |i| self.tokens[i].1);
+        (span(first), span(last))
+    }
+}
+
+impl bt_dsl::codegen::SpanMap for Rendered {
+    fn span(&self, range: &bt_dsl::ast::Span) -> Span {
+        self.ends(range).0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Rendered;
+
+    #[test]
+    fn tokens_are_rendered_with_their_ranges() {
+        let input: proc_macro2::TokenStream = "tree A { grasp(Hand::Left, -1) } x->y".parse().unwrap();
+        let rendered = Rendered::new(input);
+        assert_eq!(rendered.text, "tree A { grasp ( Hand::Left , - 1 ) } x->y ");
+        let hand = rendered.text.find("Hand").unwrap();
+        assert_eq!(rendered.token_at(hand), rendered.token_at(hand + 2));
+        // Between two tokens: the next one.
+        assert_eq!(rendered.token_at(4), rendered.token_at(5));
+        assert_eq!(rendered.token_at(10_000), Some(rendered.tokens.len() - 1));
+    }
+}
