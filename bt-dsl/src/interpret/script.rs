@@ -1,0 +1,314 @@
+//! Scripts: which statuses the leaves of a dry run return, read from JSON.
+
+use std::borrow::Cow;
+use std::fmt;
+
+use serde::Deserializer;
+use serde::de::{self, Deserialize, MapAccess, SeqAccess, Visitor};
+
+use super::Status;
+use crate::report::line_col;
+
+/// A script: for each leaf key, the statuses its uses return on their 1st, 2nd, ... tick.
+///
+/// Read from a JSON object such as
+/// `{"object_close": ["F", "F", "S"], "grasp(Hand::Left)": ["R", "S"], "pick_object": "S"}`:
+///
+/// - A status is `S`, `F`, `R`, `success`, `failure` or `running`, in any case. A single
+///   status may stand for a list of one.
+/// - When a list runs out, its last status repeats. Halting a leaf does not move its list.
+/// - A bare name (`grasp`) covers every use of that leaf; a name with arguments
+///   (`grasp(Hand::Left)`) covers the uses written with exactly those arguments, and takes
+///   precedence. Whitespace in keys is ignored outside string and character literals.
+/// - All the uses one key covers share one position in its list.
+///
+/// [`Script::parse`] checks what can be checked without a tree; [`super::ScriptedLeaves::new`]
+/// checks the script against the tree it drives.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Script {
+    pub(super) entries: Vec<Entry>,
+}
+
+/// One key of a script and its statuses.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) struct Entry {
+    /// The key as written.
+    pub(super) key: String,
+    /// The key without whitespace outside literals and without an empty `()`.
+    pub(super) canonical: String,
+    /// The leaf name part of the key.
+    pub(super) name: String,
+    /// Whether the key names one use (`grasp(Hand::Left)`) rather than a leaf.
+    pub(super) has_args: bool,
+    /// Line and column of the key.
+    pub(super) at: Option<(usize, usize)>,
+    /// The statuses, with the line and column of each.
+    pub(super) statuses: Vec<(Status, Option<(usize, usize)>)>,
+}
+
+/// What is wrong with a script.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ScriptErrorKind {
+    /// The text is not JSON, or not an object of statuses and lists of statuses.
+    Json,
+    /// A key that is not a leaf name with optional arguments.
+    BadKey,
+    /// A key written twice (ignoring whitespace).
+    DuplicateKey,
+    /// A list with no status in it.
+    EmptyList,
+    /// A string that is not a status.
+    UnknownStatus,
+    /// `R` for a condition, which cannot be Running.
+    RunningCondition,
+    /// A leaf the tree uses with no key covering it.
+    UncoveredLeaf,
+    /// A key naming a leaf the tree does not use.
+    UnknownLeaf,
+    /// A key with arguments that match no use of the leaf in the tree.
+    UnknownUse,
+    /// A tree name that is not in the program.
+    UnknownTree,
+}
+
+/// One error in a script, with the line and column in the JSON text where it has one.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScriptError {
+    /// What kind of error.
+    pub kind: ScriptErrorKind,
+    /// The message, one line, without the position.
+    pub message: String,
+    /// The 1-based line and column (in characters) in the script.
+    pub at: Option<(usize, usize)>,
+}
+
+impl ScriptError {
+    pub(super) fn new(kind: ScriptErrorKind, message: impl Into<String>, at: Option<(usize, usize)>) -> Self {
+        ScriptError { kind, message: message.into(), at }
+    }
+}
+
+impl fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.at {
+            Some((line, column)) => write!(f, "{line}:{column}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+impl std::error::Error for ScriptError {}
+
+impl Script {
+    /// Reads a script from JSON text, reporting every error it can find without a tree.
+    pub fn parse(json: &str) -> Result<Script, Vec<ScriptError>> {
+        let mut deserializer = serde_json::Deserializer::from_str(json);
+        let raw = deserializer
+            .deserialize_map(RawVisitor)
+            .and_then(|raw| deserializer.end().map(|()| raw))
+            .map_err(|error| vec![json_error(&error)])?;
+        let mut errors = Vec::new();
+        let mut entries: Vec<Entry> = Vec::new();
+        for (key, statuses) in raw {
+            let at = position(json, &key);
+            let Some((name, canonical, has_args)) = parse_key(&key) else {
+                errors.push(ScriptError::new(
+                    ScriptErrorKind::BadKey,
+                    format!("`{key}` is not a leaf name, or a leaf name with arguments in parentheses"),
+                    at,
+                ));
+                continue;
+            };
+            if let Some(first) = entries.iter().find(|entry| entry.canonical == canonical) {
+                let first_at = first.at.map(|(l, c)| format!(" (first at {l}:{c})")).unwrap_or_default();
+                errors.push(ScriptError::new(
+                    ScriptErrorKind::DuplicateKey,
+                    format!("`{key}` is given twice{first_at}"),
+                    at,
+                ));
+                continue;
+            }
+            if statuses.is_empty() {
+                errors.push(ScriptError::new(
+                    ScriptErrorKind::EmptyList,
+                    format!("`{key}` has no statuses: give at least one of S, F, R"),
+                    at,
+                ));
+            }
+            let mut parsed = Vec::new();
+            for text in &statuses {
+                let status_at = position(json, text);
+                match parse_status(text) {
+                    Some(status) => parsed.push((status, status_at)),
+                    None => errors.push(ScriptError::new(
+                        ScriptErrorKind::UnknownStatus,
+                        format!(
+                            "`{text}` is not a status: use S, F, R (or success, failure, running)"
+                        ),
+                        status_at,
+                    )),
+                }
+            }
+            entries.push(Entry {
+                key: key.to_string(),
+                canonical,
+                name,
+                has_args,
+                at,
+                statuses: parsed,
+            });
+        }
+        if errors.is_empty() { Ok(Script { entries }) } else { Err(errors) }
+    }
+
+    /// The keys, in the order written.
+    pub fn keys(&self) -> impl Iterator<Item = &str> {
+        self.entries.iter().map(|entry| entry.key.as_str())
+    }
+}
+
+/// A status word, in any case.
+fn parse_status(text: &str) -> Option<Status> {
+    match text.to_ascii_lowercase().as_str() {
+        "s" | "success" => Some(Status::Success),
+        "f" | "failure" => Some(Status::Failure),
+        "r" | "running" => Some(Status::Running),
+        _ => None,
+    }
+}
+
+/// `name` or `name(args)`: the name, the canonical key and whether it has arguments.
+fn parse_key(key: &str) -> Option<(String, String, bool)> {
+    let (name, args) = match key.split_once('(') {
+        Some((name, rest)) => (name.trim(), Some(canonical(rest.trim_end().strip_suffix(')')?))),
+        None => (key.trim(), None),
+    };
+    let identifier = name.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_alphanumeric() || c == '_');
+    if !identifier {
+        return None;
+    }
+    Some(match args.filter(|args| !args.is_empty()) {
+        Some(args) => (name.to_owned(), format!("{name}({args})"), true),
+        None => (name.to_owned(), name.to_owned(), false),
+    })
+}
+
+/// `text` without whitespace outside string and character literals, so that keys match
+/// call texts however they are spaced.
+pub(super) fn canonical(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut quote = None;
+    let mut escaped = false;
+    for c in text.chars() {
+        match quote {
+            Some(q) => {
+                out.push(c);
+                if escaped {
+                    escaped = false;
+                } else if c == '\\' {
+                    escaped = true;
+                } else if c == q {
+                    quote = None;
+                }
+            }
+            None if c.is_whitespace() => {}
+            None => {
+                if c == '"' || c == '\'' {
+                    quote = Some(c);
+                }
+                out.push(c);
+            }
+        }
+    }
+    out
+}
+
+/// Where a string read from `json` starts (its opening quote), when it was read
+/// without escapes and so borrows from the text.
+fn position(json: &str, text: &Cow<'_, str>) -> Option<(usize, usize)> {
+    let Cow::Borrowed(text) = text else { return None };
+    let offset = (text.as_ptr() as usize).checked_sub(json.as_ptr() as usize)?;
+    (offset <= json.len()).then(|| line_col(json, offset.saturating_sub(1)))
+}
+
+fn json_error(error: &serde_json::Error) -> ScriptError {
+    let message = error.to_string();
+    let suffix = format!(" at line {} column {}", error.line(), error.column());
+    let message = message.strip_suffix(&suffix).unwrap_or(&message).to_owned();
+    let at = (error.line() > 0).then(|| (error.line(), error.column()));
+    ScriptError::new(ScriptErrorKind::Json, format!("invalid script: {message}"), at)
+}
+
+/// The script as read: keys and their status strings, in order, duplicates kept.
+type Raw<'de> = Vec<(Cow<'de, str>, Vec<Cow<'de, str>>)>;
+
+struct RawVisitor;
+
+impl<'de> Visitor<'de> for RawVisitor {
+    type Value = Raw<'de>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an object mapping leaf names to lists of statuses")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut raw = Vec::new();
+        while let Some(Text(key)) = map.next_key()? {
+            let Statuses(statuses) = map.next_value()?;
+            raw.push((key, statuses));
+        }
+        Ok(raw)
+    }
+}
+
+/// A string that borrows from the JSON text when it can, so that its position is known.
+struct Text<'de>(Cow<'de, str>);
+
+impl<'de> Deserialize<'de> for Text<'de> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TextVisitor;
+        impl<'de> Visitor<'de> for TextVisitor {
+            type Value = Text<'de>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a status: S, F or R")
+            }
+            fn visit_borrowed_str<E: de::Error>(self, v: &'de str) -> Result<Self::Value, E> {
+                Ok(Text(Cow::Borrowed(v)))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(Text(Cow::Owned(v.to_owned())))
+            }
+        }
+        deserializer.deserialize_str(TextVisitor)
+    }
+}
+
+/// A status or a list of statuses.
+struct Statuses<'de>(Vec<Cow<'de, str>>);
+
+impl<'de> Deserialize<'de> for Statuses<'de> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct StatusesVisitor;
+        impl<'de> Visitor<'de> for StatusesVisitor {
+            type Value = Statuses<'de>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a status or a list of statuses")
+            }
+            fn visit_borrowed_str<E: de::Error>(self, v: &'de str) -> Result<Self::Value, E> {
+                Ok(Statuses(vec![Cow::Borrowed(v)]))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(Statuses(vec![Cow::Owned(v.to_owned())]))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+                let mut out = Vec::new();
+                while let Some(Text(text)) = seq.next_element()? {
+                    out.push(text);
+                }
+                Ok(Statuses(out))
+            }
+        }
+        deserializer.deserialize_any(StatusesVisitor)
+    }
+}

@@ -1,0 +1,294 @@
+//! Leaves driven by a [`Script`], and dry runs of a tree against them.
+
+use std::collections::HashMap;
+
+use super::script::canonical;
+use super::{Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text};
+use crate::ast::LeafKind;
+use crate::ir::{Node, Program};
+use crate::names::did_you_mean;
+
+/// What happened during one tick of a scripted run.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TickRecord {
+    /// The tick's number, from 1.
+    pub tick: usize,
+    /// What the root returned.
+    pub status: Status,
+    /// The leaves ticked, in order: call text (`grasp(Hand::Left)`) and status.
+    pub ticked: Vec<(String, Status)>,
+    /// The leaves halted, in order, by call text.
+    pub halted: Vec<String>,
+}
+
+impl TickRecord {
+    /// The record as one line of JSON:
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+    pub fn to_json(&self) -> String {
+        // Written by hand: `serde_json::json!` would sort the keys.
+        let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
+        let list = |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
+        let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
+        format!(
+            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}}}"#,
+            self.tick,
+            self.status.letter(),
+            list(&ticked),
+            list(&halted)
+        )
+    }
+}
+
+/// How many ticks a scripted run lasts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ticks {
+    /// Exactly this many ticks, ticking again after the root finished.
+    Exactly(usize),
+    /// Until the root returns Success or Failure, but at most `max` ticks.
+    UntilDone {
+        /// The most ticks to run.
+        max: usize,
+    },
+}
+
+impl Ticks {
+    /// The most ticks to run.
+    pub fn limit(self) -> usize {
+        match self {
+            Ticks::Exactly(n) | Ticks::UntilDone { max: n } => n,
+        }
+    }
+
+    /// Whether the run stops after a tick in which the root returned `status`.
+    pub fn stops_after(self, status: Status) -> bool {
+        matches!(self, Ticks::UntilDone { .. }) && status.is_finished()
+    }
+}
+
+/// Leaves that return what a [`Script`] says and record what was ticked and halted.
+#[derive(Debug, Clone)]
+pub struct ScriptedLeaves {
+    /// The statuses of each key of the script, in its order.
+    lists: Vec<Vec<Status>>,
+    /// How many statuses of each list have been used.
+    positions: Vec<usize>,
+    /// The canonical call text of every use of the tree, to the key covering it.
+    uses: HashMap<String, usize>,
+    ticked: Vec<(String, Status)>,
+    halted: Vec<String>,
+}
+
+impl ScriptedLeaves {
+    /// Leaves for tree number `tree` of `program`, following `script`.
+    ///
+    /// Every leaf use of the tree, subtrees included, must be covered by a key, and every
+    /// key must cover a use; conditions cannot be given `R`. All errors are reported.
+    ///
+    /// # Panics
+    /// When `tree` is not an index into `program.trees`.
+    pub fn new(program: &Program, tree: usize, script: &Script) -> Result<Self, Vec<ScriptError>> {
+        let uses = leaf_uses(program, tree);
+        let mut errors = Vec::new();
+        let tree_name = &program.trees[tree].name.name;
+
+        for entry in &script.entries {
+            let Some(&(decl, _)) = uses.iter().find(|(decl, _)| program.leaf(*decl).name.name == entry.name)
+            else {
+                let used: Vec<&str> = unique(uses.iter().map(|(decl, _)| program.leaf(*decl).name.name.as_str()));
+                let declared =
+                    program.leaves.iter().flat_map(|leaves| &leaves.decls).any(|decl| decl.name.name == entry.name);
+                let mut message = if declared {
+                    format!("tree `{tree_name}` does not use leaf `{}`", entry.name)
+                } else {
+                    format!("there is no leaf `{}`", entry.name)
+                };
+                if let Some(close) = did_you_mean(&entry.name, used.iter().copied()) {
+                    message.push_str(&format!("; did you mean `{close}`?"));
+                }
+                errors.push(ScriptError::new(ScriptErrorKind::UnknownLeaf, message, entry.at));
+                continue;
+            };
+            if entry.has_args && !uses.iter().any(|(_, text)| canonical(text) == entry.canonical) {
+                let same: Vec<&str> = unique(
+                    uses.iter().filter(|(d, _)| *d == decl).map(|(_, text)| text.as_str()),
+                );
+                errors.push(ScriptError::new(
+                    ScriptErrorKind::UnknownUse,
+                    format!(
+                        "tree `{tree_name}` has no use `{}`; its uses of `{}` are: {}",
+                        entry.key.trim(),
+                        entry.name,
+                        same.join(", ")
+                    ),
+                    entry.at,
+                ));
+            }
+            if program.leaf(decl).kind == LeafKind::Condition {
+                for (status, at) in &entry.statuses {
+                    if *status == Status::Running {
+                        errors.push(ScriptError::new(
+                            ScriptErrorKind::RunningCondition,
+                            format!("`{}` is a condition, which cannot be Running: use S or F", entry.name),
+                            *at,
+                        ));
+                    }
+                }
+            }
+        }
+
+        let mut covered = HashMap::new();
+        for (decl, text) in &uses {
+            let name = &program.leaf(*decl).name.name;
+            let key = canonical(text);
+            let specific = script.entries.iter().position(|entry| entry.has_args && entry.canonical == key);
+            let bare = || script.entries.iter().position(|entry| !entry.has_args && entry.name == *name);
+            match specific.or_else(bare) {
+                Some(entry) => {
+                    covered.insert(key, entry);
+                }
+                None => {
+                    let hint = if text == name {
+                        format!("`\"{name}\"`")
+                    } else {
+                        format!("`\"{name}\"` or `\"{text}\"`")
+                    };
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::UncoveredLeaf,
+                        format!("tree `{tree_name}` uses `{text}`, which no key of the script covers: add {hint}"),
+                        None,
+                    ));
+                }
+            }
+        }
+
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        Ok(ScriptedLeaves {
+            lists: script.entries.iter().map(|entry| entry.statuses.iter().map(|(s, _)| *s).collect()).collect(),
+            positions: vec![0; script.entries.len()],
+            uses: covered,
+            ticked: Vec::new(),
+            halted: Vec::new(),
+        })
+    }
+
+    /// The record of the tick just run: what was ticked and halted since the last call.
+    pub fn take_record(&mut self, tick: usize, status: Status) -> TickRecord {
+        TickRecord {
+            tick,
+            status,
+            ticked: std::mem::take(&mut self.ticked),
+            halted: std::mem::take(&mut self.halted),
+        }
+    }
+
+    /// The next status for `leaf`, moving its key's list on.
+    fn next(&mut self, leaf: &LeafCall<'_>) -> Status {
+        let text = leaf.text();
+        // A use no key covers cannot come from the tree the script was checked against;
+        // such a leaf fails rather than stopping the run.
+        let status = match self.uses.get(&canonical(&text)) {
+            Some(&entry) => {
+                let list = &self.lists[entry];
+                let status = list[self.positions[entry].min(list.len() - 1)];
+                self.positions[entry] += 1;
+                status
+            }
+            None => Status::Failure,
+        };
+        self.ticked.push((text, status));
+        status
+    }
+}
+
+impl Leaves for ScriptedLeaves {
+    fn condition(&mut self, leaf: LeafCall<'_>) -> bool {
+        // The script was checked to give a condition no `R`.
+        self.next(&leaf) == Status::Success
+    }
+
+    fn action(&mut self, leaf: LeafCall<'_>) -> Status {
+        self.next(&leaf)
+    }
+
+    fn halt(&mut self, leaf: LeafCall<'_>) {
+        self.halted.push(leaf.text());
+    }
+}
+
+/// Runs tree `tree` of `program` against `script` and returns what happened, tick by tick.
+///
+/// ```
+/// # use bt_dsl::interpret::{run_script, Script, Ticks};
+/// # fn demo(program: &bt_dsl::ir::Program) {
+/// let script = Script::parse(r#"{"door_open": ["F", "S"], "open_door": "R"}"#).unwrap();
+/// let records = run_script(program, "Enter", &script, Ticks::UntilDone { max: 10 }).unwrap();
+/// assert_eq!(records.len(), 2);
+/// # }
+/// ```
+///
+/// Errors: a tree of that name that does not exist, or the errors of
+/// [`ScriptedLeaves::new`].
+pub fn run_script(
+    program: &Program,
+    tree: &str,
+    script: &Script,
+    ticks: Ticks,
+) -> Result<Vec<TickRecord>, Vec<ScriptError>> {
+    let Some(index) = program.trees.iter().position(|t| t.name.name == tree) else {
+        let mut message = format!("there is no tree `{tree}`");
+        if let Some(close) = did_you_mean(tree, program.trees.iter().map(|t| t.name.name.as_str())) {
+            message.push_str(&format!("; did you mean `{close}`?"));
+        }
+        return Err(vec![ScriptError::new(ScriptErrorKind::UnknownTree, message, None)]);
+    };
+    let mut leaves = ScriptedLeaves::new(program, index, script)?;
+    let mut interpreter = Interpreter::new(program, index);
+    let mut records = Vec::new();
+    for tick in 1..=ticks.limit() {
+        let status = interpreter.tick(&mut leaves);
+        records.push(leaves.take_record(tick, status));
+        if ticks.stops_after(status) {
+            break;
+        }
+    }
+    Ok(records)
+}
+
+/// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
+/// the order of first use: the declaration and the call text.
+pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
+    fn walk(program: &Program, node: &Node, seen_trees: &mut Vec<usize>, out: &mut Vec<(usize, String)>) {
+        match node {
+            Node::Leaf { decl, args, .. } => {
+                let text = call_text(&program.leaf(*decl).name.name, args);
+                if !out.iter().any(|(_, seen)| *seen == text) {
+                    out.push((*decl, text));
+                }
+            }
+            // Each tree is walked once: every use of it has the same leaf uses, and a
+            // hand-built program with a cycle still terminates.
+            Node::Subtree { tree, .. } => {
+                if !seen_trees.contains(tree) {
+                    seen_trees.push(*tree);
+                    walk(program, &program.trees[*tree].root, seen_trees, out);
+                }
+            }
+            _ => node.children().iter().for_each(|child| walk(program, child, seen_trees, out)),
+        }
+    }
+    let mut out = Vec::new();
+    walk(program, &program.trees[tree].root, &mut vec![tree], &mut out);
+    out
+}
+
+fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut out: Vec<&str> = Vec::new();
+    for item in items {
+        if !out.contains(&item) {
+            out.push(item);
+        }
+    }
+    out
+}
