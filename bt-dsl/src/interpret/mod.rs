@@ -18,7 +18,7 @@ mod trace;
 mod tests;
 
 pub use script::{Script, ScriptError, ScriptErrorKind};
-pub use scripted::{ScriptedLeaves, Ticks, TickRecord, run_script};
+pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
 
 use std::fmt;
@@ -52,7 +52,11 @@ impl Status {
 
     /// `Success` for `true`, `Failure` for `false`: how a condition's answer becomes a status.
     pub const fn from_bool(holds: bool) -> Status {
-        if holds { Status::Success } else { Status::Failure }
+        if holds {
+            Status::Success
+        } else {
+            Status::Failure
+        }
     }
 
     /// Whether the status is Success or Failure.
@@ -195,9 +199,17 @@ impl NodeState {
     fn new(program: &Program, node: &Node) -> NodeState {
         let children = match node {
             Node::Subtree { tree, .. } => vec![NodeState::new(program, &program.trees[*tree].root)],
-            _ => node.children().iter().map(|child| NodeState::new(program, child)).collect(),
+            _ => node
+                .children()
+                .iter()
+                .map(|child| NodeState::new(program, child))
+                .collect(),
         };
-        NodeState { running: false, counter: 0, children }
+        NodeState {
+            running: false,
+            counter: 0,
+            children,
+        }
     }
 }
 
@@ -216,7 +228,11 @@ impl<'p> Interpreter<'p> {
     /// When `tree` is not an index into `program.trees`.
     pub fn new(program: &'p Program, tree: usize) -> Self {
         let state = NodeState::new(program, &program.trees[tree].root);
-        Interpreter { program, tree, state }
+        Interpreter {
+            program,
+            tree,
+            state,
+        }
     }
 
     /// The program being run.
@@ -241,7 +257,11 @@ impl<'p> Interpreter<'p> {
 
     /// Ticks the tree once, reporting every node ticked and halted to `observer`.
     pub fn tick_with(&mut self, leaves: &mut impl Leaves, observer: &mut impl Observer) -> Status {
-        let mut run = Run { program: self.program, leaves, observer };
+        let mut run = Run {
+            program: self.program,
+            leaves,
+            observer,
+        };
         run.tick(&self.program.trees[self.tree].root, &mut self.state, 0)
     }
 
@@ -253,7 +273,11 @@ impl<'p> Interpreter<'p> {
 
     /// Halts the tree like [`Interpreter::halt`], reporting the halted nodes to `observer`.
     pub fn halt_with(&mut self, leaves: &mut impl Leaves, observer: &mut impl Observer) {
-        let mut run = Run { program: self.program, leaves, observer };
+        let mut run = Run {
+            program: self.program,
+            leaves,
+            observer,
+        };
         run.halt(&self.program.trees[self.tree].root, &mut self.state, 0);
     }
 }
@@ -276,15 +300,17 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                     LeafKind::Action => self.leaves.action(call),
                 }
             }
-            Node::Sequence { memory, children, .. } => {
-                self.sequence(children, *memory, Status::Success, state, depth)
-            }
-            Node::Fallback { memory, children, .. } => {
-                self.sequence(children, *memory, Status::Failure, state, depth)
-            }
-            Node::Parallel { threshold, children, .. } => {
-                self.parallel(children, *threshold, state, depth)
-            }
+            Node::Sequence {
+                memory, children, ..
+            } => self.sequence(children, *memory, Status::Success, state, depth),
+            Node::Fallback {
+                memory, children, ..
+            } => self.sequence(children, *memory, Status::Failure, state, depth),
+            Node::Parallel {
+                threshold,
+                children,
+                ..
+            } => self.parallel(children, *threshold, state, depth),
             Node::Decorator { kind, child, .. } => {
                 let status = self.tick(child, &mut state.children[0], depth + 1);
                 match (kind, status) {
@@ -297,9 +323,11 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                     (Decorator::Repeat(n), status) => again(status, Status::Success, *n, state),
                 }
             }
-            Node::Subtree { tree, .. } => {
-                self.tick(&self.program.trees[*tree].root, &mut state.children[0], depth + 1)
-            }
+            Node::Subtree { tree, .. } => self.tick(
+                &self.program.trees[*tree].root,
+                &mut state.children[0],
+                depth + 1,
+            ),
         };
         state.running = status == Status::Running;
         if !state.running {
@@ -341,7 +369,13 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
         go_on
     }
 
-    fn parallel(&mut self, children: &'a [Node], threshold: usize, state: &mut NodeState, depth: usize) -> Status {
+    fn parallel(
+        &mut self,
+        children: &'a [Node],
+        threshold: usize,
+        state: &mut NodeState,
+        depth: usize,
+    ) -> Status {
         let (mut succeeded, mut failed) = (0, 0);
         for (child, child_state) in children.iter().zip(&mut state.children) {
             match self.tick(child, child_state, depth + 1) {
@@ -379,7 +413,11 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                 }
             }
             Node::Subtree { tree, .. } => {
-                self.halt(&self.program.trees[*tree].root, &mut state.children[0], depth + 1);
+                self.halt(
+                    &self.program.trees[*tree].root,
+                    &mut state.children[0],
+                    depth + 1,
+                );
             }
             _ => {
                 for (child, child_state) in node.children().iter().zip(&mut state.children) {
@@ -395,7 +433,12 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
     }
 
     fn call(&self, node: &'a Node, decl: usize, args: &'a [Arg]) -> LeafCall<'a> {
-        LeafCall { decl: self.program.leaf(decl), index: decl, args, node }
+        LeafCall {
+            decl: self.program.leaf(decl),
+            index: decl,
+            args,
+            node,
+        }
     }
 }
 
@@ -407,5 +450,9 @@ fn again(status: Status, again_on: Status, n: u32, state: &mut NodeState) -> Sta
         return status;
     }
     state.counter += 1;
-    if state.counter < n { Status::Running } else { status }
+    if state.counter < n {
+        Status::Running
+    } else {
+        status
+    }
 }

@@ -83,8 +83,16 @@ pub struct ScriptError {
 }
 
 impl ScriptError {
-    pub(super) fn new(kind: ScriptErrorKind, message: impl Into<String>, at: Option<(usize, usize)>) -> Self {
-        ScriptError { kind, message: message.into(), at }
+    pub(super) fn new(
+        kind: ScriptErrorKind,
+        message: impl Into<String>,
+        at: Option<(usize, usize)>,
+    ) -> Self {
+        ScriptError {
+            kind,
+            message: message.into(),
+            at,
+        }
     }
 }
 
@@ -114,13 +122,18 @@ impl Script {
             let Some((name, canonical, has_args)) = parse_key(&key) else {
                 errors.push(ScriptError::new(
                     ScriptErrorKind::BadKey,
-                    format!("`{key}` is not a leaf name, or a leaf name with arguments in parentheses"),
+                    format!(
+                        "`{key}` is not a leaf name, or a leaf name with arguments in parentheses"
+                    ),
                     at,
                 ));
                 continue;
             };
             if let Some(first) = entries.iter().find(|entry| entry.canonical == canonical) {
-                let first_at = first.at.map(|(l, c)| format!(" (first at {l}:{c})")).unwrap_or_default();
+                let first_at = first
+                    .at
+                    .map(|(l, c)| format!(" (first at {l}:{c})"))
+                    .unwrap_or_default();
                 errors.push(ScriptError::new(
                     ScriptErrorKind::DuplicateKey,
                     format!("`{key}` is given twice{first_at}"),
@@ -158,7 +171,11 @@ impl Script {
                 statuses: parsed,
             });
         }
-        if errors.is_empty() { Ok(Script { entries }) } else { Err(errors) }
+        if errors.is_empty() {
+            Ok(Script { entries })
+        } else {
+            Err(errors)
+        }
     }
 
     /// The keys, in the order written.
@@ -180,10 +197,16 @@ fn parse_status(text: &str) -> Option<Status> {
 /// `name` or `name(args)`: the name, the canonical key and whether it has arguments.
 fn parse_key(key: &str) -> Option<(String, String, bool)> {
     let (name, args) = match key.split_once('(') {
-        Some((name, rest)) => (name.trim(), Some(canonical(rest.trim_end().strip_suffix(')')?))),
+        Some((name, rest)) => (
+            name.trim(),
+            Some(canonical(rest.trim_end().strip_suffix(')')?)),
+        ),
         None => (key.trim(), None),
     };
-    let identifier = name.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_')
+    let identifier = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_alphabetic() || c == '_')
         && name.chars().all(|c| c.is_alphanumeric() || c == '_');
     if !identifier {
         return None;
@@ -227,7 +250,9 @@ pub(super) fn canonical(text: &str) -> String {
 /// Where a string read from `json` starts (its opening quote), when it was read
 /// without escapes and so borrows from the text.
 fn position(json: &str, text: &Cow<'_, str>) -> Option<(usize, usize)> {
-    let Cow::Borrowed(text) = text else { return None };
+    let Cow::Borrowed(text) = text else {
+        return None;
+    };
     let offset = (text.as_ptr() as usize).checked_sub(json.as_ptr() as usize)?;
     (offset <= json.len()).then(|| line_col(json, offset.saturating_sub(1)))
 }
@@ -237,7 +262,11 @@ fn json_error(error: &serde_json::Error) -> ScriptError {
     let suffix = format!(" at line {} column {}", error.line(), error.column());
     let message = message.strip_suffix(&suffix).unwrap_or(&message).to_owned();
     let at = (error.line() > 0).then(|| (error.line(), error.column()));
-    ScriptError::new(ScriptErrorKind::Json, format!("invalid script: {message}"), at)
+    ScriptError::new(
+        ScriptErrorKind::Json,
+        format!("invalid script: {message}"),
+        at,
+    )
 }
 
 /// The script as read: keys and their status strings, in order, duplicates kept.

@@ -3,7 +3,9 @@
 use std::collections::HashMap;
 
 use super::script::canonical;
-use super::{Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text};
+use super::{
+    Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text,
+};
 use crate::ast::LeafKind;
 use crate::ir::{Node, Program};
 use crate::names::did_you_mean;
@@ -27,7 +29,8 @@ impl TickRecord {
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
         let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
-        let list = |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
+        let list =
+            |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
         format!(
             r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}}}"#,
@@ -92,11 +95,19 @@ impl ScriptedLeaves {
         let tree_name = &program.trees[tree].name.name;
 
         for entry in &script.entries {
-            let Some(&(decl, _)) = uses.iter().find(|(decl, _)| program.leaf(*decl).name.name == entry.name)
+            let Some(&(decl, _)) = uses
+                .iter()
+                .find(|(decl, _)| program.leaf(*decl).name.name == entry.name)
             else {
-                let used: Vec<&str> = unique(uses.iter().map(|(decl, _)| program.leaf(*decl).name.name.as_str()));
-                let declared =
-                    program.leaves.iter().flat_map(|leaves| &leaves.decls).any(|decl| decl.name.name == entry.name);
+                let used: Vec<&str> = unique(
+                    uses.iter()
+                        .map(|(decl, _)| program.leaf(*decl).name.name.as_str()),
+                );
+                let declared = program
+                    .leaves
+                    .iter()
+                    .flat_map(|leaves| &leaves.decls)
+                    .any(|decl| decl.name.name == entry.name);
                 let mut message = if declared {
                     format!("tree `{tree_name}` does not use leaf `{}`", entry.name)
                 } else {
@@ -105,12 +116,22 @@ impl ScriptedLeaves {
                 if let Some(close) = did_you_mean(&entry.name, used.iter().copied()) {
                     message.push_str(&format!("; did you mean `{close}`?"));
                 }
-                errors.push(ScriptError::new(ScriptErrorKind::UnknownLeaf, message, entry.at));
+                errors.push(ScriptError::new(
+                    ScriptErrorKind::UnknownLeaf,
+                    message,
+                    entry.at,
+                ));
                 continue;
             };
-            if entry.has_args && !uses.iter().any(|(_, text)| canonical(text) == entry.canonical) {
+            if entry.has_args
+                && !uses
+                    .iter()
+                    .any(|(_, text)| canonical(text) == entry.canonical)
+            {
                 let same: Vec<&str> = unique(
-                    uses.iter().filter(|(d, _)| *d == decl).map(|(_, text)| text.as_str()),
+                    uses.iter()
+                        .filter(|(d, _)| *d == decl)
+                        .map(|(_, text)| text.as_str()),
                 );
                 errors.push(ScriptError::new(
                     ScriptErrorKind::UnknownUse,
@@ -128,7 +149,10 @@ impl ScriptedLeaves {
                     if *status == Status::Running {
                         errors.push(ScriptError::new(
                             ScriptErrorKind::RunningCondition,
-                            format!("`{}` is a condition, which cannot be Running: use S or F", entry.name),
+                            format!(
+                                "`{}` is a condition, which cannot be Running: use S or F",
+                                entry.name
+                            ),
                             *at,
                         ));
                     }
@@ -140,8 +164,16 @@ impl ScriptedLeaves {
         for (decl, text) in &uses {
             let name = &program.leaf(*decl).name.name;
             let key = canonical(text);
-            let specific = script.entries.iter().position(|entry| entry.has_args && entry.canonical == key);
-            let bare = || script.entries.iter().position(|entry| !entry.has_args && entry.name == *name);
+            let specific = script
+                .entries
+                .iter()
+                .position(|entry| entry.has_args && entry.canonical == key);
+            let bare = || {
+                script
+                    .entries
+                    .iter()
+                    .position(|entry| !entry.has_args && entry.name == *name)
+            };
             match specific.or_else(bare) {
                 Some(entry) => {
                     covered.insert(key, entry);
@@ -165,7 +197,11 @@ impl ScriptedLeaves {
             return Err(errors);
         }
         Ok(ScriptedLeaves {
-            lists: script.entries.iter().map(|entry| entry.statuses.iter().map(|(s, _)| *s).collect()).collect(),
+            lists: script
+                .entries
+                .iter()
+                .map(|entry| entry.statuses.iter().map(|(s, _)| *s).collect())
+                .collect(),
             positions: vec![0; script.entries.len()],
             uses: covered,
             ticked: Vec::new(),
@@ -238,10 +274,15 @@ pub fn run_script(
 ) -> Result<Vec<TickRecord>, Vec<ScriptError>> {
     let Some(index) = program.trees.iter().position(|t| t.name.name == tree) else {
         let mut message = format!("there is no tree `{tree}`");
-        if let Some(close) = did_you_mean(tree, program.trees.iter().map(|t| t.name.name.as_str())) {
+        if let Some(close) = did_you_mean(tree, program.trees.iter().map(|t| t.name.name.as_str()))
+        {
             message.push_str(&format!("; did you mean `{close}`?"));
         }
-        return Err(vec![ScriptError::new(ScriptErrorKind::UnknownTree, message, None)]);
+        return Err(vec![ScriptError::new(
+            ScriptErrorKind::UnknownTree,
+            message,
+            None,
+        )]);
     };
     let mut leaves = ScriptedLeaves::new(program, index, script)?;
     let mut interpreter = Interpreter::new(program, index);
@@ -259,7 +300,12 @@ pub fn run_script(
 /// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
 /// the order of first use: the declaration and the call text.
 pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
-    fn walk(program: &Program, node: &Node, seen_trees: &mut Vec<usize>, out: &mut Vec<(usize, String)>) {
+    fn walk(
+        program: &Program,
+        node: &Node,
+        seen_trees: &mut Vec<usize>,
+        out: &mut Vec<(usize, String)>,
+    ) {
         match node {
             Node::Leaf { decl, args, .. } => {
                 let text = call_text(&program.leaf(*decl).name.name, args);
@@ -275,11 +321,19 @@ pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> 
                     walk(program, &program.trees[*tree].root, seen_trees, out);
                 }
             }
-            _ => node.children().iter().for_each(|child| walk(program, child, seen_trees, out)),
+            _ => node
+                .children()
+                .iter()
+                .for_each(|child| walk(program, child, seen_trees, out)),
         }
     }
     let mut out = Vec::new();
-    walk(program, &program.trees[tree].root, &mut vec![tree], &mut out);
+    walk(
+        program,
+        &program.trees[tree].root,
+        &mut vec![tree],
+        &mut out,
+    );
     out
 }
 

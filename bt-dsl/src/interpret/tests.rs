@@ -6,7 +6,10 @@ use crate::ast::{ArgKind, Ident, TypeText};
 use crate::ir;
 
 fn ident(name: &str) -> Ident {
-    Ident { name: name.to_owned(), span: 0..0 }
+    Ident {
+        name: name.to_owned(),
+        span: 0..0,
+    }
 }
 
 /// A program with the leaves `decls` (a trailing `?` makes a condition, `(T)` one
@@ -21,54 +24,107 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
             };
             let (name, params) = match decl.split_once('(') {
                 Some((name, ty)) => {
-                    let ty = TypeText { text: ty.trim_end_matches(')').to_owned(), span: 0..0 };
+                    let ty = TypeText {
+                        text: ty.trim_end_matches(')').to_owned(),
+                        span: 0..0,
+                    };
                     (name, vec![(ident("p"), ty)])
                 }
                 None => (decl, Vec::new()),
             };
-            ir::LeafDecl { kind, name: ident(name), params, span: 0..0 }
+            ir::LeafDecl {
+                kind,
+                name: ident(name),
+                params,
+                span: 0..0,
+            }
         })
         .collect();
     Program {
-        leaves: Some(ir::Leaves { vis: None, name: ident("Robot"), decls }),
+        leaves: Some(ir::Leaves {
+            vis: None,
+            name: ident("Robot"),
+            decls,
+        }),
         trees: trees
             .into_iter()
-            .map(|(name, root)| ir::Tree { vis: None, name: ident(name), root, span: 0..0 })
+            .map(|(name, root)| ir::Tree {
+                vis: None,
+                name: ident(name),
+                root,
+                span: 0..0,
+            })
             .collect(),
     }
 }
 
 fn leaf(decl: usize) -> Node {
-    Node::Leaf { decl, args: Vec::new(), span: 0..0 }
+    Node::Leaf {
+        decl,
+        args: Vec::new(),
+        span: 0..0,
+    }
 }
 
 fn leaf_with(decl: usize, arg: &str) -> Node {
-    let arg = Arg { kind: ArgKind::Path, text: arg.to_owned(), span: 0..0 };
-    Node::Leaf { decl, args: vec![arg], span: 0..0 }
+    let arg = Arg {
+        kind: ArgKind::Path,
+        text: arg.to_owned(),
+        span: 0..0,
+    };
+    Node::Leaf {
+        decl,
+        args: vec![arg],
+        span: 0..0,
+    }
 }
 
 fn seq(children: Vec<Node>) -> Node {
-    Node::Sequence { memory: false, children, span: 0..0 }
+    Node::Sequence {
+        memory: false,
+        children,
+        span: 0..0,
+    }
 }
 
 fn seq_mem(children: Vec<Node>) -> Node {
-    Node::Sequence { memory: true, children, span: 0..0 }
+    Node::Sequence {
+        memory: true,
+        children,
+        span: 0..0,
+    }
 }
 
 fn fb(children: Vec<Node>) -> Node {
-    Node::Fallback { memory: false, children, span: 0..0 }
+    Node::Fallback {
+        memory: false,
+        children,
+        span: 0..0,
+    }
 }
 
 fn fb_mem(children: Vec<Node>) -> Node {
-    Node::Fallback { memory: true, children, span: 0..0 }
+    Node::Fallback {
+        memory: true,
+        children,
+        span: 0..0,
+    }
 }
 
 fn par(threshold: usize, children: Vec<Node>) -> Node {
-    Node::Parallel { threshold, children, span: 0..0 }
+    Node::Parallel {
+        threshold,
+        children,
+        span: 0..0,
+    }
 }
 
 fn dec(kind: Decorator, child: Node) -> Node {
-    Node::Decorator { kind, child: Box::new(child), span: 0..0 }
+    Node::Decorator {
+        kind,
+        child: Box::new(child),
+        span: 0..0,
+    }
 }
 
 fn sub(tree: usize) -> Node {
@@ -80,8 +136,11 @@ fn show(records: &[TickRecord]) -> Vec<String> {
     records
         .iter()
         .map(|record| {
-            let mut parts: Vec<String> =
-                record.ticked.iter().map(|(text, status)| format!("{text}:{}", status.letter())).collect();
+            let mut parts: Vec<String> = record
+                .ticked
+                .iter()
+                .map(|(text, status)| format!("{text}:{}", status.letter()))
+                .collect();
             parts.extend(record.halted.iter().map(|text| format!("halt:{text}")));
             parts.push(format!("=> {}", record.status.letter()));
             parts.join(" ")
@@ -107,7 +166,11 @@ fn pick_and_place() -> Program {
         "pick_object",
         "place_object",
     ];
-    let root = seq(vec![fb(vec![leaf(0), leaf(3)]), fb(vec![leaf(1), leaf(4)]), fb(vec![leaf(2), leaf(5)])]);
+    let root = seq(vec![
+        fb(vec![leaf(0), leaf(3)]),
+        fb(vec![leaf(1), leaf(4)]),
+        fb(vec![leaf(2), leaf(5)]),
+    ]);
     program(&decls, vec![("PickAndPlace", root)])
 }
 
@@ -123,7 +186,13 @@ fn worked_example_of_the_reference() {
     }"#;
     let program = pick_and_place();
     let script = Script::parse(script).unwrap();
-    let records = run_script(&program, "PickAndPlace", &script, Ticks::UntilDone { max: 100 }).unwrap();
+    let records = run_script(
+        &program,
+        "PickAndPlace",
+        &script,
+        Ticks::UntilDone { max: 100 },
+    )
+    .unwrap();
     assert_eq!(
         show(&records),
         [
@@ -144,19 +213,33 @@ fn worked_example_of_the_reference() {
 
 #[test]
 fn sequence_halts_later_running_children_left_to_right() {
-    let program = program(&["c?", "a", "b"], vec![("T", seq(vec![leaf(0), par(2, vec![leaf(1), leaf(2)])]))]);
+    let program = program(
+        &["c?", "a", "b"],
+        vec![("T", seq(vec![leaf(0), par(2, vec![leaf(1), leaf(2)])]))],
+    );
     assert_eq!(
         run(&program, r#"{"c": ["S", "F", "S"], "a": "R", "b": "R"}"#, 3),
-        ["c:S a:R b:R => R", "c:F halt:a halt:b => F", "c:S a:R b:R => R"]
+        [
+            "c:S a:R b:R => R",
+            "c:F halt:a halt:b => F",
+            "c:S a:R b:R => R"
+        ]
     );
 }
 
 #[test]
 fn sequence_halts_nothing_that_is_not_running() {
-    let program = program(&["c?", "a", "b"], vec![("T", seq(vec![leaf(0), leaf(1), leaf(2)]))]);
+    let program = program(
+        &["c?", "a", "b"],
+        vec![("T", seq(vec![leaf(0), leaf(1), leaf(2)]))],
+    );
     // `a` finished on tick 2, `b` was never Running: nothing to halt on tick 3.
     assert_eq!(
-        run(&program, r#"{"c": ["S", "S", "F"], "a": ["R", "S"], "b": "F"}"#, 3),
+        run(
+            &program,
+            r#"{"c": ["S", "S", "F"], "a": ["R", "S"], "b": "F"}"#,
+            3
+        ),
         ["c:S a:R => R", "c:S a:S b:F => F", "c:F => F"]
     );
 }
@@ -165,8 +248,17 @@ fn sequence_halts_nothing_that_is_not_running() {
 fn fallback_halts_a_running_action_when_a_condition_starts_to_hold() {
     let program = program(&["c?", "a"], vec![("T", fb(vec![leaf(0), leaf(1)]))]);
     assert_eq!(
-        run(&program, r#"{"c": ["F", "F", "S", "F"], "a": ["R", "R", "R", "F"]}"#, 4),
-        ["c:F a:R => R", "c:F a:R => R", "c:S halt:a => S", "c:F a:R => R"]
+        run(
+            &program,
+            r#"{"c": ["F", "F", "S", "F"], "a": ["R", "R", "R", "F"]}"#,
+            4
+        ),
+        [
+            "c:F a:R => R",
+            "c:F a:R => R",
+            "c:S halt:a => S",
+            "c:F a:R => R"
+        ]
     );
 }
 
@@ -175,7 +267,13 @@ fn sequence_with_memory_resumes_at_the_running_child() {
     let program = program(&["a", "b"], vec![("T", seq_mem(vec![leaf(0), leaf(1)]))]);
     assert_eq!(
         run(&program, r#"{"a": "S", "b": ["R", "R", "S", "F"]}"#, 5),
-        ["a:S b:R => R", "b:R => R", "b:S => S", "a:S b:F => F", "a:S b:F => F"]
+        [
+            "a:S b:R => R",
+            "b:R => R",
+            "b:S => S",
+            "a:S b:F => F",
+            "a:S b:F => F"
+        ]
     );
 }
 
@@ -190,7 +288,10 @@ fn fallback_with_memory_resumes_at_the_running_child() {
 
 #[test]
 fn halting_a_memory_node_forgets_where_it_was() {
-    let program = program(&["c?", "a", "b"], vec![("T", fb(vec![leaf(0), seq_mem(vec![leaf(1), leaf(2)])]))]);
+    let program = program(
+        &["c?", "a", "b"],
+        vec![("T", fb(vec![leaf(0), seq_mem(vec![leaf(1), leaf(2)])]))],
+    );
     assert_eq!(
         run(&program, r#"{"c": ["F", "S", "F"], "a": "S", "b": "R"}"#, 3),
         ["c:F a:S b:R => R", "c:S halt:b => S", "c:F a:S b:R => R"]
@@ -208,7 +309,10 @@ fn parallel_ticks_every_child_and_halts_the_running_ones_when_done() {
 
 #[test]
 fn parallel_fails_when_more_than_n_minus_m_failed() {
-    let program = program(&["a", "b", "c"], vec![("T", par(2, vec![leaf(0), leaf(1), leaf(2)]))]);
+    let program = program(
+        &["a", "b", "c"],
+        vec![("T", par(2, vec![leaf(0), leaf(1), leaf(2)]))],
+    );
     assert_eq!(
         run(&program, r#"{"a": "F", "b": ["R", "F"], "c": "R"}"#, 2),
         ["a:F b:R c:R => R", "a:F b:F c:R halt:c => F"]
@@ -219,7 +323,11 @@ fn parallel_fails_when_more_than_n_minus_m_failed() {
 fn parallel_re_ticks_children_that_finished() {
     let program = program(&["a", "b"], vec![("T", par(2, vec![leaf(0), leaf(1)]))]);
     assert_eq!(
-        run(&program, r#"{"a": ["S", "R", "S"], "b": ["R", "R", "S"]}"#, 3),
+        run(
+            &program,
+            r#"{"a": ["S", "R", "S"], "b": ["R", "R", "S"]}"#,
+            3
+        ),
         ["a:S b:R => R", "a:R b:R => R", "a:S b:S => S"]
     );
 }
@@ -236,15 +344,28 @@ fn invert_and_force_map_finished_results_and_pass_running() {
     )];
     let program = program(&["c?", "a", "b"], trees);
     assert_eq!(
-        run(&program, r#"{"c": ["F", "F", "S"], "a": ["R", "F"], "b": ["R"]}"#, 3),
+        run(
+            &program,
+            r#"{"c": ["F", "F", "S"], "a": ["R", "F"], "b": ["R"]}"#,
+            3
+        ),
         ["c:F a:R => R", "c:F a:F b:R => R", "c:S halt:b => F"]
     );
     let program = pick_and_place_free(Decorator::ForceFailure);
-    assert_eq!(run(&program, r#"{"a": ["S", "F"]}"#, 2), ["a:S => F", "a:F => F"]);
+    assert_eq!(
+        run(&program, r#"{"a": ["S", "F"]}"#, 2),
+        ["a:S => F", "a:F => F"]
+    );
     let program = pick_and_place_free(Decorator::ForceSuccess);
-    assert_eq!(run(&program, r#"{"a": ["S", "F"]}"#, 2), ["a:S => S", "a:F => S"]);
+    assert_eq!(
+        run(&program, r#"{"a": ["S", "F"]}"#, 2),
+        ["a:S => S", "a:F => S"]
+    );
     let program = pick_and_place_free(Decorator::Invert);
-    assert_eq!(run(&program, r#"{"a": ["S", "F", "R"]}"#, 3), ["a:S => F", "a:F => S", "a:R => R"]);
+    assert_eq!(
+        run(&program, r#"{"a": ["S", "F", "R"]}"#, 3),
+        ["a:S => F", "a:F => S", "a:R => R"]
+    );
 }
 
 /// One action under one decorator.
@@ -255,7 +376,10 @@ fn pick_and_place_free(kind: Decorator) -> Program {
 #[test]
 fn retry_makes_one_attempt_per_tick() {
     let program = pick_and_place_free(Decorator::Retry(3));
-    assert_eq!(run(&program, r#"{"a": ["F", "F", "S"]}"#, 3), ["a:F => R", "a:F => R", "a:S => S"]);
+    assert_eq!(
+        run(&program, r#"{"a": ["F", "F", "S"]}"#, 3),
+        ["a:F => R", "a:F => R", "a:S => S"]
+    );
     let program = pick_and_place_free(Decorator::Retry(2));
     // Running keeps the count; the second failed attempt fails; then it starts afresh.
     assert_eq!(
@@ -302,7 +426,10 @@ fn each_subtree_use_has_its_own_state() {
 
 #[test]
 fn halting_the_tree_halts_each_running_leaf_once_left_to_right() {
-    let program = program(&["a", "b", "c?"], vec![("T", par(2, vec![leaf(0), leaf(2), leaf(1)]))]);
+    let program = program(
+        &["a", "b", "c?"],
+        vec![("T", par(2, vec![leaf(0), leaf(2), leaf(1)]))],
+    );
     let script = Script::parse(r#"{"a": "R", "b": "R", "c": "S"}"#).unwrap();
     let mut leaves = ScriptedLeaves::new(&program, 0, &script).unwrap();
     let mut interpreter = Interpreter::new(&program, 0);
@@ -338,7 +465,12 @@ fn trace_draws_the_tick_as_a_tree() {
 // Scripts.
 
 fn grasp_program() -> Program {
-    let root = fb(vec![leaf_with(0, "Hand::Right"), leaf_with(0, "Hand::Left"), leaf(1), leaf(1)]);
+    let root = fb(vec![
+        leaf_with(0, "Hand::Right"),
+        leaf_with(0, "Hand::Left"),
+        leaf(1),
+        leaf(1),
+    ]);
     program(&["grasp(Hand)", "ready?"], vec![("Grasp", root)])
 }
 
@@ -346,7 +478,10 @@ fn errors(program: &Program, json: &str) -> Vec<(ScriptErrorKind, String)> {
     let result = Script::parse(json).and_then(|script| ScriptedLeaves::new(program, 0, &script));
     match result {
         Ok(_) => Vec::new(),
-        Err(errors) => errors.into_iter().map(|error| (error.kind, error.to_string())).collect(),
+        Err(errors) => errors
+            .into_iter()
+            .map(|error| (error.kind, error.to_string()))
+            .collect(),
     }
 }
 
@@ -355,7 +490,8 @@ fn a_key_with_arguments_takes_precedence_and_uses_of_a_key_share_its_list() {
     let program = grasp_program();
     // Both uses of `ready` share one list; `grasp(Hand::Left)` has its own, the other
     // use of `grasp` follows the bare key. Whitespace and case do not matter.
-    let json = r#"{"grasp": "F", "grasp( Hand :: Left )": ["r", "failure"], "ready": ["F", "S", "F"]}"#;
+    let json =
+        r#"{"grasp": "F", "grasp( Hand :: Left )": ["r", "failure"], "ready": ["F", "S", "F"]}"#;
     assert_eq!(
         run(&program, json, 3),
         [
@@ -370,7 +506,11 @@ fn a_key_with_arguments_takes_precedence_and_uses_of_a_key_share_its_list() {
 fn a_halted_leaf_continues_its_list_where_it_was() {
     let program = program(&["c?", "a"], vec![("T", fb(vec![leaf(0), leaf(1)]))]);
     assert_eq!(
-        run(&program, r#"{"c": ["F", "S", "F"], "a": ["R", "R", "S"]}"#, 3),
+        run(
+            &program,
+            r#"{"c": ["F", "S", "F"], "a": ["R", "R", "S"]}"#,
+            3
+        ),
         ["c:F a:R => R", "c:S halt:a => S", "c:F a:R => R"]
     );
 }
@@ -380,12 +520,26 @@ fn malformed_json_is_reported_with_its_position() {
     let found = errors(&grasp_program(), "{\n  \"grasp\": [\"F\",]\n}");
     assert_eq!(found.len(), 1);
     assert_eq!(found[0].0, ScriptErrorKind::Json);
-    assert!(found[0].1.starts_with("2:17: invalid script: trailing comma"), "{}", found[0].1);
+    assert!(
+        found[0]
+            .1
+            .starts_with("2:17: invalid script: trailing comma"),
+        "{}",
+        found[0].1
+    );
     let found = errors(&grasp_program(), r#"["F"]"#);
     assert_eq!(found[0].0, ScriptErrorKind::Json);
-    assert!(found[0].1.contains("expected an object mapping leaf names"), "{}", found[0].1);
+    assert!(
+        found[0].1.contains("expected an object mapping leaf names"),
+        "{}",
+        found[0].1
+    );
     let found = errors(&grasp_program(), r#"{"grasp": [1]}"#);
-    assert!(found[0].1.contains("expected a status: S, F or R"), "{}", found[0].1);
+    assert!(
+        found[0].1.contains("expected a status: S, F or R"),
+        "{}",
+        found[0].1
+    );
 }
 
 #[test]
@@ -395,14 +549,24 @@ fn script_errors_are_all_reported_with_positions() {
     assert_eq!(
         errors(&program, json),
         [
-            (ScriptErrorKind::UnknownStatus, "2:18: `maybe` is not a status: use S, F, R (or success, failure, running)".to_owned()),
-            (ScriptErrorKind::EmptyList, "5:3: `grasp(Hand::Top)` has no statuses: give at least one of S, F, R".to_owned()),
+            (
+                ScriptErrorKind::UnknownStatus,
+                "2:18: `maybe` is not a status: use S, F, R (or success, failure, running)"
+                    .to_owned()
+            ),
+            (
+                ScriptErrorKind::EmptyList,
+                "5:3: `grasp(Hand::Top)` has no statuses: give at least one of S, F, R".to_owned()
+            ),
         ]
     );
     let json = "{\n  \"grasp\": \"S\",\n  \"ready\": [\"S\", \"R\"],\n  \"grsp\": \"S\",\n  \"grasp(Hand::Top)\": \"F\",\n  \"ready \": \"S\"\n}";
     assert_eq!(
         errors(&program, json),
-        [(ScriptErrorKind::DuplicateKey, "6:3: `ready ` is given twice (first at 3:3)".to_owned())]
+        [(
+            ScriptErrorKind::DuplicateKey,
+            "6:3: `ready ` is given twice (first at 3:3)".to_owned()
+        )]
     );
     let json = "{\n  \"grasp\": \"S\",\n  \"ready\": [\"S\", \"R\"],\n  \"grsp\": \"S\",\n  \"grasp(Hand::Top)\": \"F\"\n}";
     assert_eq!(
@@ -443,11 +607,18 @@ fn a_key_for_a_leaf_of_another_tree_is_an_error() {
     let program = program(&["a", "b"], vec![("T", leaf(0)), ("U", leaf(1))]);
     assert_eq!(
         errors(&program, r#"{"a": "S", "b": "S"}"#),
-        [(ScriptErrorKind::UnknownLeaf, "1:12: tree `T` does not use leaf `b`; did you mean `a`?".to_owned())]
+        [(
+            ScriptErrorKind::UnknownLeaf,
+            "1:12: tree `T` does not use leaf `b`; did you mean `a`?".to_owned()
+        )]
     );
     assert_eq!(
         errors(&program, r#"{"a": "S", "a b": "S"}"#),
-        [(ScriptErrorKind::BadKey, "1:12: `a b` is not a leaf name, or a leaf name with arguments in parentheses".to_owned())]
+        [(
+            ScriptErrorKind::BadKey,
+            "1:12: `a b` is not a leaf name, or a leaf name with arguments in parentheses"
+                .to_owned()
+        )]
     );
 }
 
@@ -456,13 +627,22 @@ fn an_unknown_tree_gets_a_suggestion() {
     let program = pick_and_place();
     let script = Script::parse(r#"{"object_close": "S"}"#).unwrap();
     let error = run_script(&program, "PickAndPlce", &script, Ticks::Exactly(1)).unwrap_err();
-    assert_eq!(error[0].to_string(), "there is no tree `PickAndPlce`; did you mean `PickAndPlace`?");
+    assert_eq!(
+        error[0].to_string(),
+        "there is no tree `PickAndPlce`; did you mean `PickAndPlace`?"
+    );
 }
 
 #[test]
 fn keys_are_matched_ignoring_whitespace_outside_literals() {
-    assert_eq!(script::canonical(" say( \"a  b\" , 'c' ) "), "say(\"a  b\",'c')");
-    assert_eq!(script::canonical("say(\"a \\\" b\" , x)"), "say(\"a \\\" b\",x)");
+    assert_eq!(
+        script::canonical(" say( \"a  b\" , 'c' ) "),
+        "say(\"a  b\",'c')"
+    );
+    assert_eq!(
+        script::canonical("say(\"a \\\" b\" , x)"),
+        "say(\"a \\\" b\",x)"
+    );
 }
 
 mod properties {
@@ -515,8 +695,16 @@ mod properties {
 
     /// A script giving every leaf a random list (conditions get no `R`).
     fn script() -> impl Strategy<Value = String> {
-        let list = |letters: &'static [&'static str]| prop::collection::vec(prop::sample::select(letters), 1..8);
-        (list(&["S", "F"]), list(&["S", "F"]), list(&["S", "F", "R"]), list(&["S", "F", "R"]), list(&["S", "F", "R"]))
+        let list = |letters: &'static [&'static str]| {
+            prop::collection::vec(prop::sample::select(letters), 1..8)
+        };
+        (
+            list(&["S", "F"]),
+            list(&["S", "F"]),
+            list(&["S", "F", "R"]),
+            list(&["S", "F", "R"]),
+            list(&["S", "F", "R"]),
+        )
             .prop_map(|(c0, c1, a0, a1, a2)| {
                 serde_json::json!({ "c0": c0, "c1": c1, "a0": a0, "a1": a1, "a2": a2 }).to_string()
             })
@@ -541,7 +729,10 @@ mod properties {
 
     impl Leaves for Checked {
         fn condition(&mut self, leaf: LeafCall<'_>) -> bool {
-            self.model.borrow_mut().running.remove(&(leaf.node as *const Node));
+            self.model
+                .borrow_mut()
+                .running
+                .remove(&(leaf.node as *const Node));
             self.inner.condition(leaf)
         }
 
@@ -559,7 +750,9 @@ mod properties {
         fn halt(&mut self, leaf: LeafCall<'_>) {
             let mut model = self.model.borrow_mut();
             if !model.running.remove(&(leaf.node as *const Node)) {
-                model.violations.push(format!("halt of `{}`, which is not Running", leaf.text()));
+                model
+                    .violations
+                    .push(format!("halt of `{}`, which is not Running", leaf.text()));
             }
             self.inner.halt(leaf);
         }
@@ -570,7 +763,10 @@ mod properties {
     fn leaves_under(node: &Node, out: &mut Vec<*const Node>) {
         match node {
             Node::Leaf { .. } => out.push(node),
-            _ => node.children().iter().for_each(|child| leaves_under(child, out)),
+            _ => node
+                .children()
+                .iter()
+                .for_each(|child| leaves_under(child, out)),
         }
     }
 
@@ -602,8 +798,12 @@ mod properties {
             if let Some(parent) = model.open.last() {
                 let index = parent.index_of(node);
                 let done = model.finished.get(&parent.node);
-                if parent.memory.is_some() && index.is_some_and(|i| done.is_some_and(|done| done.contains(&i))) {
-                    model.violations.push(format!("memory node re-ticked its finished child {index:?}"));
+                if parent.memory.is_some()
+                    && index.is_some_and(|i| done.is_some_and(|done| done.contains(&i)))
+                {
+                    model.violations.push(format!(
+                        "memory node re-ticked its finished child {index:?}"
+                    ));
                 }
             }
             let open = Open {
@@ -621,7 +821,9 @@ mod properties {
                 let mut under = Vec::new();
                 leaves_under(node, &mut under);
                 if under.iter().any(|leaf| model.running.contains(leaf)) {
-                    model.violations.push(format!("a node returned {status} with a Running leaf under it"));
+                    model.violations.push(format!(
+                        "a node returned {status} with a Running leaf under it"
+                    ));
                 }
                 model.finished.remove(&(node as *const Node));
             }

@@ -28,7 +28,11 @@ pub struct Trace<'p> {
 impl<'p> Trace<'p> {
     /// An empty trace of a tree of `program`.
     pub fn new(program: &'p Program) -> Self {
-        Trace { program, lines: Vec::new(), open: Vec::new() }
+        Trace {
+            program,
+            lines: Vec::new(),
+            open: Vec::new(),
+        }
     }
 
     /// The trace so far, each line indented by `indent` spaces plus two per level.
@@ -54,7 +58,8 @@ impl<'p> Trace<'p> {
 impl Observer for Trace<'_> {
     fn enter(&mut self, node: &Node, depth: usize) {
         self.open.push(self.lines.len());
-        self.lines.push((depth, node_label(self.program, node), None));
+        self.lines
+            .push((depth, node_label(self.program, node), None));
     }
 
     fn exit(&mut self, _node: &Node, _depth: usize, status: Status) {
