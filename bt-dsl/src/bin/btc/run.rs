@@ -1,16 +1,182 @@
 //! `btc run`: a dry run of a tree against scripted leaves.
+//!
+//! Exit codes: 0 when the run happened, 1 when the source has errors, 2 for usage
+//! errors, files that cannot be read, and scripts that do not fit the tree.
 
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use bt_dsl::interpret::{Interpreter, Script, ScriptError, ScriptedLeaves, Ticks, Trace};
+use bt_dsl::ir::Program;
+use bt_dsl::names::did_you_mean;
+use bt_dsl::report::{Style, render};
+
+/// How many ticks a run lasts at most when `--ticks` does not say.
+const DEFAULT_MAX_TICKS: usize = 100;
 
 /// The arguments of `btc run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// The `.bt` file.
-    pub file: std::path::PathBuf,
+    pub file: PathBuf,
+    /// The tree to run; may be left out when the file has only one.
+    #[arg(long, value_name = "NAME")]
+    pub tree: Option<String>,
+    /// The JSON script: for each leaf, the statuses it returns tick by tick.
+    #[arg(long, value_name = "SCRIPT.json")]
+    pub script: PathBuf,
+    /// Run exactly K ticks (with --until-done: stop earlier when the tree finishes).
+    /// Without it the run stops when the tree finishes, after at most 100 ticks.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
+    pub ticks: Option<u32>,
+    /// Stop after the tick in which the root returns Success or Failure.
+    #[arg(long)]
+    pub until_done: bool,
+    /// Print one JSON object per tick instead of the tree-shaped trace.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs `btc run`.
 pub fn main(args: RunArgs) -> ExitCode {
-    let _ = args;
-    ExitCode::from(2)
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Source) => ExitCode::from(1),
+        Err(Failure::Usage(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Why a run did not happen.
+enum Failure {
+    /// The source has errors; they have been printed.
+    Source,
+    /// Anything else, with the message to print.
+    Usage(String),
+}
+
+fn run(args: &RunArgs) -> Result<(), Failure> {
+    let source = read(&args.file)?;
+    let name = args.file.display().to_string();
+    let compilation = bt_dsl::compile(&source);
+    let style = diagnostic_style();
+    for diagnostic in &compilation.diagnostics {
+        let rendered = render(diagnostic, &name, &source, style);
+        eprintln!("{}", rendered.trim_end());
+    }
+    let program = match compilation.program {
+        Some(program) if !compilation.has_errors() => program,
+        _ => return Err(Failure::Source),
+    };
+    let tree = pick_tree(&program, args.tree.as_deref(), &name)?;
+
+    let script_name = args.script.display().to_string();
+    let script_errors = |errors: Vec<ScriptError>| {
+        let lines: Vec<String> = errors
+            .iter()
+            .map(|error| located(&script_name, error))
+            .collect();
+        Failure::Usage(lines.join("\nerror: "))
+    };
+    let script = Script::parse(&read(&args.script)?).map_err(script_errors)?;
+    let mut leaves = ScriptedLeaves::new(&program, tree, &script).map_err(script_errors)?;
+
+    let ticks = match (args.ticks, args.until_done) {
+        (Some(k), false) => Ticks::Exactly(k as usize),
+        (Some(k), true) => Ticks::UntilDone { max: k as usize },
+        (None, _) => Ticks::UntilDone {
+            max: DEFAULT_MAX_TICKS,
+        },
+    };
+    let tree_name = &program.trees[tree].name.name;
+    let mut interpreter = Interpreter::new(&program, tree);
+    let mut trace = Trace::new(&program);
+    let mut out = std::io::stdout().lock();
+    let mut last = None;
+    for tick in 1..=ticks.limit() {
+        trace.clear();
+        let status = interpreter.tick_with(&mut leaves, &mut trace);
+        let record = leaves.take_record(tick, status);
+        let written = if args.json {
+            writeln!(out, "{}", record.to_json())
+        } else {
+            writeln!(
+                out,
+                "tick {tick}: {tree_name} → {}\n{}",
+                status.letter(),
+                trace.render(2)
+            )
+        };
+        if written.is_err() {
+            // The reader went away (`btc run ... | head`): nothing more to say.
+            return Ok(());
+        }
+        last = Some(status);
+        if ticks.stops_after(status) {
+            break;
+        }
+    }
+    if let (Ticks::UntilDone { max }, Some(status)) = (ticks, last)
+        && !status.is_finished()
+    {
+        eprintln!("note: `{tree_name}` was still Running after {max} ticks");
+    }
+    Ok(())
+}
+
+/// The tree called `wanted`, or the only tree of the program.
+fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, Failure> {
+    let names: Vec<&str> = program
+        .trees
+        .iter()
+        .map(|tree| tree.name.name.as_str())
+        .collect();
+    match wanted {
+        Some(wanted) => names
+            .iter()
+            .position(|name| *name == wanted)
+            .ok_or_else(|| {
+                let mut message = format!("{file} has no tree `{wanted}`");
+                match did_you_mean(wanted, names.iter().copied()) {
+                    Some(close) => message.push_str(&format!("; did you mean `{close}`?")),
+                    None => message.push_str(&format!("; its trees: {}", names.join(", "))),
+                }
+                Failure::Usage(message)
+            }),
+        None => match names.as_slice() {
+            [_] => Ok(0),
+            [] => Err(Failure::Usage(format!("{file} has no tree to run"))),
+            _ => Err(Failure::Usage(format!(
+                "{file} has {} trees ({}): pick one with --tree NAME",
+                names.len(),
+                names.join(", ")
+            ))),
+        },
+    }
+}
+
+fn read(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path)
+        .map_err(|error| Failure::Usage(format!("cannot read {}: {error}", path.display())))
+}
+
+/// `file:line:column: message`, or `file: message` for an error without a position.
+fn located(file: &str, error: &ScriptError) -> String {
+    match error.at {
+        Some((line, column)) => format!("{file}:{line}:{column}: {}", error.message),
+        None => format!("{file}: {}", error.message),
+    }
+}
+
+/// Colours only for a terminal, and never when `NO_COLOR` is set.
+fn diagnostic_style() -> Style {
+    let no_color = std::env::var_os("NO_COLOR").is_some_and(|value| !value.is_empty());
+    if no_color || !std::io::stderr().is_terminal() {
+        Style::Plain
+    } else {
+        Style::Color
+    }
 }
