@@ -152,8 +152,8 @@ pub mod mixed {
             self.holds(5)
         }
         #[inline(always)]
-        fn c6(&mut self) -> bool {
-            self.holds(6)
+        fn c7(&mut self) -> bool {
+            self.holds(7)
         }
         #[inline(always)]
         fn c9(&mut self) -> bool {
@@ -169,7 +169,7 @@ pub mod mixed {
         }
         world_actions!(
             0 a0 halt_a0, 1 a1 halt_a1, 2 a2 halt_a2, 3 a3 halt_a3, 4 a4 halt_a4,
-            5 a5 halt_a5, 6 a6 halt_a6, 9 a9 halt_a9, 10 a10 halt_a10, 11 a11 halt_a11,
+            5 a5 halt_a5, 6 a6 halt_a6, 7 a7 halt_a7, 9 a9 halt_a9, 10 a10 halt_a10, 11 a11 halt_a11,
         );
     }
 }
