@@ -3,17 +3,26 @@
 //!
 //! Run with `cargo bench -p bt-tests --bench tick`; `tests/BENCHMARKS.md` has the results.
 //! Every benchmark ticks one tree over a world that goes on forever (see
-//! `common/world.rs`), so one sample averages over whole cycles of the world.
+//! `common/world.rs`); one iteration is one whole cycle of that world.
 
 mod common;
 
-use bt_runtime::NoObserver;
+use bt_runtime::{NoObserver, Status};
 use common::world::World;
-use common::{Counting, InterpLeaves, hand, mixed, pairs50, peers, pick_and_place, source};
+use common::{Counting, InterpLeaves, cycle, hand, mixed, pairs50, peers, pick_and_place, source};
 use divan::{Bencher, black_box};
 
 fn main() {
     divan::main();
+}
+
+/// One benchmark iteration: `n` ticks, a whole cycle of the world, so that every
+/// iteration does the same work. Divide a time by `n` for the time of one tick.
+#[inline(always)]
+fn ticks(n: usize, mut tick: impl FnMut() -> Status) {
+    for _ in 0..n {
+        black_box(tick());
+    }
 }
 
 /// The pick-and-place tree: three `fallback { condition action }` pairs.
@@ -24,14 +33,18 @@ mod pick_place {
     fn generated(b: Bencher) {
         let mut tree = pick_and_place::PickAndPlace::new();
         let mut world = World::<3>::default();
-        b.bench_local(|| tree.tick(black_box(&mut world)));
+        b.bench_local(|| ticks(cycle::PICK_AND_PLACE, || tree.tick(black_box(&mut world))));
     }
 
     #[divan::bench]
     fn generated_tick_with_no_observer(b: Bencher) {
         let mut tree = pick_and_place::PickAndPlace::new();
         let mut world = World::<3>::default();
-        b.bench_local(|| tree.tick_with(black_box(&mut world), &mut NoObserver));
+        b.bench_local(|| {
+            ticks(cycle::PICK_AND_PLACE, || {
+                tree.tick_with(black_box(&mut world), &mut NoObserver)
+            })
+        });
     }
 
     #[divan::bench]
@@ -39,7 +52,11 @@ mod pick_place {
         let mut tree = pick_and_place::PickAndPlace::new();
         let mut world = World::<3>::default();
         let mut observer = Counting::default();
-        b.bench_local(|| tree.tick_with(black_box(&mut world), &mut observer));
+        b.bench_local(|| {
+            ticks(cycle::PICK_AND_PLACE, || {
+                tree.tick_with(black_box(&mut world), &mut observer)
+            })
+        });
         black_box(observer.ticks);
     }
 
@@ -47,7 +64,7 @@ mod pick_place {
     fn hand_written(b: Bencher) {
         let mut tree = hand::PickAndPlace::default();
         let mut world = World::<3>::default();
-        b.bench_local(|| tree.tick(black_box(&mut world)));
+        b.bench_local(|| ticks(cycle::PICK_AND_PLACE, || tree.tick(black_box(&mut world))));
     }
 
     #[divan::bench]
@@ -56,21 +73,26 @@ mod pick_place {
         let mut tree = bt_dsl::interpret::Interpreter::new(&program, 0);
         let mut world = World::<3>::default();
         b.bench_local(|| {
-            let mut leaves = InterpLeaves { world: black_box(&mut world), index: &index };
-            tree.tick(&mut leaves)
+            ticks(cycle::PICK_AND_PLACE, || {
+                let mut leaves = InterpLeaves {
+                    world: black_box(&mut world),
+                    index: &index,
+                };
+                tree.tick(&mut leaves)
+            })
         });
     }
 
     #[divan::bench]
     fn bonsai_bt_reactive(b: Bencher) {
         let mut tree = peers::Bonsai::<3>::default();
-        b.bench_local(|| black_box(&mut tree).tick());
+        b.bench_local(|| ticks(cycle::PICK_AND_PLACE, || black_box(&mut tree).tick()));
     }
 
     #[divan::bench]
     fn behavior_tree_lite_reactive(b: Bencher) {
         let mut tree = peers::Lite::<3>::default();
-        b.bench_local(|| black_box(&mut tree).tick());
+        b.bench_local(|| ticks(cycle::PICK_AND_PLACE, || black_box(&mut tree).tick()));
     }
 }
 
@@ -82,14 +104,18 @@ mod pairs_50 {
     fn generated(b: Bencher) {
         let mut tree = pairs50::Pairs50::new();
         let mut world = World::<50>::default();
-        b.bench_local(|| tree.tick(black_box(&mut world)));
+        b.bench_local(|| ticks(cycle::PAIRS50, || tree.tick(black_box(&mut world))));
     }
 
     #[divan::bench]
     fn generated_tick_with_no_observer(b: Bencher) {
         let mut tree = pairs50::Pairs50::new();
         let mut world = World::<50>::default();
-        b.bench_local(|| tree.tick_with(black_box(&mut world), &mut NoObserver));
+        b.bench_local(|| {
+            ticks(cycle::PAIRS50, || {
+                tree.tick_with(black_box(&mut world), &mut NoObserver)
+            })
+        });
     }
 
     #[divan::bench]
@@ -97,15 +123,27 @@ mod pairs_50 {
         let mut tree = pairs50::Pairs50::new();
         let mut world = World::<50>::default();
         let mut observer = Counting::default();
-        b.bench_local(|| tree.tick_with(black_box(&mut world), &mut observer));
+        b.bench_local(|| {
+            ticks(cycle::PAIRS50, || {
+                tree.tick_with(black_box(&mut world), &mut observer)
+            })
+        });
         black_box(observer.ticks);
     }
 
     #[divan::bench]
     fn hand_written(b: Bencher) {
+        let mut tree = hand::Pairs50::default();
+        let mut world = World::<50>::default();
+        b.bench_local(|| ticks(cycle::PAIRS50, || tree.tick(black_box(&mut world))));
+    }
+
+    /// The same tree as a loop over the pairs, as one might write it first.
+    #[divan::bench]
+    fn hand_written_loop(b: Bencher) {
         let mut tree = hand::Pairs::default();
         let mut world = World::<50>::default();
-        b.bench_local(|| tree.tick(black_box(&mut world)));
+        b.bench_local(|| ticks(cycle::PAIRS50, || tree.tick(black_box(&mut world))));
     }
 
     #[divan::bench]
@@ -114,21 +152,26 @@ mod pairs_50 {
         let mut tree = bt_dsl::interpret::Interpreter::new(&program, 0);
         let mut world = World::<50>::default();
         b.bench_local(|| {
-            let mut leaves = InterpLeaves { world: black_box(&mut world), index: &index };
-            tree.tick(&mut leaves)
+            ticks(cycle::PAIRS50, || {
+                let mut leaves = InterpLeaves {
+                    world: black_box(&mut world),
+                    index: &index,
+                };
+                tree.tick(&mut leaves)
+            })
         });
     }
 
     #[divan::bench]
     fn bonsai_bt_reactive(b: Bencher) {
         let mut tree = peers::Bonsai::<50>::default();
-        b.bench_local(|| black_box(&mut tree).tick());
+        b.bench_local(|| ticks(cycle::PAIRS50, || black_box(&mut tree).tick()));
     }
 
     #[divan::bench]
     fn behavior_tree_lite_reactive(b: Bencher) {
         let mut tree = peers::Lite::<50>::default();
-        b.bench_local(|| black_box(&mut tree).tick());
+        b.bench_local(|| ticks(cycle::PAIRS50, || black_box(&mut tree).tick()));
     }
 }
 
@@ -141,14 +184,14 @@ mod mixed_tree {
     fn generated(b: Bencher) {
         let mut tree = mixed::MixedTree::new();
         let mut world = World::<12>::default();
-        b.bench_local(|| tree.tick(black_box(&mut world)));
+        b.bench_local(|| ticks(cycle::MIXED, || tree.tick(black_box(&mut world))));
     }
 
     #[divan::bench]
     fn hand_written(b: Bencher) {
         let mut tree = hand::Mixed::default();
         let mut world = World::<12>::default();
-        b.bench_local(|| tree.tick(black_box(&mut world)));
+        b.bench_local(|| ticks(cycle::MIXED, || tree.tick(black_box(&mut world))));
     }
 
     #[divan::bench]
@@ -157,8 +200,13 @@ mod mixed_tree {
         let mut tree = bt_dsl::interpret::Interpreter::new(&program, 0);
         let mut world = World::<12>::default();
         b.bench_local(|| {
-            let mut leaves = InterpLeaves { world: black_box(&mut world), index: &index };
-            tree.tick(&mut leaves)
+            ticks(cycle::MIXED, || {
+                let mut leaves = InterpLeaves {
+                    world: black_box(&mut world),
+                    index: &index,
+                };
+                tree.tick(&mut leaves)
+            })
         });
     }
 }

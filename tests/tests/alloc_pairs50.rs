@@ -50,6 +50,12 @@ fn ticking_fifty_pairs_allocates_nothing() {
     }
     tree.halt(&mut world);
     let allocations = ALLOCATIONS.load(Ordering::SeqCst) - before;
-    assert!(world.halts > 0 && observer.ticks > 0, "the run halts and observes");
-    assert_eq!(allocations, 0, "ticks and halts of the 50-pair tree allocated");
+    assert!(
+        world.halts > 0 && observer.ticks > 0,
+        "the run halts and observes"
+    );
+    assert_eq!(
+        allocations, 0,
+        "ticks and halts of the 50-pair tree allocated"
+    );
 }

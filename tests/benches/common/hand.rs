@@ -8,6 +8,30 @@ use bt_runtime::Status;
 
 use super::world::World;
 
+/// One `fallback { ci ai }` under the root sequence, written out. `$prev` is the Running
+/// action after the previous tick (index plus one, zero for none); `running` starts the
+/// tick at zero and is set when an action is Running.
+macro_rules! pair {
+    ($self:ident, $w:ident, $prev:ident, $i:literal) => {
+        if $w.holds($i) {
+            if $prev == $i + 1 {
+                $w.halt($i);
+            }
+        } else {
+            let s = $w.act($i);
+            if s != Status::Success {
+                if s == Status::Running {
+                    $self.running = $i + 1;
+                }
+                if $prev > $i + 1 {
+                    $w.halt(usize::from($prev - 1));
+                }
+                return s;
+            }
+        }
+    };
+}
+
 /// `sequence { fallback { c0 a0 } fallback { c1 a1 } fallback { c2 a2 } }`, written out.
 #[derive(Debug, Default)]
 pub struct PickAndPlace {
@@ -18,73 +42,78 @@ impl PickAndPlace {
     /// Ticks the tree once.
     #[inline]
     pub fn tick(&mut self, w: &mut World<3>) -> Status {
-        // Pair 0.
-        if w.holds(0) {
-            if self.running == 1 {
-                w.halt(0);
-                self.running = 0;
-            }
-        } else {
-            match w.act(0) {
-                Status::Success => {
-                    if self.running == 1 {
-                        self.running = 0;
-                    }
-                }
-                s => return self.decide(w, 1, s),
-            }
-        }
-        // Pair 1.
-        if w.holds(1) {
-            if self.running == 2 {
-                w.halt(1);
-                self.running = 0;
-            }
-        } else {
-            match w.act(1) {
-                Status::Success => {
-                    if self.running == 2 {
-                        self.running = 0;
-                    }
-                }
-                s => return self.decide(w, 2, s),
-            }
-        }
-        // Pair 2.
-        if w.holds(2) {
-            if self.running == 3 {
-                w.halt(2);
-                self.running = 0;
-            }
-        } else {
-            match w.act(2) {
-                Status::Success => {
-                    if self.running == 3 {
-                        self.running = 0;
-                    }
-                }
-                s => return self.decide(w, 3, s),
-            }
-        }
+        let prev = self.running;
+        self.running = 0;
+        pair!(self, w, prev, 0);
+        pair!(self, w, prev, 1);
+        pair!(self, w, prev, 2);
         Status::Success
     }
+}
 
-    /// Pair `pair - 1` decided the sequence with `s`: halt a Running action to its right.
-    #[inline(always)]
-    fn decide(&mut self, w: &mut World<3>, pair: u8, s: Status) -> Status {
-        if self.running > pair {
-            w.halt(usize::from(self.running - 1));
-        }
-        self.running = if s == Status::Running { pair } else { 0 };
-        s
-    }
+/// Fifty pairs under one sequence, written out.
+#[derive(Debug, Default)]
+pub struct Pairs50 {
+    running: u8,
+}
 
-    /// Halts the Running action, if any.
-    pub fn halt(&mut self, w: &mut World<3>) {
-        if self.running != 0 {
-            w.halt(usize::from(self.running - 1));
-            self.running = 0;
-        }
+impl Pairs50 {
+    /// Ticks the tree once.
+    #[inline]
+    pub fn tick(&mut self, w: &mut World<50>) -> Status {
+        let prev = self.running;
+        self.running = 0;
+        pair!(self, w, prev, 0);
+        pair!(self, w, prev, 1);
+        pair!(self, w, prev, 2);
+        pair!(self, w, prev, 3);
+        pair!(self, w, prev, 4);
+        pair!(self, w, prev, 5);
+        pair!(self, w, prev, 6);
+        pair!(self, w, prev, 7);
+        pair!(self, w, prev, 8);
+        pair!(self, w, prev, 9);
+        pair!(self, w, prev, 10);
+        pair!(self, w, prev, 11);
+        pair!(self, w, prev, 12);
+        pair!(self, w, prev, 13);
+        pair!(self, w, prev, 14);
+        pair!(self, w, prev, 15);
+        pair!(self, w, prev, 16);
+        pair!(self, w, prev, 17);
+        pair!(self, w, prev, 18);
+        pair!(self, w, prev, 19);
+        pair!(self, w, prev, 20);
+        pair!(self, w, prev, 21);
+        pair!(self, w, prev, 22);
+        pair!(self, w, prev, 23);
+        pair!(self, w, prev, 24);
+        pair!(self, w, prev, 25);
+        pair!(self, w, prev, 26);
+        pair!(self, w, prev, 27);
+        pair!(self, w, prev, 28);
+        pair!(self, w, prev, 29);
+        pair!(self, w, prev, 30);
+        pair!(self, w, prev, 31);
+        pair!(self, w, prev, 32);
+        pair!(self, w, prev, 33);
+        pair!(self, w, prev, 34);
+        pair!(self, w, prev, 35);
+        pair!(self, w, prev, 36);
+        pair!(self, w, prev, 37);
+        pair!(self, w, prev, 38);
+        pair!(self, w, prev, 39);
+        pair!(self, w, prev, 40);
+        pair!(self, w, prev, 41);
+        pair!(self, w, prev, 42);
+        pair!(self, w, prev, 43);
+        pair!(self, w, prev, 44);
+        pair!(self, w, prev, 45);
+        pair!(self, w, prev, 46);
+        pair!(self, w, prev, 47);
+        pair!(self, w, prev, 48);
+        pair!(self, w, prev, 49);
+        Status::Success
     }
 }
 
@@ -297,7 +326,11 @@ impl Mixed {
             self.stop(w, 3);
             self.stop(w, 4);
             self.stop(w, 5);
-            if successes >= 1 { Status::Success } else { Status::Failure }
+            if successes >= 1 {
+                Status::Success
+            } else {
+                Status::Failure
+            }
         } else {
             Status::Running
         }

@@ -19,6 +19,18 @@ pub mod source {
     pub const MIXED: &str = include_str!("../trees/mixed.bt");
 }
 
+/// Ticks in one cycle of the world, tree by tree: one tick, then two per action in the
+/// order they complete (an action starts in the tick that the one before it completes).
+/// The agreement test checks them; the benchmark ticks whole cycles.
+pub mod cycle {
+    /// The pick-and-place tree.
+    pub const PICK_AND_PLACE: usize = 7;
+    /// Fifty pairs.
+    pub const PAIRS50: usize = 101;
+    /// Memory nodes, parallel and decorators.
+    pub const MIXED: usize = 23;
+}
+
 /// The pick-and-place tree, generated.
 pub mod pick_and_place {
     use super::world::World;
@@ -174,7 +186,6 @@ pub mod mixed {
     }
 }
 
-
 /// The world index of a leaf of the bench trees: the paper's names for pick-and-place,
 /// the number in `cK` / `aK` otherwise.
 pub fn world_index(name: &str) -> usize {
@@ -222,7 +233,13 @@ pub fn program(source: &str) -> (bt_dsl::ir::Program, Vec<usize>) {
     let index = program
         .leaves
         .as_ref()
-        .map(|block| block.decls.iter().map(|decl| world_index(&decl.name.name)).collect())
+        .map(|block| {
+            block
+                .decls
+                .iter()
+                .map(|decl| world_index(&decl.name.name))
+                .collect()
+        })
         .unwrap_or_default();
     (program, index)
 }

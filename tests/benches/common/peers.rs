@@ -100,7 +100,8 @@ impl<const N: usize> Bonsai<N> {
     /// reset then, for the next cycle.
     #[inline]
     pub fn tick(&mut self) -> Status {
-        let mut leaf = |args: bonsai_bt::ActionArgs<bonsai_bt::Event, Leaf>, w: &mut PeerWorld<N>| {
+        let mut leaf = |args: bonsai_bt::ActionArgs<bonsai_bt::Event, Leaf>,
+                        w: &mut PeerWorld<N>| {
             let s = match *args.action {
                 Leaf::Cond(i) => Status::from_bool(w.holds(i)),
                 Leaf::Act(i) => w.act(i),
@@ -112,7 +113,10 @@ impl<const N: usize> Bonsai<N> {
             };
             (s, 0.0)
         };
-        let (s, _) = self.bt.tick(&self.event, &mut leaf).expect("reset after every finish");
+        let (s, _) = self
+            .bt
+            .tick(&self.event, &mut leaf)
+            .expect("reset after every finish");
         self.bt.blackboard_mut().end_tick();
         match s {
             bonsai_bt::Status::Running => Status::Running,
@@ -195,15 +199,33 @@ impl<const N: usize> Default for Lite<N> {
         let mut text = String::from("tree main = ReactiveSequence {\n");
         for i in 0..N {
             let w = world.clone();
-            registry.register(format!("C{i}"), boxify(move || LiteCond { world: w.clone(), i }));
+            registry.register(
+                format!("C{i}"),
+                boxify(move || LiteCond {
+                    world: w.clone(),
+                    i,
+                }),
+            );
             let w = world.clone();
-            registry.register(format!("A{i}"), boxify(move || LiteAct { world: w.clone(), i }));
-            text.push_str(&format!("  ReactiveFallback {{\n    C{i}\n    A{i}\n  }}\n"));
+            registry.register(
+                format!("A{i}"),
+                boxify(move || LiteAct {
+                    world: w.clone(),
+                    i,
+                }),
+            );
+            text.push_str(&format!(
+                "  ReactiveFallback {{\n    C{i}\n    A{i}\n  }}\n"
+            ));
         }
         text.push_str("}\n");
         let (_, source) = parse_file(&text).expect("the tree text parses");
         let root = load(&source, &registry, false).expect("the tree loads");
-        Lite { root, ctx: behavior_tree_lite::Context::default(), world }
+        Lite {
+            root,
+            ctx: behavior_tree_lite::Context::default(),
+            world,
+        }
     }
 }
 
