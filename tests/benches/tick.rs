@@ -78,7 +78,7 @@ mod pick_place {
                     world: black_box(&mut world),
                     index: &index,
                 };
-                tree.tick(&mut leaves)
+                common::from_interp(tree.tick(&mut leaves))
             })
         });
     }
@@ -157,7 +157,7 @@ mod pairs_50 {
                     world: black_box(&mut world),
                     index: &index,
                 };
-                tree.tick(&mut leaves)
+                common::from_interp(tree.tick(&mut leaves))
             })
         });
     }
@@ -205,7 +205,7 @@ mod mixed_tree {
                     world: black_box(&mut world),
                     index: &index,
                 };
-                tree.tick(&mut leaves)
+                common::from_interp(tree.tick(&mut leaves))
             })
         });
     }

@@ -1,5 +1,7 @@
 //! Helpers shared by the integration tests.
 
+pub mod scale;
+
 use std::collections::{HashMap, VecDeque};
 
 use bt_runtime::Status;
