@@ -103,6 +103,7 @@ pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn Sp
                 }
 
                 /// Ticks the tree once, reporting each node's status to `observer`.
+                #[inline]
                 pub fn tick_with<#gl: #bound, #go: ::bt_runtime::Observer>(
                     &mut self,
                     leaves: &mut #gl,
