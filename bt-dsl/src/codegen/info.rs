@@ -6,10 +6,15 @@ use quote::quote;
 use super::layout::Layout;
 use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program};
-use crate::report::line_col;
 
 /// The initializer of the tree's static `TreeInfo`.
-pub(crate) fn tree_info(program: &Program, name: &str, layout: &Layout<'_>, source: &str) -> TokenStream {
+pub(crate) fn tree_info(
+    program: &Program,
+    name: &str,
+    layout: &Layout<'_>,
+    source: &str,
+) -> TokenStream {
+    let lines = Lines::new(source);
     let nodes = layout.nodes.iter().map(|slot| {
         let (kind, label) = describe(program, slot.node);
         let kind = proc_macro2::Ident::new(kind, proc_macro2::Span::call_site());
@@ -20,8 +25,11 @@ pub(crate) fn tree_info(program: &Program, name: &str, layout: &Layout<'_>, sour
             }
             None => quote! { None },
         };
-        let (line, column) = line_col(source, slot.node.span().start);
-        let (line, column) = (super::tokens::int(line as u64), super::tokens::int(column as u64));
+        let (line, column) = lines.line_col(slot.node.span().start);
+        let (line, column) = (
+            super::tokens::int(line as u64),
+            super::tokens::int(column as u64),
+        );
         quote! { NodeInfo::new(#kind, #label, #parent, #line, #column) }
     });
     // The imports are local to this initializer, which holds no user tokens.
@@ -72,5 +80,57 @@ pub(crate) fn leaf_call_text(name: &str, args: &[crate::ast::Arg]) -> String {
     } else {
         let args: Vec<&str> = args.iter().map(|arg| arg.text.as_str()).collect();
         format!("{name}({})", args.join(", "))
+    }
+}
+
+/// Where the lines of a source start, so that each node's line and column costs a
+/// binary search instead of a scan from the start: with one scan per node, a tree of
+/// 10,000 leaves took seconds to generate.
+struct Lines<'s> {
+    source: &'s str,
+    starts: Vec<usize>,
+}
+
+impl<'s> Lines<'s> {
+    fn new(source: &'s str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(source.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        Lines { source, starts }
+    }
+
+    /// The 1-based line and column (in characters) of byte `offset`, as
+    /// [`crate::report::line_col`] gives them.
+    fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.source.len());
+        let line = self.starts.partition_point(|&start| start <= offset);
+        let start = self.starts[line - 1];
+        let column = self
+            .source
+            .get(start..offset)
+            .map_or(0, |text| text.chars().count())
+            + 1;
+        (line, column)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Lines;
+    use crate::report::line_col;
+
+    #[test]
+    fn lines_agree_with_line_col() {
+        let source = "ab\n\n  é c\nlast";
+        let lines = Lines::new(source);
+        for offset in
+            (0..=source.len() + 2).filter(|&o| o >= source.len() || source.is_char_boundary(o))
+        {
+            assert_eq!(
+                lines.line_col(offset),
+                line_col(source, offset),
+                "offset {offset}"
+            );
+        }
     }
 }
