@@ -59,7 +59,7 @@ impl Builder<'_> {
                     vec![p]
                 }
             })
-            .map(|p| p.as_str().split_whitespace().collect::<String>())
+            .map(|p| strip_comments(p.as_str()).split_whitespace().collect::<String>())
             .collect::<Vec<_>>();
         let text = match text.as_slice() {
             [pub_] => pub_.clone(),
@@ -126,7 +126,7 @@ impl Builder<'_> {
         let name = self.ident(inner.next().expect("ident"));
         let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
         let ty = TypeText {
-            text: normalise_type(ty.as_str()),
+            text: normalise_type(&strip_comments(ty.as_str())),
             span: self.span(&ty),
         };
         Param { name, ty, span }
@@ -298,7 +298,7 @@ impl Builder<'_> {
         // `- 5` (as rendered from macro tokens) and `Hand :: Left` become `-5`, `Hand::Left`.
         let text = match kind {
             ArgKind::Str | ArgKind::Char => text,
-            _ => text.split_whitespace().collect(),
+            _ => strip_comments(&text).split_whitespace().collect(),
         };
         Arg { kind, text, span }
     }
@@ -320,6 +320,48 @@ fn parse_int(body: &str) -> Option<u128> {
         _ => (10, &digits[..]),
     };
     u128::from_str_radix(digits, radix).ok()
+}
+
+/// `text` with each comment replaced by a space. Pest lets comments sit between the
+/// tokens of a type, a path or a number (and its spans of those may end with one), but
+/// they are not part of the type or value the text stands for.
+fn strip_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find('/') {
+        out.push_str(&rest[..at]);
+        let tail = &rest[at..];
+        if tail.starts_with("//") {
+            rest = tail.find('\n').map_or("", |end| &tail[end..]);
+            out.push(' ');
+        } else if tail.starts_with("/*") {
+            let mut depth = 0usize;
+            let mut end = tail.len();
+            let mut i = 0;
+            while i < tail.len() {
+                if tail[i..].starts_with("/*") {
+                    depth += 1;
+                    i += 2;
+                } else if tail[i..].starts_with("*/") {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        end = i;
+                        break;
+                    }
+                } else {
+                    i += tail[i..].chars().next().map_or(1, char::len_utf8);
+                }
+            }
+            rest = &tail[end..];
+            out.push(' ');
+        } else {
+            out.push('/');
+            rest = &tail[1..];
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Joins a type's tokens the way Rust prints them: no spaces around `::`, `<`, `>`, `&`
@@ -353,7 +395,21 @@ fn normalise_type(text: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::normalise_type;
+    use super::{normalise_type, strip_comments};
+
+    #[test]
+    fn comments_are_not_part_of_types_or_paths() {
+        assert_eq!(
+            normalise_type(&strip_comments("Vec < /* a /* nested */ */ u8 > // b")),
+            "Vec<u8>"
+        );
+        assert_eq!(
+            strip_comments("Hand /*r*/ :: Left")
+                .split_whitespace()
+                .collect::<String>(),
+            "Hand::Left"
+        );
+    }
 
     #[test]
     fn types_are_normalised() {
