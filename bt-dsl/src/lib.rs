@@ -12,6 +12,7 @@ pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+pub mod format;
 pub mod interpret;
 pub mod ir;
 pub mod names;

@@ -1,0 +1,49 @@
+//! The canonical layout of a source: what `btc fmt` writes.
+//!
+//! [`format`] needs only a source that parses: names, counts and arguments are not
+//! checked, so a file with an unknown leaf can still be formatted. The AST has no
+//! comments; they are recovered from the text between the tokens that are printed
+//! (see [`comments`]), and each is written out exactly once, in source order.
+//!
+//! The layout (`bt-dsl/docs/tools.md` has examples):
+//! - 4 spaces of indentation; lines aim at [`WIDTH`] columns.
+//! - Items in source order, one blank line between them; one declaration per line in
+//!   a leaves block; a tree's body on its own lines.
+//! - A control node is written on one line, `fallback { object_close approach_object }`,
+//!   when every child is a leaf or subtree use, the node is not a tree's root (through
+//!   its decorators), and the line fits; otherwise `sequence {`, one child per line,
+//!   and `}` on a line of its own.
+//! - Tokens are glued the Rust way: `sequence*`, `parallel(2)`, `retry(3) child`,
+//!   `grasp(Hand::Left, -5)`, `hand: Hand`, types as `Vec<u8>` and `&'a str`, `pub(crate)`.
+//!   An argument or parameter list that does not fit (or holds a line comment) is
+//!   written one element per line, each followed by a comma.
+//! - Comments stay where they were relative to the tokens: a comment that followed a
+//!   token on its line still does, one on a line of its own still is (a blank line
+//!   before it is kept); a line comment always ends its line. Single blank lines
+//!   between declarations and between children are kept; longer runs are collapsed.
+//! - A type, visibility or argument with a comment inside it is written as it was.
+//! - The output ends with one newline (an empty source stays empty).
+
+pub mod comments;
+mod printer;
+
+use crate::diagnostic::Diagnostic;
+
+/// The column that lines should not pass.
+pub const WIDTH: usize = 80;
+
+/// `source` in the canonical layout, or the syntax errors that keep it from parsing.
+///
+/// Formatting is idempotent (`format(format(x)) == format(x)`), keeps every comment,
+/// and never changes what the source compiles to.
+pub fn format(source: &str) -> Result<String, Vec<Diagnostic>> {
+    let (file, diagnostics) = crate::parse::parse(source, crate::MAX_DEPTH);
+    let errors: Vec<Diagnostic> = diagnostics
+        .into_iter()
+        .filter(Diagnostic::is_error)
+        .collect();
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    Ok(printer::print(source, &file))
+}
