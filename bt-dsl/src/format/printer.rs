@@ -419,7 +419,13 @@ impl Printer<'_> {
                     self.args(args);
                 }
                 if let Some(child) = &decorator.child {
+                    // A line comment before the child breaks the line: indent the
+                    // child under its decorator so that it does not read as a sibling.
+                    self.flush_inline(child.span.start);
+                    let hang = usize::from(self.must_break);
+                    self.indent += hang;
                     self.node(child, root, true);
+                    self.indent -= hang;
                 }
             }
             NodeKind::Control(control) => self.control(control, root, space),
