@@ -89,7 +89,11 @@ fn check(source: &str) -> String {
             .map(|d| (d.code, d.message.clone()))
             .collect()
     };
-    assert_eq!(said(&before), said(&after), "diagnostics changed\n{formatted}");
+    assert_eq!(
+        said(&before),
+        said(&after),
+        "diagnostics changed\n{formatted}"
+    );
     if !formatted.is_empty() {
         assert!(formatted.ends_with('\n') && !formatted.ends_with("\n\n"));
     }
@@ -221,7 +225,11 @@ fn long_lines_are_broken() {
     let out = check(long);
     assert!(out.lines().all(|l| l.chars().count() <= 80), "{out}");
     let args = format!("tree T {{ act(\"{}\", 2) }}", "x".repeat(90));
-    assert!(check(&args).contains("act(\n        \""), "{}", check(&args));
+    assert!(
+        check(&args).contains("act(\n        \""),
+        "{}",
+        check(&args)
+    );
 }
 
 // ---- generated trees ----
@@ -253,15 +261,23 @@ const TYPES: &[(&[&str], &[&[&str]])] = &[
     (&["u8"], &[&["3"], &["0x1F"], &["200u8"]]),
     (&["i32"], &[&["-", "5"], &["1_000"]]),
     (&["f32"], &[&["-", "1.5e3"], &["2.0"]]),
-    (&["&", "'static", "str"], &[&["\"a /* not */ b\""], &["\"// nor\""]]),
+    (
+        &["&", "'static", "str"],
+        &[&["\"a /* not */ b\""], &["\"// nor\""]],
+    ),
     (&["char"], &[&["'/'"], &["'\\''"]]),
     (&["bool"], &[&["true"], &["false"]]),
-    (&["Hand"], &[&["Hand", "::", "Left"], &["::", "hands", "::", "RIGHT"]]),
+    (
+        &["Hand"],
+        &[&["Hand", "::", "Left"], &["::", "hands", "::", "RIGHT"]],
+    ),
     (&["Vec", "<", "u8", ">"], &[&["EMPTY"]]),
     (&["(", "u8", ",", "Hand", ")"], &[&["PAIR"]]),
     (&["[", "u8", ";", "4", "]"], &[&["ZEROS"]]),
     (
-        &["std", "::", "option", "::", "Option", "<", "&", "'a", "str", ">"],
+        &[
+            "std", "::", "option", "::", "Option", "<", "&", "'a", "str", ">",
+        ],
         &[&["NONE"]],
     ),
 ];
@@ -349,7 +365,9 @@ impl Generator {
         let choice = if depth == 0 { 6 } else { self.rng.below(9) };
         match choice {
             0..=2 => {
-                let word = *self.rng.pick(&["sequence", "fallback", "sequence", "fallback"]);
+                let word = *self
+                    .rng
+                    .pick(&["sequence", "fallback", "sequence", "fallback"]);
                 let word = if self.wrong && self.rng.chance(10) {
                     "selector"
                 } else {
@@ -389,7 +407,11 @@ impl Generator {
                 self.push(word);
                 if word == "retry" || word == "repeat" {
                     self.push("(");
-                    let n = if self.wrong && self.rng.chance(20) { 0 } else { 1 + self.rng.below(5) };
+                    let n = if self.wrong && self.rng.chance(20) {
+                        0
+                    } else {
+                        1 + self.rng.below(5)
+                    };
                     self.push(&n.to_string());
                     self.push(")");
                 }
@@ -401,7 +423,11 @@ impl Generator {
 
     fn block(&mut self, tree: usize, depth: usize) {
         self.push("{");
-        let n = if self.wrong && self.rng.chance(10) { 0 } else { 1 + self.rng.below(4) };
+        let n = if self.wrong && self.rng.chance(10) {
+            0
+        } else {
+            1 + self.rng.below(4)
+        };
         for _ in 0..n {
             self.node(tree, depth - 1);
         }

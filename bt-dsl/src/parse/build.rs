@@ -65,7 +65,11 @@ impl Builder<'_> {
                     vec![p]
                 }
             })
-            .map(|p| strip_comments(p.as_str()).split_whitespace().collect::<String>())
+            .map(|p| {
+                strip_comments(p.as_str())
+                    .split_whitespace()
+                    .collect::<String>()
+            })
             .collect::<Vec<_>>();
         let text = match text.as_slice() {
             [pub_] => pub_.clone(),
