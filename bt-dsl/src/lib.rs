@@ -13,6 +13,7 @@ pub mod check;
 pub mod codegen;
 pub mod diagnostic;
 pub mod format;
+pub mod graph;
 pub mod interpret;
 pub mod ir;
 pub mod names;

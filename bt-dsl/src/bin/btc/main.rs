@@ -4,6 +4,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod fmt;
+mod graph;
 mod run;
 
 /// The behavior-tree compiler.
@@ -18,10 +20,16 @@ struct Cli {
 enum Command {
     /// Runs a tree against scripted leaves.
     Run(run::RunArgs),
+    /// Rewrites files in the canonical layout.
+    Fmt(fmt::FmtArgs),
+    /// Draws a tree as a Graphviz or Mermaid diagram.
+    Graph(graph::GraphArgs),
 }
 
 fn main() -> ExitCode {
     match Cli::parse().command {
         Command::Run(args) => run::main(args),
+        Command::Fmt(args) => fmt::main(args),
+        Command::Graph(args) => graph::main(args),
     }
 }
