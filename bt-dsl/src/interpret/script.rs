@@ -248,13 +248,10 @@ pub(super) fn canonical(text: &str) -> String {
 }
 
 /// Where a string read from `json` starts (its opening quote), when it was read
-/// without escapes and so borrows from the text.
-fn position(json: &str, text: &Cow<'_, str>) -> Option<(usize, usize)> {
-    let Cow::Borrowed(text) = text else {
-        return None;
-    };
+/// without escapes and so borrows from the text; an unescaped copy lies elsewhere.
+fn position(json: &str, text: &str) -> Option<(usize, usize)> {
     let offset = (text.as_ptr() as usize).checked_sub(json.as_ptr() as usize)?;
-    (offset <= json.len()).then(|| line_col(json, offset.saturating_sub(1)))
+    (offset > 0 && offset + text.len() <= json.len()).then(|| line_col(json, offset - 1))
 }
 
 fn json_error(error: &serde_json::Error) -> ScriptError {

@@ -256,12 +256,15 @@ impl Leaves for ScriptedLeaves {
 /// Runs tree `tree` of `program` against `script` and returns what happened, tick by tick.
 ///
 /// ```
-/// # use bt_dsl::interpret::{run_script, Script, Ticks};
-/// # fn demo(program: &bt_dsl::ir::Program) {
-/// let script = Script::parse(r#"{"door_open": ["F", "S"], "open_door": "R"}"#).unwrap();
-/// let records = run_script(program, "Enter", &script, Ticks::UntilDone { max: 10 }).unwrap();
+/// use bt_dsl::interpret::{run_script, Script, Status, Ticks};
+///
+/// let source = "leaves Door { condition door_open  action open_door }
+///               tree Enter { fallback { door_open  open_door } }";
+/// let program = bt_dsl::compile(source).program.expect("no errors");
+/// let script = Script::parse(r#"{"door_open": "F", "open_door": ["R", "S"]}"#).unwrap();
+/// let records = run_script(&program, "Enter", &script, Ticks::UntilDone { max: 10 }).unwrap();
 /// assert_eq!(records.len(), 2);
-/// # }
+/// assert_eq!(records[1].status, Status::Success);
 /// ```
 ///
 /// Errors: a tree of that name that does not exist, or the errors of

@@ -584,6 +584,19 @@ fn script_errors_are_all_reported_with_positions() {
 }
 
 #[test]
+fn an_escaped_status_is_read_but_has_no_position() {
+    let program = grasp_program();
+    // `\u0052` is `R`: the string does not borrow from the text, so it has no position.
+    assert_eq!(
+        errors(&program, r#"{"grasp": "S", "ready": "\u0052"}"#),
+        [(
+            ScriptErrorKind::RunningCondition,
+            "`ready` is a condition, which cannot be Running: use S or F".to_owned()
+        )]
+    );
+}
+
+#[test]
 fn every_use_needs_a_key() {
     let program = grasp_program();
     assert_eq!(
