@@ -1,6 +1,6 @@
 //! The canonical layout of a source: what `btc fmt` writes.
 //!
-//! [`format`] needs only a source that parses: names, counts and arguments are not
+//! [`format()`] needs only a source that parses: names, counts and arguments are not
 //! checked, so a file with an unknown leaf can still be formatted. The AST has no
 //! comments; they are recovered from the text between the tokens that are printed
 //! (see [`comments`]), and each is written out exactly once, in source order.
