@@ -1,0 +1,3 @@
+bt_runtime::bt_file!("ui/trees/no_such_file.bt");
+
+fn main() {}
