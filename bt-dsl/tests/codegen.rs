@@ -6,7 +6,9 @@ use std::path::Path;
 
 fn emit(source: &str) -> String {
     let compilation = bt_dsl::compile(source);
-    let program = compilation.program.unwrap_or_else(|| panic!("{:#?}", compilation.diagnostics));
+    let program = compilation
+        .program
+        .unwrap_or_else(|| panic!("{:#?}", compilation.diagnostics));
     let code = bt_dsl::codegen::emit(&program, source);
     // Generated code must be valid Rust, not just tokens.
     syn::parse_file(&code).unwrap_or_else(|e| panic!("{e}\n{code}"));
@@ -16,10 +18,16 @@ fn emit(source: &str) -> String {
 #[test]
 fn fixtures() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/codegen");
-    let mut paths: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     paths.sort();
     assert!(!paths.is_empty());
-    for path in paths.iter().filter(|p| p.extension().is_some_and(|e| e == "bt")) {
+    for path in paths
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "bt"))
+    {
         let name = path.file_stem().unwrap().to_str().unwrap();
         let source = std::fs::read_to_string(path).unwrap();
         insta::assert_snapshot!(name, emit(&source));
@@ -29,9 +37,15 @@ fn fixtures() {
 #[test]
 fn examples() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/trees");
-    let mut paths: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     paths.sort();
-    for path in paths.iter().filter(|p| p.extension().is_some_and(|e| e == "bt")) {
+    for path in paths
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "bt"))
+    {
         let name = format!("example_{}", path.file_stem().unwrap().to_str().unwrap());
         let source = std::fs::read_to_string(path).unwrap();
         insta::assert_snapshot!(name, emit(&source));

@@ -57,7 +57,8 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     };
     let span = literal.span();
     let relative = literal.value();
-    let path = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default()).join(&relative);
+    let path =
+        PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default()).join(&relative);
     let source = match std::fs::read_to_string(&path) {
         Ok(source) => source,
         Err(error) => {
@@ -82,7 +83,11 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 }
 
 /// Compiles `source`: the generated code, or the errors and a skeleton.
-fn expand(source: &str, spans: &dyn SpanMap, errors: impl Fn(&[Diagnostic]) -> TokenStream) -> TokenStream {
+fn expand(
+    source: &str,
+    spans: &dyn SpanMap,
+    errors: impl Fn(&[Diagnostic]) -> TokenStream,
+) -> TokenStream {
     let compilation = bt_dsl::compile(source);
     match compilation.program {
         Some(program) if !compilation.has_errors() => codegen::generate(&program, source, spans),

@@ -13,7 +13,10 @@ pub struct Rendered {
 impl Rendered {
     /// Renders `input`.
     pub fn new(input: TokenStream) -> Self {
-        let mut rendered = Rendered { text: String::new(), tokens: Vec::new() };
+        let mut rendered = Rendered {
+            text: String::new(),
+            tokens: Vec::new(),
+        };
         rendered.stream(input);
         rendered
     }
@@ -50,7 +53,9 @@ impl Rendered {
                     self.push(&punct.as_char().to_string(), punct.span(), joint);
                 }
                 TokenTree::Ident(ident) => self.push(&ident.to_string(), ident.span(), false),
-                TokenTree::Literal(literal) => self.push(&literal.to_string(), literal.span(), false),
+                TokenTree::Literal(literal) => {
+                    self.push(&literal.to_string(), literal.span(), false)
+                }
             }
         }
     }
@@ -61,7 +66,9 @@ impl Rendered {
         if self.tokens.is_empty() {
             return None;
         }
-        let after = self.tokens.partition_point(|(range, _)| range.start <= offset);
+        let after = self
+            .tokens
+            .partition_point(|(range, _)| range.start <= offset);
         let index = match after.checked_sub(1) {
             Some(i) if offset < self.tokens[i].0.end => i,
             Some(i) => (i + 1).min(self.tokens.len() - 1),
@@ -91,7 +98,8 @@ mod tests {
 
     #[test]
     fn tokens_are_rendered_with_their_ranges() {
-        let input: proc_macro2::TokenStream = "tree A { grasp(Hand::Left, -1) } x->y".parse().unwrap();
+        let input: proc_macro2::TokenStream =
+            "tree A { grasp(Hand::Left, -1) } x->y".parse().unwrap();
         let rendered = Rendered::new(input);
         assert_eq!(rendered.text, "tree A { grasp ( Hand::Left , - 1 ) } x->y ");
         let hand = rendered.text.find("Hand").unwrap();

@@ -65,8 +65,20 @@ pub struct NodeInfo {
 
 impl NodeInfo {
     /// A node's entry; generated tables are lists of these.
-    pub const fn new(kind: NodeKind, name: &'static str, parent: Option<u16>, line: u32, column: u32) -> Self {
-        NodeInfo { kind, name, parent, line, column }
+    pub const fn new(
+        kind: NodeKind,
+        name: &'static str,
+        parent: Option<u16>,
+        line: u32,
+        column: u32,
+    ) -> Self {
+        NodeInfo {
+            kind,
+            name,
+            parent,
+            line,
+            column,
+        }
     }
 }
 

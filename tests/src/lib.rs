@@ -31,7 +31,9 @@ impl Recorder {
             .answers
             .get_mut(name)
             .and_then(VecDeque::pop_front)
-            .unwrap_or_else(|| panic!("{name} was ticked with no answer left; log: {:?}", self.log));
+            .unwrap_or_else(|| {
+                panic!("{name} was ticked with no answer left; log: {:?}", self.log)
+            });
         self.log.push(format!("{name} {}", status.letter()));
         status
     }

@@ -44,7 +44,7 @@ struct Cycle(u32);
 
 impl Robot for Cycle {
     fn ok(&mut self, n: u32) -> bool {
-        (self.0 + n) % 3 != 0
+        !self.0.wrapping_add(n).is_multiple_of(3)
     }
 
     fn work(&mut self, name: &'static str) -> Status {

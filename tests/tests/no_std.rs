@@ -28,7 +28,11 @@ impl Counter for Steps {
 
     fn step(&mut self) -> Status {
         self.0 += 1;
-        if self.0 % 2 == 0 { Status::Success } else { Status::Running }
+        if self.0.is_multiple_of(2) {
+            Status::Success
+        } else {
+            Status::Running
+        }
     }
 }
 
@@ -41,7 +45,11 @@ fn a_tree_compiled_in_a_no_std_crate_runs() {
         for _ in 0..ticks {
             status = tree.tick(&mut leaves);
         }
-        assert_eq!(bt_no_std_check::run(ticks), (status, leaves.0), "after {ticks} ticks");
+        assert_eq!(
+            bt_no_std_check::run(ticks),
+            (status, leaves.0),
+            "after {ticks} ticks"
+        );
     }
     assert!(bt_no_std_check::run(5).1 > 0, "the leaves were ticked");
 }

@@ -59,18 +59,59 @@ mod pick_and_place {
         let mut tree = PickAndPlace::new();
         let expected: [(&[&str], Status); 7] = [
             (&["object_close F", "approach_object R"], Running),
-            (&["object_close F", "approach_object S", "object_picked F", "pick_object R"], Running),
-            (&["object_close S", "object_picked F", "pick_object R"], Running),
-            (&["object_close F", "approach_object R", "halt pick_object"], Running),
-            (&["object_close F", "approach_object S", "object_picked F", "pick_object R"], Running),
             (
-                &["object_close S", "object_picked F", "pick_object S", "object_placed F", "place_object R"],
+                &[
+                    "object_close F",
+                    "approach_object S",
+                    "object_picked F",
+                    "pick_object R",
+                ],
                 Running,
             ),
-            (&["object_close S", "object_picked S", "object_placed F", "place_object S"], Success),
+            (
+                &["object_close S", "object_picked F", "pick_object R"],
+                Running,
+            ),
+            (
+                &["object_close F", "approach_object R", "halt pick_object"],
+                Running,
+            ),
+            (
+                &[
+                    "object_close F",
+                    "approach_object S",
+                    "object_picked F",
+                    "pick_object R",
+                ],
+                Running,
+            ),
+            (
+                &[
+                    "object_close S",
+                    "object_picked F",
+                    "pick_object S",
+                    "object_placed F",
+                    "place_object R",
+                ],
+                Running,
+            ),
+            (
+                &[
+                    "object_close S",
+                    "object_picked S",
+                    "object_placed F",
+                    "place_object S",
+                ],
+                Success,
+            ),
         ];
         for (n, (entries, status)) in expected.into_iter().enumerate() {
-            assert_eq!(tick(&mut tree, &mut leaves), (status, log(entries)), "tick {}", n + 1);
+            assert_eq!(
+                tick(&mut tree, &mut leaves),
+                (status, log(entries)),
+                "tick {}",
+                n + 1
+            );
         }
         assert!(leaves.is_done());
     }
@@ -85,15 +126,30 @@ mod pick_and_place {
     #[test]
     fn halt_from_outside_halts_the_running_leaf_once() {
         let mut leaves = Recorder::default();
-        leaves.script("object_close", "FF").script("approach_object", "RS").script("object_picked", "S");
+        leaves
+            .script("object_close", "FF")
+            .script("approach_object", "RS")
+            .script("object_picked", "S");
         leaves.script("object_placed", "S");
         let mut tree = PickAndPlace::new();
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["object_close F", "approach_object R"])));
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["object_close F", "approach_object R"]))
+        );
         tree.halt(&mut leaves);
         assert_eq!(leaves.take(), log(&["halt approach_object"]));
         tree.halt(&mut leaves);
-        assert_eq!(leaves.take(), log(&[]), "a halted tree has nothing left to halt");
-        let expected = log(&["object_close F", "approach_object S", "object_picked S", "object_placed S"]);
+        assert_eq!(
+            leaves.take(),
+            log(&[]),
+            "a halted tree has nothing left to halt"
+        );
+        let expected = log(&[
+            "object_close F",
+            "approach_object S",
+            "object_picked S",
+            "object_placed S",
+        ]);
         assert_eq!(tick(&mut tree, &mut leaves), (Success, expected));
         tree.halt(&mut leaves);
         assert_eq!(leaves.take(), log(&[]), "no hook for a leaf that finished");
@@ -108,12 +164,34 @@ mod pick_and_place {
         assert_eq!(
             names,
             [
-                "sequence", "fallback", "object_close", "approach_object", "fallback", "object_picked",
-                "pick_object", "fallback", "object_placed", "place_object"
+                "sequence",
+                "fallback",
+                "object_close",
+                "approach_object",
+                "fallback",
+                "object_picked",
+                "pick_object",
+                "fallback",
+                "object_placed",
+                "place_object"
             ]
         );
         let parents: Vec<Option<u16>> = info.nodes.iter().map(|n| n.parent).collect();
-        assert_eq!(parents, [None, Some(0), Some(1), Some(1), Some(0), Some(4), Some(4), Some(0), Some(7), Some(7)]);
+        assert_eq!(
+            parents,
+            [
+                None,
+                Some(0),
+                Some(1),
+                Some(1),
+                Some(0),
+                Some(4),
+                Some(4),
+                Some(0),
+                Some(7),
+                Some(7)
+            ]
+        );
         assert_eq!(info.nodes[3].kind, bt_runtime::NodeKind::Action);
     }
 
@@ -133,21 +211,51 @@ mod pick_and_place {
     #[test]
     fn observers_see_every_node_after_it_returns_and_every_halt() {
         let mut leaves = Recorder::default();
-        leaves.script("object_close", "FS").script("approach_object", "R").script("object_picked", "F");
+        leaves
+            .script("object_close", "FS")
+            .script("approach_object", "R")
+            .script("object_picked", "F");
         leaves.script("pick_object", "R");
         let mut tree = PickAndPlace::new();
         let mut seen = Seen::default();
         assert_eq!(tree.tick_with(&mut leaves, &mut seen), Running);
-        assert_eq!(seen.0, [(2, Some(Failure)), (3, Some(Running)), (1, Some(Running)), (0, Some(Running))]);
+        assert_eq!(
+            seen.0,
+            [
+                (2, Some(Failure)),
+                (3, Some(Running)),
+                (1, Some(Running)),
+                (0, Some(Running))
+            ]
+        );
         seen.0.clear();
         assert_eq!(tree.tick_with(&mut leaves, &mut seen), Running);
         // object_close holds: approach_object is halted right after it, before the fallback returns.
-        let expected = [(2, Some(Success)), (3, None), (1, Some(Success)), (5, Some(Failure)), (6, Some(Running)), (4, Some(Running)), (0, Some(Running))];
+        let expected = [
+            (2, Some(Success)),
+            (3, None),
+            (1, Some(Success)),
+            (5, Some(Failure)),
+            (6, Some(Running)),
+            (4, Some(Running)),
+            (0, Some(Running)),
+        ];
         assert_eq!(seen.0, expected);
         seen.0.clear();
         tree.halt_with(&mut leaves, &mut seen);
         assert_eq!(seen.0, [(6, None)]);
-        assert_eq!(leaves.take(), log(&["object_close F", "approach_object R", "object_close S", "halt approach_object", "object_picked F", "pick_object R", "halt pick_object"]));
+        assert_eq!(
+            leaves.take(),
+            log(&[
+                "object_close F",
+                "approach_object R",
+                "object_close S",
+                "halt approach_object",
+                "object_picked F",
+                "pick_object R",
+                "halt pick_object"
+            ])
+        );
     }
 }
 
@@ -177,11 +285,19 @@ mod kinds {
         tree Guarded { fallback { c Inner } }
     }
 
-    record!(L { conditions: [c, d], actions: [a / halt_a, b / halt_b, e / halt_e] });
+    record!(L {
+        conditions: [c, d],
+        actions: [a / halt_a, b / halt_b, e / halt_e]
+    });
 
     fn run<T: Tree<Recorder>>(tree: &mut T, leaves: &mut Recorder, expected: &[(&[&str], Status)]) {
         for (n, (entries, status)) in expected.iter().enumerate() {
-            assert_eq!(tick(tree, leaves), (*status, log(entries)), "tick {}", n + 1);
+            assert_eq!(
+                tick(tree, leaves),
+                (*status, log(entries)),
+                "tick {}",
+                n + 1
+            );
         }
         assert!(leaves.is_done(), "unused answers");
     }
@@ -189,7 +305,10 @@ mod kinds {
     #[test]
     fn reactive_sequence_aborts_when_a_condition_flips() {
         let mut leaves = Recorder::default();
-        leaves.script("c", "SSFS").script("a", "SRS").script("b", "RS");
+        leaves
+            .script("c", "SSFS")
+            .script("a", "SRS")
+            .script("b", "RS");
         run(
             &mut Seq::new(),
             &mut leaves,
@@ -206,7 +325,14 @@ mod kinds {
     fn sequence_halts_nothing_when_the_running_child_decides() {
         let mut leaves = Recorder::default();
         leaves.script("c", "SS").script("a", "SS").script("b", "RF");
-        run(&mut Seq::new(), &mut leaves, &[(&["c S", "a S", "b R"], Running), (&["c S", "a S", "b F"], Failure)]);
+        run(
+            &mut Seq::new(),
+            &mut leaves,
+            &[
+                (&["c S", "a S", "b R"], Running),
+                (&["c S", "a S", "b F"], Failure),
+            ],
+        );
     }
 
     #[test]
@@ -228,7 +354,11 @@ mod kinds {
     #[test]
     fn sequence_with_memory_resumes_at_the_running_child() {
         let mut leaves = Recorder::default();
-        leaves.script("a", "SRS").script("c", "SS").script("b", "RSS").script("e", "RSS");
+        leaves
+            .script("a", "SRS")
+            .script("c", "SS")
+            .script("b", "RSS")
+            .script("e", "RSS");
         run(
             &mut SeqStar::new(),
             &mut leaves,
@@ -245,14 +375,27 @@ mod kinds {
     #[test]
     fn memory_is_reset_by_failure_and_by_halt() {
         let mut leaves = Recorder::default();
-        leaves.script("a", "SSS").script("c", "SFS").script("b", "R");
+        leaves
+            .script("a", "SSS")
+            .script("c", "SFS")
+            .script("b", "R");
         let mut tree = SeqStar::new();
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["a S", "c S", "b R"])));
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["a S", "c S", "b R"]))
+        );
         tree.halt(&mut leaves);
         assert_eq!(leaves.take(), log(&["halt b"]));
-        assert_eq!(tick(&mut tree, &mut leaves), (Failure, log(&["a S", "c F"])), "halt forgot the memory");
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Failure, log(&["a S", "c F"])),
+            "halt forgot the memory"
+        );
         leaves.script("b", "F");
-        assert_eq!(tick(&mut tree, &mut leaves), (Failure, log(&["a S", "c S", "b F"])));
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Failure, log(&["a S", "c S", "b F"]))
+        );
     }
 
     #[test]
@@ -278,7 +421,10 @@ mod kinds {
         run(
             &mut Par2::new(),
             &mut leaves,
-            &[(&["a R", "b S", "e R"], Running), (&["a S", "b S", "e R", "halt e"], Success)],
+            &[
+                (&["a R", "b S", "e R"], Running),
+                (&["a S", "b S", "e R", "halt e"], Success),
+            ],
         );
     }
 
@@ -289,7 +435,10 @@ mod kinds {
         run(
             &mut Par2::new(),
             &mut leaves,
-            &[(&["a R", "b R", "e R"], Running), (&["a R", "b F", "e F", "halt a"], Failure)],
+            &[
+                (&["a R", "b R", "e R"], Running),
+                (&["a R", "b F", "e F", "halt a"], Failure),
+            ],
         );
     }
 
@@ -298,7 +447,10 @@ mod kinds {
         let mut leaves = Recorder::default();
         leaves.script("a", "R").script("b", "S").script("e", "R");
         let mut tree = Par2::new();
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["a R", "b S", "e R"])));
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["a R", "b S", "e R"]))
+        );
         tree.halt(&mut leaves);
         assert_eq!(leaves.take(), log(&["halt a", "halt e"]));
         tree.halt(&mut leaves);
@@ -309,19 +461,38 @@ mod kinds {
     fn parallel_of_one_succeeds_on_the_first_success() {
         let mut leaves = Recorder::default();
         leaves.script("c", "FS").script("a", "RR");
-        run(&mut Par1::new(), &mut leaves, &[(&["c F", "a R"], Running), (&["c S", "a R", "halt a"], Success)]);
+        run(
+            &mut Par1::new(),
+            &mut leaves,
+            &[
+                (&["c F", "a R"], Running),
+                (&["c S", "a R", "halt a"], Success),
+            ],
+        );
     }
 
     #[test]
     fn invert_and_force_map_finished_results_and_pass_running() {
         let mut leaves = Recorder::default();
         leaves.script("a", "SFR");
-        run(&mut Inv::new(), &mut leaves, &[(&["a S"], Failure), (&["a F"], Success), (&["a R"], Running)]);
+        run(
+            &mut Inv::new(),
+            &mut leaves,
+            &[
+                (&["a S"], Failure),
+                (&["a F"], Success),
+                (&["a R"], Running),
+            ],
+        );
         leaves.script("a", "FRF").script("b", "SS");
         run(
             &mut Forced::new(),
             &mut leaves,
-            &[(&["a F", "b S"], Failure), (&["a R"], Running), (&["a F", "b S"], Failure)],
+            &[
+                (&["a F", "b S"], Failure),
+                (&["a R"], Running),
+                (&["a F", "b S"], Failure),
+            ],
         );
     }
 
@@ -365,12 +536,28 @@ mod kinds {
         let mut leaves = Recorder::default();
         leaves.script("c", "SSSS").script("a", "FFFF");
         let mut tree = Retry::new();
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c S", "a F"])));
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c S", "a F"])));
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c S", "a F"]))
+        );
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c S", "a F"]))
+        );
         tree.halt(&mut leaves);
-        assert_eq!(leaves.take(), log(&[]), "a retry waiting between attempts has no Running leaf");
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c S", "a F"])));
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c S", "a F"])));
+        assert_eq!(
+            leaves.take(),
+            log(&[]),
+            "a retry waiting between attempts has no Running leaf"
+        );
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c S", "a F"]))
+        );
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c S", "a F"]))
+        );
     }
 
     #[test]
@@ -392,7 +579,11 @@ mod kinds {
         let mut tree = Repeat::new();
         assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["a S"])));
         tree.halt(&mut leaves);
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["a S"])), "halt reset the count");
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["a S"])),
+            "halt reset the count"
+        );
         assert_eq!(tick(&mut tree, &mut leaves), (Success, log(&["a S"])));
     }
 
@@ -404,19 +595,38 @@ mod kinds {
             &mut TwoUses::new(),
             &mut leaves,
             // The second use starts at `a`: the first use's memory is its own.
-            &[(&["a S", "b R"], Running), (&["b S", "a S", "b S"], Success)],
+            &[
+                (&["a S", "b R"], Running),
+                (&["b S", "a S", "b S"], Success),
+            ],
         );
     }
 
     #[test]
     fn a_preempted_subtree_is_halted_with_its_memory() {
         let mut leaves = Recorder::default();
-        leaves.script("c", "FFSF").script("a", "SS").script("b", "RRR");
+        leaves
+            .script("c", "FFSF")
+            .script("a", "SS")
+            .script("b", "RRR");
         let mut tree = Guarded::new();
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c F", "a S", "b R"])));
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c F", "b R"])));
-        assert_eq!(tick(&mut tree, &mut leaves), (Success, log(&["c S", "halt b"])));
-        assert_eq!(tick(&mut tree, &mut leaves), (Running, log(&["c F", "a S", "b R"])), "memory was reset");
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c F", "a S", "b R"]))
+        );
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c F", "b R"]))
+        );
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Success, log(&["c S", "halt b"]))
+        );
+        assert_eq!(
+            tick(&mut tree, &mut leaves),
+            (Running, log(&["c F", "a S", "b R"])),
+            "memory was reset"
+        );
         assert!(leaves.is_done());
     }
 }

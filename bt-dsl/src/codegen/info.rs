@@ -9,7 +9,12 @@ use crate::ir::{Decorator, Node, Program};
 use crate::report::line_col;
 
 /// The initializer of the tree's static `TreeInfo`.
-pub(crate) fn tree_info(program: &Program, name: &str, layout: &Layout<'_>, source: &str) -> TokenStream {
+pub(crate) fn tree_info(
+    program: &Program,
+    name: &str,
+    layout: &Layout<'_>,
+    source: &str,
+) -> TokenStream {
     let nodes = layout.nodes.iter().map(|slot| {
         let (kind, label) = describe(program, slot.node);
         let kind = proc_macro2::Ident::new(kind, proc_macro2::Span::call_site());
@@ -21,7 +26,10 @@ pub(crate) fn tree_info(program: &Program, name: &str, layout: &Layout<'_>, sour
             None => quote! { None },
         };
         let (line, column) = line_col(source, slot.node.span().start);
-        let (line, column) = (super::tokens::int(line as u64), super::tokens::int(column as u64));
+        let (line, column) = (
+            super::tokens::int(line as u64),
+            super::tokens::int(column as u64),
+        );
         quote! { NodeInfo::new(#kind, #label, #parent, #line, #column) }
     });
     // The imports are local to this initializer, which holds no user tokens.

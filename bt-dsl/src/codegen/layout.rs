@@ -49,18 +49,30 @@ pub(crate) struct Slot<'p> {
 impl<'p> Layout<'p> {
     /// Lays out the tree rooted at `root`, a tree of `program`.
     pub fn new(program: &Program, root: &'p Node) -> Self {
-        let mut layout = Layout { nodes: Vec::new(), regions: vec![false], elements: 0 };
+        let mut layout = Layout {
+            nodes: Vec::new(),
+            regions: vec![false],
+            elements: 0,
+        };
         layout.visit(program, root, None, 0);
         layout
     }
 
-    fn visit(&mut self, program: &Program, node: &'p Node, parent: Option<usize>, region: usize) -> usize {
+    fn visit(
+        &mut self,
+        program: &Program,
+        node: &'p Node,
+        parent: Option<usize>,
+        region: usize,
+    ) -> usize {
         let id = self.nodes.len();
         let first = self.elements + 1;
         let element = match node {
             Node::Leaf { decl, .. } => program.leaf(*decl).kind == LeafKind::Action,
             Node::Subtree { .. } | Node::Parallel { .. } => true,
-            Node::Decorator { kind, .. } => matches!(kind, Decorator::Retry(_) | Decorator::Repeat(_)),
+            Node::Decorator { kind, .. } => {
+                matches!(kind, Decorator::Retry(_) | Decorator::Repeat(_))
+            }
             Node::Sequence { .. } | Node::Fallback { .. } => false,
         };
         let element = element.then(|| {
@@ -100,7 +112,7 @@ impl<'p> Layout<'p> {
         let children = &self.nodes[id].children[from.min(self.nodes[id].children.len())..];
         let mut ranges = children.iter().filter_map(|&c| self.nodes[c].range);
         let first = ranges.next()?;
-        let last = ranges.last().unwrap_or(first);
+        let last = ranges.next_back().unwrap_or(first);
         Some((first.0, last.1))
     }
 
@@ -112,9 +124,10 @@ impl<'p> Layout<'p> {
     /// The retry and repeat nodes, with their element ids and counts.
     pub fn counters(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
         self.nodes.iter().filter_map(|slot| match slot.node {
-            Node::Decorator { kind: Decorator::Retry(n) | Decorator::Repeat(n), .. } => {
-                Some((slot.element.expect("retry and repeat are elements"), *n))
-            }
+            Node::Decorator {
+                kind: Decorator::Retry(n) | Decorator::Repeat(n),
+                ..
+            } => Some((slot.element.expect("retry and repeat are elements"), *n)),
             _ => None,
         })
     }
@@ -122,7 +135,9 @@ impl<'p> Layout<'p> {
     /// The subtree uses, with their element ids and tree indices.
     pub fn subtrees(&self) -> impl Iterator<Item = (u32, usize)> + '_ {
         self.nodes.iter().filter_map(|slot| match slot.node {
-            Node::Subtree { tree, .. } => Some((slot.element.expect("subtree uses are elements"), *tree)),
+            Node::Subtree { tree, .. } => {
+                Some((slot.element.expect("subtree uses are elements"), *tree))
+            }
             _ => None,
         })
     }

@@ -32,7 +32,11 @@ pub(crate) fn leaves_trait(
         [] => String::new(),
         trees => format!(
             " of {}",
-            trees.iter().map(|t| format!("[`{t}`]")).collect::<Vec<_>>().join(", ")
+            trees
+                .iter()
+                .map(|t| format!("[`{t}`]"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");

@@ -39,7 +39,11 @@ impl SpanMap for CallSite {
 
 /// Generates the trait for the leaves and one struct per tree.
 pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenStream {
-    let trees: Vec<&str> = program.trees.iter().map(|tree| tree.name.name.as_str()).collect();
+    let trees: Vec<&str> = program
+        .trees
+        .iter()
+        .map(|tree| tree.name.name.as_str())
+        .collect();
     let leaves = program.leaves.as_ref().map(|block| {
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls

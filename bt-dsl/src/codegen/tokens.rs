@@ -33,7 +33,8 @@ pub(crate) fn int(value: impl Into<u64>) -> Literal {
 pub(crate) fn user_text(text: &str, range: &ast::Span, spans: &dyn SpanMap) -> Option<TokenStream> {
     let tokens: TokenStream = text.parse().ok()?;
     let first = spans.span(&(range.start..range.start + 1));
-    let last = spans.span(&(range.end.saturating_sub(1).max(range.start)..range.end.max(range.start + 1)));
+    let last =
+        spans.span(&(range.end.saturating_sub(1).max(range.start)..range.end.max(range.start + 1)));
     let mut is_first = true;
     Some(respan(tokens, &mut |_| {
         let span = if is_first { first } else { last };
@@ -62,5 +63,6 @@ fn respan(tokens: TokenStream, next: &mut dyn FnMut(&TokenTree) -> Span) -> Toke
 
 /// A visibility as written (`pub`, `pub(crate)`); nothing for private items.
 pub(crate) fn visibility(vis: Option<&ast::Visibility>, spans: &dyn SpanMap) -> TokenStream {
-    vis.and_then(|vis| user_text(&vis.text, &vis.span, spans)).unwrap_or_default()
+    vis.and_then(|vis| user_text(&vis.text, &vis.span, spans))
+        .unwrap_or_default()
 }

@@ -15,10 +15,19 @@ use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program, Tree};
 
 /// The struct and impls of `program.trees[index]`.
-pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn SpanMap) -> TokenStream {
+pub(crate) fn tree(
+    program: &Program,
+    index: usize,
+    source: &str,
+    spans: &dyn SpanMap,
+) -> TokenStream {
     let tree = &program.trees[index];
     let layout = Layout::new(program, &tree.root);
-    let generator = Generator { program, layout: &layout, spans };
+    let generator = Generator {
+        program,
+        layout: &layout,
+        spans,
+    };
     let name = ident(&tree.name.name, spans.span(&tree.name.span));
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
@@ -39,7 +48,10 @@ pub(crate) fn tree(program: &Program, index: usize, source: &str, spans: &dyn Sp
     }
     for (element, subtree) in layout.subtrees() {
         let field = internal("__bt_s", element);
-        let ty = ident(&program.trees[subtree].name.name, proc_macro2::Span::call_site());
+        let ty = ident(
+            &program.trees[subtree].name.name,
+            proc_macro2::Span::call_site(),
+        );
         fields.push(quote! { #field: #ty });
         inits.push(quote! { #field: #ty::new() });
     }
@@ -449,7 +461,11 @@ impl Generator<'_> {
                 };
             }
             Decorator::ForceSuccess | Decorator::ForceFailure => {
-                let to = status(if kind == Decorator::ForceSuccess { SUCCESS } else { FAILURE });
+                let to = status(if kind == Decorator::ForceSuccess {
+                    SUCCESS
+                } else {
+                    FAILURE
+                });
                 return quote! {
                     #child
                     let __bt_s = match __bt_s {
@@ -507,7 +523,8 @@ impl Generator<'_> {
                         if decl.kind == LeafKind::Condition {
                             return None;
                         }
-                        let halt = ident(&format!("halt_{}", decl.name.name), self.spans.span(span));
+                        let halt =
+                            ident(&format!("halt_{}", decl.name.name), self.spans.span(span));
                         let args = self.args(args);
                         let node = int(node as u64);
                         quote! {
@@ -520,7 +537,10 @@ impl Generator<'_> {
                         quote! { self.#field.halt_with(leaves, observer); }
                     }
                     Node::Parallel { .. } => {
-                        let regions = slot.child_regions.iter().filter(|&&r| self.layout.regions[r]);
+                        let regions = slot
+                            .child_regions
+                            .iter()
+                            .filter(|&&r| self.layout.regions[r]);
                         let halts = regions.map(|&r| {
                             let field = internal("__bt_r", r);
                             quote! {

@@ -38,7 +38,11 @@ impl Counter for Steps {
 
     fn step(&mut self) -> Status {
         self.count += 1;
-        if self.count % 2 == 0 { Status::Success } else { Status::Running }
+        if self.count.is_multiple_of(2) {
+            Status::Success
+        } else {
+            Status::Running
+        }
     }
 }
 
