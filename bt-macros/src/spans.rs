@@ -101,7 +101,10 @@ mod tests {
         let input: proc_macro2::TokenStream =
             "tree A { grasp(Hand::Left, -1) } x->y".parse().unwrap();
         let rendered = Rendered::new(input);
-        assert_eq!(rendered.text, "tree A { grasp ( Hand::Left , - 1 ) } x->y ");
+        assert_eq!(
+            rendered.text,
+            "tree A { grasp ( Hand :: Left , - 1 ) } x -> y "
+        );
         let hand = rendered.text.find("Hand").unwrap();
         assert_eq!(rendered.token_at(hand), rendered.token_at(hand + 2));
         // Between two tokens: the next one.
