@@ -1,5 +1,8 @@
 //! Helpers shared by the integration tests.
 
+pub mod diff;
+pub mod random_trees;
+
 use std::collections::{HashMap, VecDeque};
 
 use bt_runtime::Status;

@@ -1,0 +1,415 @@
+//! Random trees and scripts from a fixed seed, for the differential tests.
+//!
+//! This file is compiled twice: by `build.rs` (through `#[path]`), which writes the trees
+//! into `bt!` calls, and by the library, so that the tests can look at what it makes.
+//! Everything comes from [`SEED`], so both see the same trees and the same scripts. It
+//! uses nothing but `std`, because the build script has no dependencies.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+/// The seed of every tree and script.
+pub const SEED: u64 = 0x5EED_0000_B7D5_D1FF;
+
+/// How many cases: one tree to run, with the subtrees it uses.
+pub const CASES: usize = 320;
+
+/// How many scripts each case is run against.
+pub const SCRIPTS_PER_CASE: usize = 3;
+
+/// How many ticks each run lasts.
+pub const TICKS: usize = 24;
+
+/// How many cases share one `bt!` call (and one leaves trait).
+pub const CASES_PER_CALL: usize = 20;
+
+/// How deep a tree's own nodes nest, counting the root as 1. Subtree uses nest deeper.
+pub const MAX_DEPTH: usize = 5;
+
+/// How many statuses each list of a script holds; after that the last one repeats.
+pub const LIST_LEN: usize = 40;
+
+/// The name of the leaves trait in every source.
+pub const TRAIT: &str = "DiffLeaves";
+
+/// A parameter of a declared leaf: name, Rust type, and the argument texts the
+/// generator picks from.
+type Param = (&'static str, &'static str, &'static [&'static str]);
+
+/// One declared leaf.
+#[derive(Debug, Clone, Copy)]
+pub struct LeafDecl {
+    /// The leaf's name.
+    pub name: &'static str,
+    /// Whether it is a condition (else an action).
+    pub condition: bool,
+    /// Its parameters.
+    pub params: &'static [Param],
+}
+
+/// The leaves every tree draws from: conditions and actions, with and without arguments.
+pub const LEAVES: &[LeafDecl] = &[
+    leaf("c0", true, &[]),
+    leaf("c1", true, &[]),
+    leaf("c2", true, &[]),
+    leaf("near", true, &[("d", "i32", &["-1", "0", "3"])]),
+    leaf("a0", false, &[]),
+    leaf("a1", false, &[]),
+    leaf("a2", false, &[]),
+    leaf("a3", false, &[]),
+    leaf("move_to", false, &[("x", "i32", &["-2", "0", "5"])]),
+    leaf(
+        "grip",
+        false,
+        &[
+            ("hand", "u8", &["0", "1"]),
+            ("firm", "bool", &["true", "false"]),
+        ],
+    ),
+];
+
+const fn leaf(name: &'static str, condition: bool, params: &'static [Param]) -> LeafDecl {
+    LeafDecl {
+        name,
+        condition,
+        params,
+    }
+}
+
+/// SplitMix64: small, and the same on every platform.
+#[derive(Debug, Clone)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator starting from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A number in `0..n`; `n` must not be 0.
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+
+    /// True with probability `num / den`.
+    pub fn chance(&mut self, num: usize, den: usize) -> bool {
+        self.below(den) < num
+    }
+
+    /// An index into `weights`, with the probability of each proportional to its weight.
+    pub fn weighted(&mut self, weights: &[usize]) -> usize {
+        let mut roll = self.below(weights.iter().sum());
+        for (i, &w) in weights.iter().enumerate() {
+            if roll < w {
+                return i;
+            }
+            roll -= w;
+        }
+        unreachable!("the roll is below the sum of the weights")
+    }
+}
+
+/// One script: a list of statuses for every leaf use of the case's tree.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScriptSpec {
+    /// Key (a bare leaf name, or the call text of a use with arguments), whether it is a
+    /// condition, and its statuses as letters (`SFR`).
+    pub entries: Vec<(String, bool, String)>,
+    /// After which tick, if any, the whole tree is halted from outside.
+    pub halt_after: Option<usize>,
+}
+
+impl ScriptSpec {
+    /// The script as the JSON that `btc run --script` and `Script::parse` read.
+    pub fn to_json(&self) -> String {
+        let mut out = String::from("{");
+        for (i, (key, _, letters)) in self.entries.iter().enumerate() {
+            let sep = if i == 0 { "" } else { "," };
+            let list: Vec<String> = letters.chars().map(|c| format!("\"{c}\"")).collect();
+            let _ = write!(out, "{sep}\n  \"{key}\": [{}]", list.join(","));
+        }
+        out.push_str("\n}");
+        out
+    }
+}
+
+/// One case: a tree to run, the subtrees it uses, and the scripts to run it against.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CaseSpec {
+    /// The name of the tree to run.
+    pub tree: String,
+    /// The definitions of the tree and its subtrees, in the language.
+    pub trees: String,
+    /// The scripts.
+    pub scripts: Vec<ScriptSpec>,
+}
+
+impl CaseSpec {
+    /// The whole source of the case on its own: the leaves block and the case's trees.
+    pub fn source(&self) -> String {
+        format!("{}\n{}", leaves_block(), self.trees)
+    }
+}
+
+/// The leaves block that every source starts with.
+pub fn leaves_block() -> String {
+    let mut out = format!("pub leaves {TRAIT} {{\n");
+    for decl in LEAVES {
+        let kind = if decl.condition {
+            "condition"
+        } else {
+            "action"
+        };
+        let params: Vec<String> = decl
+            .params
+            .iter()
+            .map(|(name, ty, _)| format!("{name}: {ty}"))
+            .collect();
+        let params = if params.is_empty() {
+            String::new()
+        } else {
+            format!("({})", params.join(", "))
+        };
+        let _ = writeln!(out, "    {kind} {}{params}", decl.name);
+    }
+    out.push('}');
+    out
+}
+
+/// The Rust text of `impl DiffLeaves for Scripted`: every leaf answers from the script
+/// under its call text, and every halt is recorded under it.
+pub fn leaves_impl(recorder: &str) -> String {
+    let mut out = format!("impl {TRAIT} for {recorder} {{\n");
+    for decl in LEAVES {
+        let params: Vec<String> = decl
+            .params
+            .iter()
+            .map(|(name, ty, _)| format!(", {name}: {ty}"))
+            .collect();
+        let params = params.concat();
+        // The call text, as the interpreter writes it: `grip(1, true)`.
+        let text = if decl.params.is_empty() {
+            format!("{:?}", decl.name)
+        } else {
+            let holes: Vec<String> = decl
+                .params
+                .iter()
+                .map(|(n, ..)| format!("{{{n}}}"))
+                .collect();
+            format!("&format!(\"{}({})\")", decl.name, holes.join(", "))
+        };
+        let name = decl.name;
+        if decl.condition {
+            let _ = writeln!(
+                out,
+                "    fn {name}(&mut self{params}) -> bool {{ self.condition({text}) }}"
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "    fn {name}(&mut self{params}) -> ::bt_runtime::Status {{ self.action({text}) }}"
+            );
+            let _ = writeln!(
+                out,
+                "    fn halt_{name}(&mut self{params}) {{ self.halt({text}) }}"
+            );
+        }
+    }
+    out.push('}');
+    out
+}
+
+/// Every case, from [`SEED`].
+pub fn cases() -> Vec<CaseSpec> {
+    let mut rng = Rng::new(SEED);
+    (0..CASES).map(|index| case(&mut rng, index)).collect()
+}
+
+/// The leaf uses and subtree uses of one tree's own nodes.
+#[derive(Debug, Default, Clone)]
+struct Uses {
+    /// Script key and whether it is a condition, in order of first use.
+    keys: Vec<(String, bool)>,
+    /// The subtrees used, by index among the case's subtrees.
+    subtrees: BTreeSet<usize>,
+}
+
+struct TreeGen<'r> {
+    rng: &'r mut Rng,
+    /// The subtrees this tree may use.
+    subtrees: Vec<String>,
+    /// How many more leaves (and subtree uses) the tree may get.
+    budget: usize,
+    uses: Uses,
+}
+
+fn case(rng: &mut Rng, index: usize) -> CaseSpec {
+    let tree = format!("Case{index}");
+    // Most cases have subtrees; a subtree may use the ones before it.
+    let subtree_count = [0, 1, 1, 2, 2, 3][rng.below(6)];
+    let mut names = Vec::new();
+    let mut uses: Vec<Uses> = Vec::new();
+    let mut text = String::new();
+    for k in 0..subtree_count {
+        let name = format!("{tree}Sub{k}");
+        let depth = 2 + rng.below(2);
+        let budget = 2 + rng.below(5);
+        let (body, used) = tree_body(rng, &names, depth, budget);
+        let _ = writeln!(text, "tree {name} {{ {body} }}");
+        names.push(name);
+        uses.push(used);
+    }
+    let budget = 6 + rng.below(12);
+    let (body, used) = tree_body(rng, &names, MAX_DEPTH, budget);
+    let _ = writeln!(text, "pub tree {tree} {{ {body} }}");
+
+    // The keys of every leaf use the tree reaches, through its subtrees.
+    let mut keys: Vec<(String, bool)> = Vec::new();
+    let mut pending: Vec<&Uses> = vec![&used];
+    let mut seen = BTreeSet::new();
+    while let Some(u) = pending.pop() {
+        for key in &u.keys {
+            if !keys.contains(key) {
+                keys.push(key.clone());
+            }
+        }
+        for &s in &u.subtrees {
+            if seen.insert(s) {
+                pending.push(&uses[s]);
+            }
+        }
+    }
+    let scripts = (0..SCRIPTS_PER_CASE).map(|_| script(rng, &keys)).collect();
+    CaseSpec {
+        tree,
+        trees: text,
+        scripts,
+    }
+}
+
+/// A root node (never a bare leaf) of at most `depth` levels and about `budget` leaves.
+fn tree_body(rng: &mut Rng, subtrees: &[String], depth: usize, budget: usize) -> (String, Uses) {
+    let mut generator = TreeGen {
+        rng,
+        subtrees: subtrees.to_vec(),
+        budget,
+        uses: Uses::default(),
+    };
+    let body = generator.control(1, depth);
+    (body, generator.uses)
+}
+
+impl TreeGen<'_> {
+    fn node(&mut self, level: usize, depth: usize) -> String {
+        if level >= depth || self.budget == 0 {
+            return self.leaf_or_subtree();
+        }
+        // leaf, control node, decorator; fewer leaves near the root, so trees get deep
+        let leaf = if level <= 2 { 1 } else { 4 };
+        match self.rng.weighted(&[leaf, 5, 3]) {
+            0 => self.leaf_or_subtree(),
+            1 => self.control(level, depth),
+            _ => self.decorator(level, depth),
+        }
+    }
+
+    fn control(&mut self, level: usize, depth: usize) -> String {
+        // The root has two children or more.
+        let n = if level == 1 {
+            2 + self.rng.weighted(&[4, 4, 2])
+        } else {
+            1 + self.rng.weighted(&[1, 4, 4, 2])
+        };
+        let children: Vec<String> = (0..n).map(|_| self.node(level + 1, depth)).collect();
+        let head = match self.rng.weighted(&[5, 5, 3, 3, 4]) {
+            0 => "sequence".to_owned(),
+            1 => "fallback".to_owned(),
+            2 => "sequence*".to_owned(),
+            3 => "fallback*".to_owned(),
+            _ => format!("parallel({})", 1 + self.rng.below(n)),
+        };
+        format!("{head} {{ {} }}", children.join(" "))
+    }
+
+    fn decorator(&mut self, level: usize, depth: usize) -> String {
+        let head = match self.rng.below(5) {
+            0 => "invert".to_owned(),
+            1 => "force_success".to_owned(),
+            2 => "force_failure".to_owned(),
+            3 => format!("retry({})", 1 + self.rng.below(3)),
+            _ => format!("repeat({})", 1 + self.rng.below(3)),
+        };
+        let child = self.node(level + 1, depth);
+        format!("{head} {child}")
+    }
+
+    fn leaf_or_subtree(&mut self) -> String {
+        self.budget = self.budget.saturating_sub(1);
+        if !self.subtrees.is_empty() && self.rng.chance(1, 4) {
+            let k = self.rng.below(self.subtrees.len());
+            self.uses.subtrees.insert(k);
+            return self.subtrees[k].clone();
+        }
+        let decl = LEAVES[self.rng.below(LEAVES.len())];
+        let text = if decl.params.is_empty() {
+            decl.name.to_owned()
+        } else {
+            let args: Vec<&str> = decl
+                .params
+                .iter()
+                .map(|(_, _, values)| values[self.rng.below(values.len())])
+                .collect();
+            format!("{}({})", decl.name, args.join(", "))
+        };
+        let key = (text.clone(), decl.condition);
+        if !self.uses.keys.contains(&key) {
+            self.uses.keys.push(key);
+        }
+        text
+    }
+}
+
+/// A script for `keys`: each list leans towards some statuses, so that some leaves
+/// mostly run, some mostly succeed, some mostly fail.
+fn script(rng: &mut Rng, keys: &[(String, bool)]) -> ScriptSpec {
+    const ACTION_LEANINGS: [[usize; 3]; 6] = [
+        [1, 1, 1],
+        [2, 1, 3],
+        [1, 2, 3],
+        [3, 1, 1],
+        [1, 3, 1],
+        [1, 1, 6],
+    ];
+    const CONDITION_LEANINGS: [[usize; 2]; 3] = [[1, 1], [3, 1], [1, 3]];
+    let entries = keys
+        .iter()
+        .map(|(key, condition)| {
+            let letters: String = if *condition {
+                let weights = CONDITION_LEANINGS[rng.below(CONDITION_LEANINGS.len())];
+                (0..LIST_LEN)
+                    .map(|_| ['S', 'F'][rng.weighted(&weights)])
+                    .collect()
+            } else {
+                let weights = ACTION_LEANINGS[rng.below(ACTION_LEANINGS.len())];
+                (0..LIST_LEN)
+                    .map(|_| ['S', 'F', 'R'][rng.weighted(&weights)])
+                    .collect()
+            };
+            (key.clone(), *condition, letters)
+        })
+        .collect();
+    let halt_after = rng.chance(1, 2).then(|| 1 + rng.below(TICKS - 1));
+    ScriptSpec {
+        entries,
+        halt_after,
+    }
+}

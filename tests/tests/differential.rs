@@ -1,0 +1,181 @@
+//! Differential tests: random trees compiled by `bt!` and run by the interpreter must
+//! agree on every tick — the root's status, the leaves ticked and their order, the halts
+//! and their order — against random scripts. The trees and scripts come from a fixed
+//! seed (`bt_tests::random_trees`); `build.rs` writes them into `bt!` calls.
+
+use std::collections::BTreeMap;
+
+use bt_dsl::interpret::Status;
+use bt_dsl::ir::{Decorator, Node, Program};
+use bt_tests::diff::{StepKind, check};
+use bt_tests::random_trees;
+
+include!(concat!(env!("OUT_DIR"), "/differential.rs"));
+
+#[test]
+fn generated_code_and_interpreter_agree_on_every_tick() {
+    let mut failures = Vec::new();
+    let (mut runs, mut ticks, mut halts) = (0, 0, 0);
+    let mut roots: BTreeMap<char, usize> = BTreeMap::new();
+    for case in CASES {
+        for script in 0..case.scripts.len() {
+            runs += 1;
+            match check(case, script) {
+                Ok(steps) => {
+                    for step in &steps {
+                        halts += step.halted.len();
+                        if let (StepKind::Tick(_), Some(status)) = (step.kind, step.status) {
+                            ticks += 1;
+                            *roots.entry(status.letter()).or_default() += 1;
+                        }
+                    }
+                }
+                Err(report) => failures.push(report),
+            }
+        }
+    }
+    println!(
+        "{} trees, {runs} runs, {ticks} ticks compared, {halts} halts; roots: {roots:?}",
+        CASES.len()
+    );
+    if let Some(first) = failures.first() {
+        panic!(
+            "{} of {runs} runs disagree; the first:\n{first}",
+            failures.len()
+        );
+    }
+    // The runs must exercise what they compare.
+    assert!(ticks >= random_trees::CASES * random_trees::TICKS);
+    assert!(halts > runs, "few halts: {halts} in {runs} runs");
+    for letter in ['S', 'F', 'R'] {
+        assert!(
+            roots.get(&letter).copied().unwrap_or(0) > ticks / 20,
+            "roots: {roots:?}"
+        );
+    }
+}
+
+/// What the generated cases contain, counted over every tree with its subtrees inlined.
+#[derive(Debug, Default)]
+struct Coverage {
+    kinds: BTreeMap<&'static str, usize>,
+    /// Trees (with subtrees inlined) at least this deep.
+    deepest: usize,
+    /// Trees that use one subtree more than once.
+    shared_subtrees: usize,
+}
+
+fn cover(
+    program: &Program,
+    node: &Node,
+    depth: usize,
+    cov: &mut Coverage,
+    uses: &mut BTreeMap<usize, usize>,
+) {
+    cov.deepest = cov.deepest.max(depth);
+    let kind = match node {
+        Node::Sequence { memory: false, .. } => "sequence",
+        Node::Sequence { memory: true, .. } => "sequence*",
+        Node::Fallback { memory: false, .. } => "fallback",
+        Node::Fallback { memory: true, .. } => "fallback*",
+        Node::Parallel { .. } => "parallel",
+        Node::Decorator { kind, .. } => match kind {
+            Decorator::Invert => "invert",
+            Decorator::ForceSuccess => "force_success",
+            Decorator::ForceFailure => "force_failure",
+            Decorator::Retry(_) => "retry",
+            Decorator::Repeat(_) => "repeat",
+        },
+        Node::Leaf { decl, args, .. } => {
+            let decl = program.leaf(*decl);
+            match (decl.kind, args.is_empty()) {
+                (bt_dsl::ast::LeafKind::Condition, true) => "condition",
+                (bt_dsl::ast::LeafKind::Condition, false) => "condition with arguments",
+                (bt_dsl::ast::LeafKind::Action, true) => "action",
+                (bt_dsl::ast::LeafKind::Action, false) => "action with arguments",
+            }
+        }
+        Node::Subtree { tree, .. } => {
+            *uses.entry(*tree).or_default() += 1;
+            cover(program, &program.trees[*tree].root, depth + 1, cov, uses);
+            "subtree use"
+        }
+    };
+    *cov.kinds.entry(kind).or_default() += 1;
+    for child in node.children() {
+        cover(program, child, depth + 1, cov, uses);
+    }
+}
+
+#[test]
+fn the_cases_cover_every_node_kind() {
+    assert!(CASES.len() >= 300, "{} cases", CASES.len());
+    let mut cov = Coverage::default();
+    let mut deep = 0;
+    for case in CASES {
+        let program = bt_dsl::compile(case.source)
+            .program
+            .expect("every case compiles");
+        let tree = program
+            .tree(case.tree)
+            .expect("the case's tree is in its source");
+        let before = cov.deepest;
+        cov.deepest = 0;
+        let mut uses = BTreeMap::new();
+        cover(&program, &tree.root, 1, &mut cov, &mut uses);
+        if cov.deepest >= 4 {
+            deep += 1;
+        }
+        if uses.values().any(|&n| n >= 2) {
+            cov.shared_subtrees += 1;
+        }
+        cov.deepest = cov.deepest.max(before);
+        assert!(
+            case.scripts
+                .iter()
+                .all(|s| s.lists.len() == s.json.matches("\": [").count())
+        );
+    }
+    println!("{cov:?}; {deep} trees of depth 4 or more");
+    for kind in [
+        "sequence",
+        "sequence*",
+        "fallback",
+        "fallback*",
+        "parallel",
+        "invert",
+        "force_success",
+        "force_failure",
+        "retry",
+        "repeat",
+        "condition",
+        "condition with arguments",
+        "action",
+        "action with arguments",
+        "subtree use",
+    ] {
+        let n = cov.kinds.get(kind).copied().unwrap_or(0);
+        assert!(n >= 30, "only {n} uses of {kind}: {cov:?}");
+    }
+    assert!(
+        deep >= CASES.len() / 2,
+        "only {deep} trees of depth 4 or more"
+    );
+    assert!(cov.deepest >= 6, "{cov:?}");
+    assert!(cov.shared_subtrees >= 30, "{cov:?}");
+}
+
+/// The embedded cases are what the generator makes now (build.rs ran on this source).
+#[test]
+fn the_embedded_cases_are_the_generators() {
+    let specs = random_trees::cases();
+    assert_eq!(specs.len(), CASES.len());
+    for (spec, case) in specs.iter().zip(CASES) {
+        assert_eq!(spec.tree, case.tree);
+        assert_eq!(spec.source(), case.source);
+        let jsons: Vec<String> = spec.scripts.iter().map(|s| s.to_json()).collect();
+        let embedded: Vec<&str> = case.scripts.iter().map(|s| s.json).collect();
+        assert_eq!(jsons, embedded);
+    }
+    let _ = Status::Success;
+}
