@@ -7,8 +7,9 @@
 
 use std::fmt::Write as _;
 
-use bt_dsl::interpret::{Interpreter, Script as DslScript, ScriptedLeaves, Status};
-use bt_runtime::Tree;
+use bt_dsl::interpret::{Interpreter, Observer, Script as DslScript, ScriptedLeaves, Status};
+use bt_dsl::ir::{Node, Program};
+use bt_runtime::{Tree, TreeInfo};
 
 /// One generated case.
 #[derive(Debug, Clone, Copy)]
@@ -69,6 +70,10 @@ pub struct Step {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
+    /// Every node that returned during the step, in the order they returned (children
+    /// before their parents): its label (`sequence*`, `retry(2)`, `near(3)`, a subtree's
+    /// name) and status. Not shown by `Display`.
+    pub nodes: Vec<(String, Status)>,
 }
 
 impl std::fmt::Display for Step {
@@ -148,13 +153,38 @@ impl Scripted {
         self.halted.push(text.to_owned());
     }
 
-    fn take(&mut self, kind: StepKind, status: Option<Status>) -> Step {
+    fn take(&mut self, kind: StepKind, status: Option<Status>, nodes: &mut NodeLog) -> Step {
         Step {
             kind,
             status,
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
+            nodes: std::mem::take(&mut nodes.0),
         }
+    }
+}
+
+/// Every node's status as the nodes return, from either side's observer.
+#[derive(Debug, Default)]
+pub struct NodeLog(Vec<(String, Status)>);
+
+impl bt_runtime::Observer for NodeLog {
+    fn on_tick(&mut self, tree: &'static TreeInfo, node: u16, status: bt_runtime::Status) {
+        let name = tree.nodes[usize::from(node)].name;
+        self.0.push((name.to_owned(), from_runtime(status)));
+    }
+}
+
+/// The interpreter's side of [`NodeLog`].
+struct InterpretedNodes<'p> {
+    program: &'p Program,
+    log: NodeLog,
+}
+
+impl Observer for InterpretedNodes<'_> {
+    fn exit(&mut self, node: &Node, _depth: usize, status: Status) {
+        let label = bt_dsl::interpret::node_label(self.program, node);
+        self.log.0.push((label, status));
     }
 }
 
@@ -178,17 +208,18 @@ fn from_runtime(status: bt_runtime::Status) -> Status {
 pub fn run_generated<T: Tree<Scripted> + Default>(script: &Script) -> Vec<Step> {
     let mut tree = T::default();
     let mut leaves = Scripted::new(script);
+    let mut nodes = NodeLog::default();
     script
         .steps(crate::random_trees::TICKS)
         .into_iter()
         .map(|kind| match kind {
             StepKind::Tick(_) => {
-                let status = from_runtime(tree.tick(&mut leaves));
-                leaves.take(kind, Some(status))
+                let status = from_runtime(tree.tick_with(&mut leaves, &mut nodes));
+                leaves.take(kind, Some(status), &mut nodes)
             }
             StepKind::Halt => {
-                tree.halt(&mut leaves);
-                leaves.take(kind, None)
+                tree.halt_with(&mut leaves, &mut nodes);
+                leaves.take(kind, None, &mut nodes)
             }
         })
         .collect()
@@ -217,28 +248,34 @@ pub fn run_interpreted(source: &str, tree: &str, script: &Script) -> Result<Vec<
     let parsed = DslScript::parse(script.json).map_err(errors)?;
     let mut leaves = ScriptedLeaves::new(&program, index, &parsed).map_err(errors)?;
     let mut interpreter = Interpreter::new(&program, index);
+    let mut nodes = InterpretedNodes {
+        program: &program,
+        log: NodeLog::default(),
+    };
     let steps = script
         .steps(crate::random_trees::TICKS)
         .into_iter()
         .map(|kind| match kind {
             StepKind::Tick(n) => {
-                let status = interpreter.tick(&mut leaves);
+                let status = interpreter.tick_with(&mut leaves, &mut nodes);
                 let record = leaves.take_record(n, status);
                 Step {
                     kind,
                     status: Some(status),
                     ticked: record.ticked,
                     halted: record.halted,
+                    nodes: std::mem::take(&mut nodes.log.0),
                 }
             }
             StepKind::Halt => {
-                interpreter.halt(&mut leaves);
+                interpreter.halt_with(&mut leaves, &mut nodes);
                 let record = leaves.take_record(0, Status::Success);
                 Step {
                     kind,
                     status: None,
                     ticked: record.ticked,
                     halted: record.halted,
+                    nodes: std::mem::take(&mut nodes.log.0),
                 }
             }
         })
@@ -284,6 +321,24 @@ pub fn check(case: &Case, script: usize) -> Result<Vec<Step>, String> {
     let _ = writeln!(text, "first difference:");
     let _ = writeln!(text, "  generated:   {}", show(&generated));
     let _ = write!(text, "  interpreter: {}", show(&interpreted));
+    if let (Some(g), Some(i)) = (generated.get(at), interpreted.get(at))
+        && g.nodes != i.nodes
+    {
+        let nodes = |step: &Step| {
+            let nodes: Vec<String> = step
+                .nodes
+                .iter()
+                .map(|(label, status)| format!("{label} → {}", status.letter()))
+                .collect();
+            nodes.join(", ")
+        };
+        let _ = write!(
+            text,
+            "\nthe nodes as they returned:\n  generated:   {}\n  interpreter: {}",
+            nodes(g),
+            nodes(i)
+        );
+    }
     Err(report(case, s, &text))
 }
 
@@ -295,9 +350,10 @@ fn report(case: &Case, script: &Script, what: &str) -> String {
     };
     format!(
         "tree `{tree}` disagrees\n\
-         --- source ---\n{source}\n\
-         --- script ({halt}) ---\n{json}\n\
-         --- to replay in the interpreter: btc run case.bt --tree {tree} --script script.json --ticks {ticks} ---\n\
+         --- source (save as case.bt) ---\n{source}\n\
+         --- script ({halt}; save as script.json) ---\n{json}\n\
+         --- the interpreter's side, up to a halt from outside: \
+         btc run case.bt --tree {tree} --script script.json --ticks {ticks} --json ---\n\
          {what}",
         tree = case.tree,
         json = script.json,

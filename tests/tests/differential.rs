@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 
-use bt_dsl::interpret::Status;
 use bt_dsl::ir::{Decorator, Node, Program};
 use bt_tests::diff::{StepKind, check};
 use bt_tests::random_trees;
@@ -15,7 +14,7 @@ include!(concat!(env!("OUT_DIR"), "/differential.rs"));
 #[test]
 fn generated_code_and_interpreter_agree_on_every_tick() {
     let mut failures = Vec::new();
-    let (mut runs, mut ticks, mut halts) = (0, 0, 0);
+    let (mut runs, mut ticks, mut halts, mut nodes) = (0, 0, 0, 0);
     let mut roots: BTreeMap<char, usize> = BTreeMap::new();
     for case in CASES {
         for script in 0..case.scripts.len() {
@@ -24,6 +23,7 @@ fn generated_code_and_interpreter_agree_on_every_tick() {
                 Ok(steps) => {
                     for step in &steps {
                         halts += step.halted.len();
+                        nodes += step.nodes.len();
                         if let (StepKind::Tick(_), Some(status)) = (step.kind, step.status) {
                             ticks += 1;
                             *roots.entry(status.letter()).or_default() += 1;
@@ -35,7 +35,8 @@ fn generated_code_and_interpreter_agree_on_every_tick() {
         }
     }
     println!(
-        "{} trees, {runs} runs, {ticks} ticks compared, {halts} halts; roots: {roots:?}",
+        "{} trees, {runs} runs, {ticks} ticks compared, {nodes} node statuses, {halts} halts; \
+         roots: {roots:?}",
         CASES.len()
     );
     if let Some(first) = failures.first() {
@@ -47,6 +48,10 @@ fn generated_code_and_interpreter_agree_on_every_tick() {
     // The runs must exercise what they compare.
     assert!(ticks >= random_trees::CASES * random_trees::TICKS);
     assert!(halts > runs, "few halts: {halts} in {runs} runs");
+    assert!(
+        nodes > 5 * ticks,
+        "few node statuses: {nodes} in {ticks} ticks"
+    );
     for letter in ['S', 'F', 'R'] {
         assert!(
             roots.get(&letter).copied().unwrap_or(0) > ticks / 20,
@@ -177,5 +182,4 @@ fn the_embedded_cases_are_the_generators() {
         let embedded: Vec<&str> = case.scripts.iter().map(|s| s.json).collect();
         assert_eq!(jsons, embedded);
     }
-    let _ = Status::Success;
 }
