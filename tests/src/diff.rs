@@ -70,10 +70,11 @@ pub struct Step {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
-    /// Every node that returned during the step, in the order they returned (children
-    /// before their parents): its label (`sequence*`, `retry(2)`, `near(3)`, a subtree's
-    /// name) and status. Not shown by `Display`.
-    pub nodes: Vec<(String, Status)>,
+    /// What the observers saw, in order: every node that returned (children before
+    /// their parents), with its label (`sequence*`, `retry(2)`, `near(3)`, a subtree's
+    /// name) and status, and every leaf halted, with `None`. This puts the halts among
+    /// the ticks. Not shown by `Display`.
+    pub nodes: Vec<(String, Option<Status>)>,
 }
 
 impl std::fmt::Display for Step {
@@ -164,14 +165,19 @@ impl Scripted {
     }
 }
 
-/// Every node's status as the nodes return, from either side's observer.
+/// What either side's observer saw: see [`Step::nodes`].
 #[derive(Debug, Default)]
-pub struct NodeLog(Vec<(String, Status)>);
+pub struct NodeLog(Vec<(String, Option<Status>)>);
 
 impl bt_runtime::Observer for NodeLog {
     fn on_tick(&mut self, tree: &'static TreeInfo, node: u16, status: bt_runtime::Status) {
         let name = tree.nodes[usize::from(node)].name;
-        self.0.push((name.to_owned(), from_runtime(status)));
+        self.0.push((name.to_owned(), Some(from_runtime(status))));
+    }
+
+    fn on_halt(&mut self, tree: &'static TreeInfo, node: u16) {
+        let name = tree.nodes[usize::from(node)].name;
+        self.0.push((name.to_owned(), None));
     }
 }
 
@@ -184,7 +190,15 @@ struct InterpretedNodes<'p> {
 impl Observer for InterpretedNodes<'_> {
     fn exit(&mut self, node: &Node, _depth: usize, status: Status) {
         let label = bt_dsl::interpret::node_label(self.program, node);
-        self.log.0.push((label, status));
+        self.log.0.push((label, Some(status)));
+    }
+
+    fn halted(&mut self, node: &Node, _depth: usize) {
+        // The generated code reports the halts of leaves only.
+        if let Node::Leaf { .. } = node {
+            let label = bt_dsl::interpret::node_label(self.program, node);
+            self.log.0.push((label, None));
+        }
     }
 }
 
@@ -328,13 +342,16 @@ pub fn check(case: &Case, script: usize) -> Result<Vec<Step>, String> {
             let nodes: Vec<String> = step
                 .nodes
                 .iter()
-                .map(|(label, status)| format!("{label} → {}", status.letter()))
+                .map(|(label, status)| match status {
+                    Some(status) => format!("{label} → {}", status.letter()),
+                    None => format!("halt {label}"),
+                })
                 .collect();
             nodes.join(", ")
         };
         let _ = write!(
             text,
-            "\nthe nodes as they returned:\n  generated:   {}\n  interpreter: {}",
+            "\nwhat the observers saw:\n  generated:   {}\n  interpreter: {}",
             nodes(g),
             nodes(i)
         );

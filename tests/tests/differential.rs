@@ -35,7 +35,7 @@ fn generated_code_and_interpreter_agree_on_every_tick() {
         }
     }
     println!(
-        "{} trees, {runs} runs, {ticks} ticks compared, {nodes} node statuses, {halts} halts; \
+        "{} trees, {runs} runs, {ticks} ticks compared, {nodes} observer events, {halts} halts; \
          roots: {roots:?}",
         CASES.len()
     );
@@ -50,7 +50,7 @@ fn generated_code_and_interpreter_agree_on_every_tick() {
     assert!(halts > runs, "few halts: {halts} in {runs} runs");
     assert!(
         nodes > 5 * ticks,
-        "few node statuses: {nodes} in {ticks} ticks"
+        "few observer events: {nodes} in {ticks} ticks"
     );
     for letter in ['S', 'F', 'R'] {
         assert!(
