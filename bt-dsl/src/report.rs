@@ -1,9 +1,6 @@
 //! Rendering diagnostics for people (miette's graphical reports) and for tools (JSON).
 
-use miette::{
-    GraphicalReportHandler, GraphicalTheme, JSONReportHandler, LabeledSpan, MietteDiagnostic,
-    NamedSource,
-};
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource};
 
 use crate::diagnostic::{Diagnostic, Severity};
 
@@ -18,7 +15,10 @@ pub enum Style {
 
 fn to_miette(diagnostic: &Diagnostic) -> MietteDiagnostic {
     let labels = diagnostic.labels.iter().enumerate().map(|(i, label)| {
-        let span = (label.span.start, label.span.end.saturating_sub(label.span.start));
+        let span = (
+            label.span.start,
+            label.span.end.saturating_sub(label.span.start),
+        );
         if i == 0 {
             LabeledSpan::new_primary_with_span(Some(label.message.clone()), span)
         } else {
@@ -54,20 +54,62 @@ pub fn render(diagnostic: &Diagnostic, name: &str, source: &str, style: Style) -
     let mut out = String::new();
     let report = report(diagnostic, name, source);
     if handler.render_report(&mut out, report.as_ref()).is_err() {
-        out = format!("{}[{}]: {}", severity_word(diagnostic), diagnostic.code, diagnostic.message);
+        out = format!(
+            "{}[{}]: {}",
+            severity_word(diagnostic),
+            diagnostic.code,
+            diagnostic.message
+        );
     }
     out
 }
 
-/// Renders one diagnostic as miette's JSON object (one line).
+/// Renders one diagnostic as one line of JSON, for editors and CI.
+///
+/// The object has these fields (offsets are bytes into `source`; lines and columns
+/// are 1-based, columns counted in characters; `end_line`/`end_column` is the position
+/// just past the label):
+///
+/// ```json
+/// {"file": "a.bt", "code": "E0001", "severity": "error", "title": "syntax error",
+///  "message": "expected `}`, found `)`",
+///  "labels": [{"message": "expected `}` here", "primary": true, "start": 20, "end": 21,
+///              "line": 2, "column": 5, "end_line": 2, "end_column": 6}],
+///  "help": null}
+/// ```
+///
+/// It is built with `serde_json` rather than miette's JSON handler, which does not
+/// escape control characters, and a syntax error can quote any character of the source.
 pub fn render_json(diagnostic: &Diagnostic, name: &str, source: &str) -> String {
-    let mut out = String::new();
-    let report = report(diagnostic, name, source);
-    if JSONReportHandler::new().render_report(&mut out, report.as_ref()).is_err() {
-        out = serde_json::json!({ "message": diagnostic.message, "code": diagnostic.code.as_str() })
-            .to_string();
-    }
-    out
+    let labels: Vec<serde_json::Value> = diagnostic
+        .labels
+        .iter()
+        .enumerate()
+        .map(|(i, label)| {
+            let (line, column) = line_col(source, label.span.start);
+            let (end_line, end_column) = line_col(source, label.span.end);
+            serde_json::json!({
+                "message": label.message,
+                "primary": i == 0,
+                "start": label.span.start,
+                "end": label.span.end,
+                "line": line,
+                "column": column,
+                "end_line": end_line,
+                "end_column": end_column,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "file": name,
+        "code": diagnostic.code.as_str(),
+        "severity": severity_word(diagnostic),
+        "title": diagnostic.code.title(),
+        "message": diagnostic.message,
+        "labels": labels,
+        "help": diagnostic.help,
+    })
+    .to_string()
 }
 
 fn severity_word(diagnostic: &Diagnostic) -> &'static str {

@@ -1,9 +1,15 @@
 //! `btc`, the behavior-tree compiler.
+//!
+//! Exit codes, for every command: 0 when nothing is wrong, 1 when a source has errors
+//! (or warnings, with `--deny-warnings`), 2 for bad usage or a file that cannot be read.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod check;
+mod emit;
+mod input;
 mod run;
 
 /// The behavior-tree compiler.
@@ -16,12 +22,18 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Checks sources and reports every error and warning.
+    Check(check::CheckArgs),
+    /// Prints the Rust code generated for a source.
+    Emit(emit::EmitArgs),
     /// Runs a tree against scripted leaves.
     Run(run::RunArgs),
 }
 
 fn main() -> ExitCode {
     match Cli::parse().command {
+        Command::Check(args) => check::main(args),
+        Command::Emit(args) => emit::main(args),
         Command::Run(args) => run::main(args),
     }
 }

@@ -1,0 +1,147 @@
+//! `btc emit`: print the Rust code generated for a source.
+
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use bt_dsl::ir::{Node, Program};
+
+use crate::check::{Sink, human};
+use crate::input::{self, ColorChoice};
+
+/// The arguments of `btc emit`.
+///
+/// The code goes to stdout. Diagnostics go to stderr as with `btc check`; with any
+/// error nothing is printed to stdout and the exit status is 1.
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct EmitArgs {
+    /// The `.bt` file; `-` reads standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Emit only this tree, with the leaves trait and the trees it uses.
+    #[arg(long, value_name = "NAME")]
+    pub tree: Option<String>,
+    /// When to colour diagnostics.
+    #[arg(long, value_enum, default_value_t = ColorChoice::Auto, value_name = "WHEN")]
+    pub color: ColorChoice,
+}
+
+/// Runs `btc emit`.
+pub fn main(args: EmitArgs) -> ExitCode {
+    let mut err = Sink::new(std::io::stderr());
+    let source = match input::read(&args.file) {
+        Ok(source) => source,
+        Err(message) => {
+            err.line(&message);
+            return input::exit(input::TROUBLE);
+        }
+    };
+    let compilation = bt_dsl::compile(&source.text);
+    let style = args.color.style();
+    for diagnostic in &compilation.diagnostics {
+        err.text(&human(diagnostic, &source, style));
+    }
+    if compilation.has_errors() {
+        let errors = compilation
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .count();
+        err.line(&format!(
+            "{} in `{}`; nothing emitted",
+            input::count(errors, "error"),
+            source.name
+        ));
+        return input::exit(input::FOUND);
+    }
+    let Some(program) = compilation.program else {
+        err.line(&format!(
+            "btc: `{}` compiled without errors but produced no program",
+            source.name
+        ));
+        return input::exit(input::TROUBLE);
+    };
+    let program = match &args.tree {
+        None => program,
+        Some(name) => match only(&program, name) {
+            Some(program) => program,
+            None => {
+                let names: Vec<&str> = program
+                    .trees
+                    .iter()
+                    .map(|tree| tree.name.name.as_str())
+                    .collect();
+                let known = if names.is_empty() {
+                    "it has none".to_owned()
+                } else {
+                    names.join(", ")
+                };
+                err.line(&format!(
+                    "btc: no tree `{name}` in `{}` (trees: {known})",
+                    source.name
+                ));
+                return input::exit(input::TROUBLE);
+            }
+        },
+    };
+    Sink::new(std::io::stdout()).text(&bt_dsl::codegen::emit(&program, &source.text));
+    input::exit(input::OK)
+}
+
+/// `program` cut down to the tree `name` and the trees it uses, in source order.
+fn only(program: &Program, name: &str) -> Option<Program> {
+    let root = program
+        .trees
+        .iter()
+        .position(|tree| tree.name.name == name)?;
+    let mut keep = BTreeSet::new();
+    let mut pending = vec![root];
+    while let Some(index) = pending.pop() {
+        if keep.insert(index) {
+            let mut uses = Vec::new();
+            subtrees(&program.trees[index].root, &mut uses);
+            pending.extend(uses);
+        }
+    }
+    // Subtree nodes index into `trees`, so they are renumbered for the shorter list.
+    let renumber: Vec<Option<usize>> = (0..program.trees.len())
+        .map(|i| keep.contains(&i).then(|| keep.range(..i).count()))
+        .collect();
+    let trees = keep
+        .iter()
+        .map(|&i| {
+            let mut tree = program.trees[i].clone();
+            renumber_subtrees(&mut tree.root, &renumber);
+            tree
+        })
+        .collect();
+    Some(Program {
+        leaves: program.leaves.clone(),
+        trees,
+    })
+}
+
+fn subtrees(node: &Node, out: &mut Vec<usize>) {
+    if let Node::Subtree { tree, .. } = node {
+        out.push(*tree);
+    }
+    for child in node.children() {
+        subtrees(child, out);
+    }
+}
+
+fn renumber_subtrees(node: &mut Node, renumber: &[Option<usize>]) {
+    match node {
+        Node::Subtree { tree, .. } => *tree = renumber[*tree].unwrap_or(*tree),
+        Node::Sequence { children, .. }
+        | Node::Fallback { children, .. }
+        | Node::Parallel { children, .. } => {
+            children
+                .iter_mut()
+                .for_each(|child| renumber_subtrees(child, renumber));
+        }
+        Node::Decorator { child, .. } => renumber_subtrees(child, renumber),
+        Node::Leaf { .. } => {}
+    }
+}
