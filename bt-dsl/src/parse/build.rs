@@ -6,6 +6,7 @@
 
 use pest::iterators::Pair;
 
+use super::MAX_TYPE_DEPTH;
 use super::Rule;
 use crate::ast::*;
 use crate::diagnostic::{Code, Diagnostic};
@@ -94,7 +95,7 @@ impl Builder<'_> {
         }
     }
 
-    fn leaf_decl(&self, pair: Pair<'_, Rule>) -> LeafDecl {
+    fn leaf_decl(&mut self, pair: Pair<'_, Rule>) -> LeafDecl {
         let span = self.span(&pair);
         let mut inner = pair.into_inner();
         let kind = match inner.next().expect("leaf_kind").as_str().trim() {
@@ -120,16 +121,35 @@ impl Builder<'_> {
         }
     }
 
-    fn param(&self, pair: Pair<'_, Rule>) -> Param {
+    fn param(&mut self, pair: Pair<'_, Rule>) -> Param {
         let span = self.span(&pair);
         let mut inner = pair.into_inner();
         let name = self.ident(inner.next().expect("ident"));
         let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
-        let ty = TypeText {
-            text: normalise_type(ty.as_str()),
-            span: self.span(&ty),
+        let ty_span = self.span(&ty);
+        let text = if type_depth(&ty) > MAX_TYPE_DEPTH {
+            self.diagnostics.push(
+                Diagnostic::new(
+                    Code::TooDeep,
+                    format!("this type is nested more than {MAX_TYPE_DEPTH} levels deep"),
+                    ty_span.clone(),
+                    "too deep",
+                )
+                .with_help("name the inner part with a type alias in Rust and use the alias"),
+            );
+            // `_` is a valid type that says nothing, so no later pass trips over this one.
+            "_".to_owned()
+        } else {
+            normalise_type(ty.as_str())
         };
-        Param { name, ty, span }
+        Param {
+            name,
+            ty: TypeText {
+                text,
+                span: ty_span,
+            },
+            span,
+        }
     }
 
     fn tree_def(&mut self, vis: Option<Visibility>, pair: Pair<'_, Rule>) -> Option<TreeDef> {
@@ -302,6 +322,20 @@ impl Builder<'_> {
         };
         Arg { kind, text, span }
     }
+}
+
+/// How many types nest inside `ty` (`u8` is 0, `&u8` 1); counted without recursion.
+fn type_depth(ty: &Pair<'_, Rule>) -> usize {
+    let mut deepest = 0;
+    let mut pending = vec![(ty.clone(), 0)];
+    while let Some((pair, depth)) = pending.pop() {
+        deepest = deepest.max(depth);
+        for inner in pair.into_inner() {
+            let deeper = depth + usize::from(inner.as_rule() == Rule::type_);
+            pending.push((inner, deeper));
+        }
+    }
+    deepest
 }
 
 fn token_is_float(body: &str) -> bool {

@@ -6,6 +6,7 @@ mod errors;
 pub mod split;
 
 use pest::Parser as _;
+use pest::error::{ErrorVariant, InputLocation};
 
 use crate::ast::File;
 use crate::diagnostic::{Code, Diagnostic};
@@ -23,6 +24,11 @@ mod grammar {
 use grammar::Grammar;
 pub(crate) use grammar::Rule;
 
+/// How deeply a parameter's type may nest: each `&`, tuple, array and generic argument
+/// is one level. Deeper types get [`Code::TooDeep`]. Lower than [`crate::MAX_DEPTH`]
+/// because `syn`, which validates types, spends tens of kilobytes of stack per level.
+pub const MAX_TYPE_DEPTH: usize = 32;
+
 /// Parses `source`. Items that fail to parse are reported and left out; the others are
 /// returned, so later passes can still check them.
 pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
@@ -33,15 +39,7 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
             continue;
         }
         if let Some(at) = chunk.too_deep_at {
-            diagnostics.push(
-                Diagnostic::new(
-                    Code::TooDeep,
-                    format!("nodes are nested more than {max_depth} levels deep"),
-                    at..at + 1,
-                    "this opens one level too many",
-                )
-                .with_help("split the tree into smaller trees and use them by name"),
-            );
+            diagnostics.push(too_deep(source, at, max_depth));
             continue;
         }
         let text = &source[chunk.span.clone()];
@@ -57,10 +55,36 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
                     file.items.push(item);
                 }
             }
+            // pest gives up with a custom error when it runs short of stack, which the
+            // depth limit above should prevent; should it not, this is still too deep.
+            Err(error) if matches!(error.variant, ErrorVariant::CustomError { .. }) => {
+                let at = match error.location {
+                    InputLocation::Pos(at) | InputLocation::Span((at, _)) => at,
+                };
+                diagnostics.push(too_deep(source, chunk.span.start + at, max_depth));
+            }
             Err(error) => diagnostics.push(errors::syntax_error(&error, source, chunk.span.start)),
         }
     }
     (file, diagnostics)
+}
+
+/// [`Code::TooDeep`] at byte `at`, which opens one level too many.
+fn too_deep(source: &str, at: usize, max_depth: usize) -> Diagnostic {
+    let len = source[at..].chars().next().map_or(0, char::len_utf8);
+    let diagnostic = Diagnostic::new(
+        Code::TooDeep,
+        format!("nested more than {max_depth} levels deep"),
+        at..at + len,
+        "this opens one level too many",
+    );
+    if source[at..].starts_with('{') {
+        diagnostic.with_help("split the tree into smaller trees and use them by name")
+    } else {
+        diagnostic.with_help(format!(
+            "nodes, types, arguments and comments nest at most {max_depth} levels deep"
+        ))
+    }
 }
 
 #[cfg(test)]

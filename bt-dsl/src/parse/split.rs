@@ -13,7 +13,7 @@ use crate::ast::Span;
 pub struct Chunk {
     /// The byte range of the chunk.
     pub span: Span,
-    /// The deepest nesting of `{`, `(` and `[` in the chunk.
+    /// The deepest nesting of `{`, `(`, `[`, `<`, `&` and `/*` in the chunk.
     pub depth: usize,
     /// Where nesting first went deeper than the limit given to [`split`].
     pub too_deep_at: Option<usize>,
@@ -47,6 +47,9 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
     // follows is the next one, even if it does not begin with a keyword.
     let mut item_closed = false;
     let mut braces = 0usize;
+    // `&` nests a type one level deeper until the type ends; `&&&&u8` recurses in the
+    // grammar (and in `syn`) like `((((u8))))` does.
+    let mut refs = 0usize;
     let mut i = 0;
     while i < bytes.len() {
         let b = bytes[i];
@@ -80,7 +83,12 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 continue;
             }
             b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                i = skip_block_comment(bytes, i);
+                let (end, levels) = skip_block_comment(bytes, i, max_depth.saturating_sub(depth));
+                if let Some(at) = levels.too_deep_at {
+                    current.too_deep_at.get_or_insert(at);
+                }
+                current.depth = current.depth.max(depth + levels.deepest);
+                i = end;
                 continue;
             }
             b'"' => {
@@ -89,8 +97,9 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
             b'\'' => {
                 i = skip_char_or_lifetime(bytes, i);
             }
-            b'{' | b'(' | b'[' => {
+            b'{' | b'(' | b'[' | b'<' => {
                 braces += usize::from(b == b'{');
+                refs = if b == b'{' { 0 } else { refs };
                 depth += 1;
                 current.depth = current.depth.max(depth);
                 if depth > max_depth && current.too_deep_at.is_none() {
@@ -98,7 +107,20 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 }
                 i += 1;
             }
-            b'}' | b')' | b']' => {
+            b'&' => {
+                refs += 1;
+                current.depth = current.depth.max(depth + refs);
+                if depth + refs > max_depth && current.too_deep_at.is_none() {
+                    current.too_deep_at = Some(i);
+                }
+                i += 1;
+            }
+            b',' | b';' => {
+                refs = 0;
+                i += 1;
+            }
+            b'}' | b')' | b']' | b'>' => {
+                refs = 0;
                 if b == b'}' {
                     item_closed = braces == 1;
                     braces = braces.saturating_sub(1);
@@ -170,23 +192,39 @@ fn word_end(source: &str, i: usize) -> usize {
         .map_or(source.len(), |(j, _)| i + j)
 }
 
-fn skip_block_comment(bytes: &[u8], mut i: usize) -> usize {
+/// How deeply a block comment nests.
+struct CommentLevels {
+    deepest: usize,
+    too_deep_at: Option<usize>,
+}
+
+/// Skips the comment that starts at `i`; the grammar reads nested comments recursively,
+/// so nesting deeper than `max_levels` is flagged like nested braces.
+fn skip_block_comment(bytes: &[u8], mut i: usize, max_levels: usize) -> (usize, CommentLevels) {
     let mut level = 0usize;
+    let mut levels = CommentLevels {
+        deepest: 0,
+        too_deep_at: None,
+    };
     while i < bytes.len() {
         if bytes[i] == b'/' && bytes.get(i + 1) == Some(&b'*') {
             level += 1;
+            levels.deepest = levels.deepest.max(level);
+            if level > max_levels && levels.too_deep_at.is_none() {
+                levels.too_deep_at = Some(i);
+            }
             i += 2;
         } else if bytes[i] == b'*' && bytes.get(i + 1) == Some(&b'/') {
             level -= 1;
             i += 2;
             if level == 0 {
-                return i;
+                return (i, levels);
             }
         } else {
             i += 1;
         }
     }
-    i
+    (i, levels)
 }
 
 fn skip_quoted(bytes: &[u8], mut i: usize, quote: u8) -> usize {
@@ -266,5 +304,21 @@ mod tests {
         let chunks = split(&source, 64);
         assert_eq!(chunks[0].too_deep_at, Some(7 + 64));
         assert_eq!(chunks[0].depth, 100);
+    }
+
+    #[test]
+    fn generics_references_and_comments_nest_too() {
+        let generics = format!(
+            "leaves L {{ action a(x: {}u8{}) }}",
+            "Vec<".repeat(100),
+            ">".repeat(100)
+        );
+        assert!(split(&generics, 64)[0].too_deep_at.is_some());
+        let refs = format!("leaves L {{ action a(x: {}u8) }}", "&'a mut ".repeat(100));
+        assert!(split(&refs, 64)[0].too_deep_at.is_some());
+        let comments = format!("tree A {{ a {}{} }}", "/*".repeat(100), "*/".repeat(100));
+        assert_eq!(split(&comments, 64)[0].too_deep_at, Some(11 + 2 * 63));
+        let siblings = format!("leaves L {{ action a(x: ({}) ) }}", "&u8, ".repeat(100));
+        assert_eq!(split(&siblings, 64)[0].too_deep_at, None);
     }
 }
