@@ -1,0 +1,99 @@
+//! Every fixture in `tests/fixtures/diagnostics/*.bt`, rendered as a user sees it
+//! (colour-free), one snapshot per fixture; and every diagnostic code has a fixture.
+//!
+//! A fixture's first line names the codes it must produce: `// expect: E0101` or
+//! `// expect: E0101 W0201`. Review a wording change by reading the `.snap` diff
+//! (`cargo insta review`).
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use bt_dsl::Code;
+use bt_dsl::report::{self, Style};
+
+fn fixtures() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/diagnostics");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "bt"))
+        .collect();
+    paths.sort();
+    paths
+}
+
+fn name(path: &Path) -> String {
+    path.file_stem()
+        .expect("a file name")
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// The codes on the fixture's `// expect:` line.
+fn expected(path: &Path, source: &str) -> Vec<String> {
+    let first = source.lines().next().unwrap_or_default();
+    let codes = first
+        .strip_prefix("// expect:")
+        .unwrap_or_else(|| panic!("{} must begin with `// expect: CODE`", path.display()));
+    codes
+        .split([' ', ','])
+        .filter(|code| !code.is_empty())
+        .map(str::to_owned)
+        .collect()
+}
+
+#[test]
+fn fixtures_render_as_in_their_snapshots() {
+    let paths = fixtures();
+    assert!(!paths.is_empty());
+    for path in paths {
+        let source = std::fs::read_to_string(&path).expect("a readable fixture");
+        let name = name(&path);
+        let compilation = bt_dsl::compile(&source);
+        let produced: BTreeSet<&str> = compilation
+            .diagnostics
+            .iter()
+            .map(|d| d.code.as_str())
+            .collect();
+        for code in expected(&path, &source) {
+            assert!(
+                produced.contains(code.as_str()),
+                "{name}: expected {code}, got {produced:?}"
+            );
+        }
+        let rendered: Vec<String> = compilation
+            .diagnostics
+            .iter()
+            .map(|d| report::render(d, &format!("{name}.bt"), &source, Style::Plain))
+            .collect();
+        insta::assert_snapshot!(name, rendered.join("\n"));
+    }
+}
+
+/// Fails, listing them, while any code has no fixture: each code in the language
+/// reference gets an example that shows it.
+#[test]
+fn every_code_has_a_fixture() {
+    let mut covered = BTreeSet::new();
+    for path in fixtures() {
+        let source = std::fs::read_to_string(&path).expect("a readable fixture");
+        covered.extend(expected(&path, &source));
+    }
+    for code in &covered {
+        assert!(
+            Code::ALL.iter().any(|c| c.as_str() == code),
+            "`// expect: {code}` is not a code"
+        );
+    }
+    let missing: Vec<String> = Code::ALL
+        .iter()
+        .filter(|code| !covered.contains(code.as_str()))
+        .map(|code| format!("  {} {}", code.as_str(), code.title()))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "MISSING FIXTURES: {} codes have no fixture in tests/fixtures/diagnostics:\n{}",
+        missing.len(),
+        missing.join("\n")
+    );
+}
