@@ -22,9 +22,15 @@ pub struct Builder<'d> {
 }
 
 impl Builder<'_> {
+    /// The pair's span, ending at its last token rather than at any whitespace or
+    /// comment that pest skipped after it.
     fn span(&self, pair: &Pair<'_, Rule>) -> Span {
-        let span = pair.as_span();
-        self.base + span.start()..self.base + span.end()
+        let start = pair.as_span().start();
+        let mut last = pair.clone();
+        while let Some(inner) = last.clone().into_inner().last() {
+            last = inner;
+        }
+        self.base + start..self.base + last.as_span().end()
     }
 
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
@@ -60,7 +66,11 @@ impl Builder<'_> {
                     vec![p]
                 }
             })
-            .map(|p| p.as_str().split_whitespace().collect::<String>())
+            .map(|p| {
+                strip_comments(p.as_str())
+                    .split_whitespace()
+                    .collect::<String>()
+            })
             .collect::<Vec<_>>();
         let text = match text.as_slice() {
             [pub_] => pub_.clone(),
@@ -140,7 +150,7 @@ impl Builder<'_> {
             // `_` is a valid type that says nothing, so no later pass trips over this one.
             "_".to_owned()
         } else {
-            normalise_type(ty.as_str())
+            normalise_type(&strip_comments(ty.as_str()))
         };
         Param {
             name,
@@ -318,7 +328,7 @@ impl Builder<'_> {
         // `- 5` (as rendered from macro tokens) and `Hand :: Left` become `-5`, `Hand::Left`.
         let text = match kind {
             ArgKind::Str | ArgKind::Char => text,
-            _ => text.split_whitespace().collect(),
+            _ => strip_comments(&text).split_whitespace().collect(),
         };
         Arg { kind, text, span }
     }
@@ -356,6 +366,48 @@ fn parse_int(body: &str) -> Option<u128> {
     u128::from_str_radix(digits, radix).ok()
 }
 
+/// `text` with each comment replaced by a space. Pest lets comments sit between the
+/// tokens of a type, a path or a number (and its spans of those may end with one), but
+/// they are not part of the type or value the text stands for.
+fn strip_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find('/') {
+        out.push_str(&rest[..at]);
+        let tail = &rest[at..];
+        if tail.starts_with("//") {
+            rest = tail.find('\n').map_or("", |end| &tail[end..]);
+            out.push(' ');
+        } else if tail.starts_with("/*") {
+            let mut depth = 0usize;
+            let mut end = tail.len();
+            let mut i = 0;
+            while i < tail.len() {
+                if tail[i..].starts_with("/*") {
+                    depth += 1;
+                    i += 2;
+                } else if tail[i..].starts_with("*/") {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        end = i;
+                        break;
+                    }
+                } else {
+                    i += tail[i..].chars().next().map_or(1, char::len_utf8);
+                }
+            }
+            rest = &tail[end..];
+            out.push(' ');
+        } else {
+            out.push('/');
+            rest = &tail[1..];
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 /// Joins a type's tokens the way Rust prints them: no spaces around `::`, `<`, `>`, `&`
 /// and inside brackets, one after `,` and `;`.
 fn normalise_type(text: &str) -> String {
@@ -387,7 +439,21 @@ fn normalise_type(text: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::normalise_type;
+    use super::{normalise_type, strip_comments};
+
+    #[test]
+    fn comments_are_not_part_of_types_or_paths() {
+        assert_eq!(
+            normalise_type(&strip_comments("Vec < /* a /* nested */ */ u8 > // b")),
+            "Vec<u8>"
+        );
+        assert_eq!(
+            strip_comments("Hand /*r*/ :: Left")
+                .split_whitespace()
+                .collect::<String>(),
+            "Hand::Left"
+        );
+    }
 
     #[test]
     fn types_are_normalised() {

@@ -9,6 +9,8 @@ use clap::{Parser, Subcommand};
 
 mod check;
 mod emit;
+mod fmt;
+mod graph;
 mod input;
 mod run;
 
@@ -28,6 +30,10 @@ enum Command {
     Emit(emit::EmitArgs),
     /// Runs a tree against scripted leaves.
     Run(run::RunArgs),
+    /// Rewrites files in the canonical layout.
+    Fmt(fmt::FmtArgs),
+    /// Draws a tree as a Graphviz or Mermaid diagram.
+    Graph(graph::GraphArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,5 +41,7 @@ fn main() -> ExitCode {
         Command::Check(args) => check::main(args),
         Command::Emit(args) => emit::main(args),
         Command::Run(args) => run::main(args),
+        Command::Fmt(args) => fmt::main(args),
+        Command::Graph(args) => graph::main(args),
     }
 }
