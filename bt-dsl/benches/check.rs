@@ -18,16 +18,33 @@ fn source() -> String {
     out.push_str("}\n\n");
     for t in 0..3000 {
         let (a, b, c) = (t % 25, (t * 7 + 3) % 25, (t * 13 + 5) % 25);
-        writeln!(out, "// Tree {t}: the pattern repeats with other leaves and subtrees.").unwrap();
+        writeln!(
+            out,
+            "// Tree {t}: the pattern repeats with other leaves and subtrees."
+        )
+        .unwrap();
         writeln!(out, "pub tree Task{t} {{").unwrap();
         writeln!(out, "    sequence {{").unwrap();
         writeln!(out, "        fallback {{ ready_{a} work_{a}(1.5, 3) }}").unwrap();
-        writeln!(out, "        fallback* {{ invert ready_{b} retry(3) work_{b}(0.5, 1) }}").unwrap();
+        writeln!(
+            out,
+            "        fallback* {{ invert ready_{b} retry(3) work_{b}(0.5, 1) }}"
+        )
+        .unwrap();
         writeln!(out, "        parallel(2) {{ ready_{c} force_success work_{c}(2.0, 2) repeat(2) work_{a}(1.0, 4) }}").unwrap();
         if t > 0 {
-            writeln!(out, "        sequence* {{ Task{} force_failure ready_{c} }}", t / 2).unwrap();
+            writeln!(
+                out,
+                "        sequence* {{ Task{} force_failure ready_{c} }}",
+                t / 2
+            )
+            .unwrap();
         } else {
-            writeln!(out, "        sequence* {{ ready_{c} force_failure ready_{c} }}").unwrap();
+            writeln!(
+                out,
+                "        sequence* {{ ready_{c} force_failure ready_{c} }}"
+            )
+            .unwrap();
         }
         writeln!(out, "    }}").unwrap();
         writeln!(out, "}}\n").unwrap();
@@ -40,6 +57,12 @@ fn check_one_megabyte(bencher: divan::Bencher) {
     let source = source();
     assert!(source.len() > 900_000, "{} bytes", source.len());
     let compilation = bt_dsl::compile(&source);
-    assert!(!compilation.has_errors(), "{:#?}", &compilation.diagnostics[..1]);
-    bencher.counter(divan::counter::BytesCount::new(source.len())).bench(|| bt_dsl::compile(divan::black_box(&source)));
+    assert!(
+        !compilation.has_errors(),
+        "{:#?}",
+        &compilation.diagnostics[..1]
+    );
+    bencher
+        .counter(divan::counter::BytesCount::new(source.len()))
+        .bench(|| bt_dsl::compile(divan::black_box(&source)));
 }
