@@ -22,7 +22,7 @@ use crate::input::{self, ColorChoice};
 /// Exit status: 0 without errors, 1 when a source has errors (or warnings, with
 /// `--deny-warnings`), 2 when a file cannot be read (the others are still checked).
 #[derive(Debug, clap::Args)]
-#[command(verbatim_doc_comment)]
+#[command(after_long_help = AFTER_HELP)]
 pub struct CheckArgs {
     /// The `.bt` files; `-` reads standard input.
     #[arg(required = true, value_name = "FILE")]
@@ -37,6 +37,14 @@ pub struct CheckArgs {
     #[arg(long, value_enum, default_value_t = ColorChoice::Auto, value_name = "WHEN")]
     pub color: ColorChoice,
 }
+
+const AFTER_HELP: &str = "\
+Human reports go to stderr, then a summary line. With --format json, stdout gets one
+JSON object per diagnostic per line (file, code, severity, title, message, labels with
+byte offsets and 1-based line/column, help); stderr keeps the summary.
+
+Exit status: 0 without errors, 1 when a file has errors (or warnings, with
+--deny-warnings), 2 for bad usage or a file that cannot be read.";
 
 /// How diagnostics are written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

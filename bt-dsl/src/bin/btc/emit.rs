@@ -14,7 +14,9 @@ use crate::input::{self, ColorChoice};
 /// The code goes to stdout. Diagnostics go to stderr as with `btc check`; with any
 /// error nothing is printed to stdout and the exit status is 1.
 #[derive(Debug, clap::Args)]
-#[command(verbatim_doc_comment)]
+#[command(after_long_help = "\
+The code goes to stdout, diagnostics to stderr. With any error nothing is emitted and
+the exit status is 1; 2 for bad usage, an unknown --tree or a file that cannot be read.")]
 pub struct EmitArgs {
     /// The `.bt` file; `-` reads standard input.
     #[arg(value_name = "FILE")]
