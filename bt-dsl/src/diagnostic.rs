@@ -88,12 +88,38 @@ codes! {
     RustKeyword = "E0118", Error, "name is a Rust keyword";
     /// A visibility that is not Rust visibility syntax.
     InvalidVisibility = "E0119", Error, "invalid visibility";
+    /// XML that is not well formed.
+    XmlSyntax = "E0301", Error, "malformed XML";
+    /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
+    XmlStructure = "E0302", Error, "not a BehaviorTree.CPP tree";
+    /// A BehaviorTree.CPP node without an equivalent in the language (`Delay`, `Script`, ...).
+    XmlUnsupportedNode = "E0303", Error, "node without an equivalent";
+    /// Blackboard use: `{key}` values, output ports, SubTree port remapping, `_autoremap`.
+    XmlBlackboard = "E0304", Error, "blackboard has no equivalent";
+    /// Pre- and post-conditions: `_skipIf`, `_successIf`, `_onHalted`, ...
+    XmlScriptAttribute = "E0305", Error, "pre/post condition has no equivalent";
+    /// An attribute value that cannot be converted (a count that is not a number, `-1`).
+    XmlBadValue = "E0306", Error, "attribute value cannot be converted";
+    /// An ID that cannot become a leaf or tree name, or two IDs that become one name.
+    XmlBadName = "E0307", Error, "ID cannot become a name";
+    /// A use that does not match its model: a port missing, or one the model lacks.
+    XmlPortMismatch = "E0308", Error, "ports do not match the model";
     /// A leaf declared and never used.
     UnusedLeaf = "W0201", Warning, "unused leaf";
     /// A name that does not follow the naming style.
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
+    XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
+    /// A port without a type in the model: it is imported as `&str`.
+    XmlUntypedPort = "W0302", Warning, "port without a type";
+    /// A node imported with slightly different semantics (`SequenceWithMemory`).
+    XmlSemantics = "W0303", Warning, "semantics differ";
+    /// A `BTCPP_format` other than 4, or none.
+    XmlFormat = "W0304", Warning, "unexpected format version";
+    /// An attribute that is ignored because it has no effect on ticking.
+    XmlIgnoredAttribute = "W0305", Warning, "attribute ignored";
 }
 
 impl fmt::Display for Code {

@@ -18,6 +18,7 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+pub mod xml;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};
 

@@ -4,6 +4,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod export;
+mod import;
 mod run;
 
 /// The behavior-tree compiler.
@@ -18,10 +20,16 @@ struct Cli {
 enum Command {
     /// Runs a tree against scripted leaves.
     Run(run::RunArgs),
+    /// Writes a `.bt` file as BehaviorTree.CPP 4 XML.
+    Export(export::ExportArgs),
+    /// Reads BehaviorTree.CPP 4 XML into the language.
+    Import(import::ImportArgs),
 }
 
 fn main() -> ExitCode {
     match Cli::parse().command {
         Command::Run(args) => run::main(args),
+        Command::Export(args) => export::main(args),
+        Command::Import(args) => import::main(args),
     }
 }

@@ -1,0 +1,208 @@
+//! A checked program to BehaviorTree.CPP 4 XML.
+
+use std::fmt::{self, Write as _};
+
+use crate::ast::{ArgKind, LeafKind};
+use crate::ir::{Decorator, Node, Program};
+
+use super::escape;
+
+/// Why a program cannot be exported.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ExportError {
+    /// The program has no trees, so there is nothing to execute.
+    NoTrees,
+    /// `--tree` named a tree the program does not have.
+    UnknownTree {
+        /// The name asked for.
+        name: String,
+        /// The trees there are.
+        available: Vec<String>,
+    },
+}
+
+impl fmt::Display for ExportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExportError::NoTrees => f.write_str("the program has no tree to export"),
+            ExportError::UnknownTree { name, available } => write!(
+                f,
+                "there is no tree `{name}`; the trees are: {}",
+                available.join(", ")
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ExportError {}
+
+/// The index of the tree to execute: `requested` if given, else the first tree, in
+/// source order, that no other tree uses (a checked program has no cycles, so one
+/// exists whenever there is a tree).
+pub fn main_tree(program: &Program, requested: Option<&str>) -> Result<usize, ExportError> {
+    if let Some(name) = requested {
+        return program
+            .trees
+            .iter()
+            .position(|tree| tree.name.name == name)
+            .ok_or_else(|| ExportError::UnknownTree {
+                name: name.to_owned(),
+                available: program.trees.iter().map(|t| t.name.name.clone()).collect(),
+            });
+    }
+    let mut used = vec![false; program.trees.len()];
+    for tree in &program.trees {
+        mark_subtrees(&tree.root, &mut used);
+    }
+    used.iter()
+        .position(|used| !used)
+        .or(if program.trees.is_empty() {
+            None
+        } else {
+            Some(0)
+        })
+        .ok_or(ExportError::NoTrees)
+}
+
+fn mark_subtrees(node: &Node, used: &mut [bool]) {
+    if let Node::Subtree { tree, .. } = node {
+        if let Some(slot) = used.get_mut(*tree) {
+            *slot = true;
+        }
+    }
+    for child in node.children() {
+        mark_subtrees(child, used);
+    }
+}
+
+/// The program as a `BTCPP_format="4"` document: every tree, the main one chosen by
+/// [`main_tree`], and a `<TreeNodesModel>` declaring every leaf with its typed ports.
+pub fn export(program: &Program, requested: Option<&str>) -> Result<String, ExportError> {
+    let main = main_tree(program, requested)?;
+    let mut out = String::new();
+    let _ = writeln!(out, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        out,
+        r#"<root BTCPP_format="4" main_tree_to_execute="{}">"#,
+        escape(&program.trees[main].name.name)
+    );
+    for tree in &program.trees {
+        let _ = writeln!(out, r#"  <BehaviorTree ID="{}">"#, escape(&tree.name.name));
+        node(&mut out, program, &tree.root, 2);
+        out.push_str("  </BehaviorTree>\n");
+    }
+    out.push_str("  <TreeNodesModel>\n");
+    for decl in program.leaves.iter().flat_map(|leaves| &leaves.decls) {
+        let element = element_of(decl.kind);
+        let _ = write!(out, r#"    <{element} ID="{}""#, escape(&decl.name.name));
+        if decl.params.is_empty() {
+            out.push_str("/>\n");
+            continue;
+        }
+        out.push_str(">\n");
+        for (name, ty) in &decl.params {
+            let _ = writeln!(
+                out,
+                r#"      <input_port name="{}" type="{}"/>"#,
+                escape(&name.name),
+                escape(&ty.text)
+            );
+        }
+        let _ = writeln!(out, "    </{element}>");
+    }
+    out.push_str("  </TreeNodesModel>\n</root>\n");
+    Ok(out)
+}
+
+fn element_of(kind: LeafKind) -> &'static str {
+    match kind {
+        LeafKind::Condition => "Condition",
+        LeafKind::Action => "Action",
+    }
+}
+
+fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
+    let indent = "  ".repeat(depth);
+    let (element, attributes, children): (&str, String, &[Node]) = match node {
+        Node::Sequence {
+            memory, children, ..
+        } => {
+            let element = if *memory {
+                "Sequence"
+            } else {
+                "ReactiveSequence"
+            };
+            (element, String::new(), children)
+        }
+        Node::Fallback {
+            memory, children, ..
+        } => {
+            let element = if *memory {
+                "Fallback"
+            } else {
+                "ReactiveFallback"
+            };
+            (element, String::new(), children)
+        }
+        Node::Parallel {
+            threshold,
+            children,
+            ..
+        } => {
+            // Ours fails as soon as success can no longer be reached.
+            let failures = children.len() - threshold + 1;
+            let attributes = format!(r#" success_count="{threshold}" failure_count="{failures}""#);
+            ("Parallel", attributes, children)
+        }
+        Node::Decorator { kind, child, .. } => {
+            let (element, attributes) = match kind {
+                Decorator::Invert => ("Inverter", String::new()),
+                Decorator::ForceSuccess => ("ForceSuccess", String::new()),
+                Decorator::ForceFailure => ("ForceFailure", String::new()),
+                Decorator::Retry(n) => ("RetryUntilSuccessful", format!(r#" num_attempts="{n}""#)),
+                Decorator::Repeat(n) => ("Repeat", format!(r#" num_cycles="{n}""#)),
+            };
+            (element, attributes, std::slice::from_ref(&**child))
+        }
+        Node::Leaf { decl, args, .. } => {
+            let decl = program.leaf(*decl);
+            let mut attributes = format!(r#" ID="{}""#, escape(&decl.name.name));
+            for ((param, _), arg) in decl.params.iter().zip(args) {
+                let _ = write!(
+                    attributes,
+                    r#" {}="{}""#,
+                    param.name,
+                    escape(&port_value(&arg.kind, &arg.text))
+                );
+            }
+            (element_of(decl.kind), attributes, &[])
+        }
+        Node::Subtree { tree, .. } => {
+            let name = &program.trees[*tree].name.name;
+            ("SubTree", format!(r#" ID="{}""#, escape(name)), &[])
+        }
+    };
+    if children.is_empty() {
+        let _ = writeln!(out, "{indent}<{element}{attributes}/>");
+        return;
+    }
+    let _ = writeln!(out, "{indent}<{element}{attributes}>");
+    for child in children {
+        self::node(out, program, child, depth + 1);
+    }
+    let _ = writeln!(out, "{indent}</{element}>");
+}
+
+/// An argument as BehaviorTree.CPP reads a port: string and character literals by
+/// their value (`"a b"` → `a b`), everything else as written (`Hand::Left`, `-3`).
+pub(crate) fn port_value(kind: &ArgKind, text: &str) -> String {
+    match kind {
+        ArgKind::Str => syn::parse_str::<syn::LitStr>(text)
+            .map(|lit| lit.value())
+            .unwrap_or_else(|_| text.to_owned()),
+        ArgKind::Char => syn::parse_str::<syn::LitChar>(text)
+            .map(|lit| lit.value().to_string())
+            .unwrap_or_else(|_| text.to_owned()),
+        _ => text.to_owned(),
+    }
+}

@@ -1,0 +1,1175 @@
+//! BehaviorTree.CPP 4 XML to the language.
+//!
+//! The converter walks the document once and says something about every construct it
+//! cannot carry over: nothing is dropped silently. Spans in the diagnostics are byte
+//! ranges into the XML, so [`crate::report::render`] with the XML text shows the line.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+use roxmltree::{Document, Node, ParsingOptions};
+
+use crate::MAX_DEPTH;
+use crate::ast::{LeafKind, Span};
+use crate::diagnostic::{Code, Diagnostic};
+use crate::names;
+
+/// The result of importing one XML document.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Import {
+    /// The program in the language. With errors it is a draft: every node that could
+    /// not be converted is a `/* ... */` comment saying what it was.
+    pub text: String,
+    /// Every error and warning, in document order; spans index the XML text.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Import {
+    /// Whether any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// Pre- and post-condition attributes of BehaviorTree.CPP 4 (scripts on any node).
+const SCRIPT_ATTRIBUTES: &[&str] = &[
+    "_skipIf",
+    "_successIf",
+    "_failureIf",
+    "_while",
+    "_onHalted",
+    "_onSuccess",
+    "_onFailure",
+    "_post",
+];
+
+/// Built-in nodes of BehaviorTree.CPP 4 that the language has no equivalent for.
+const UNSUPPORTED: &[&str] = &[
+    "AlwaysFailure",
+    "AlwaysSuccess",
+    "Delay",
+    "EntryUpdated",
+    "IfThenElse",
+    "KeepRunningUntilFailure",
+    "LoopBool",
+    "LoopDouble",
+    "LoopInt",
+    "LoopString",
+    "ManualSelector",
+    "ParallelAll",
+    "Precondition",
+    "ReactiveSequenceWithMemory",
+    "RunOnce",
+    "Script",
+    "ScriptCondition",
+    "SetBlackboard",
+    "SkipUnlessUpdated",
+    "Sleep",
+    "Switch2",
+    "Switch3",
+    "Switch4",
+    "Switch5",
+    "Switch6",
+    "Timeout",
+    "UnsetBlackboard",
+    "WaitValueUpdate",
+    "WasEntryUpdated",
+    "WhileDoElse",
+];
+
+/// Converts the BehaviorTree.CPP 4 document `xml` to the language; the leaves trait
+/// is called `leaves_name`, since the XML has no such name.
+pub fn import(xml: &str, leaves_name: &str) -> Import {
+    let options = ParsingOptions {
+        allow_dtd: false,
+        ..ParsingOptions::default()
+    };
+    let doc = match Document::parse_with_options(xml, options) {
+        Ok(doc) => doc,
+        Err(error) => {
+            return Import {
+                text: String::new(),
+                diagnostics: vec![syntax_error(xml, &error)],
+            };
+        }
+    };
+    let mut importer = Importer {
+        diagnostics: Vec::new(),
+        leaves: Vec::new(),
+        leaf_index: HashMap::new(),
+        has_model: false,
+        trees: HashMap::new(),
+    };
+    let text = importer.document(&doc, leaves_name);
+    let mut diagnostics = importer.diagnostics;
+    diagnostics.sort_by_key(|d| (d.span().start, d.code));
+    Import { text, diagnostics }
+}
+
+fn syntax_error(xml: &str, error: &roxmltree::Error) -> Diagnostic {
+    let pos = error.pos();
+    let offset = offset_of(xml, pos.row as usize, pos.col as usize);
+    let end = xml[offset..]
+        .chars()
+        .next()
+        .map_or(offset, |c| offset + c.len_utf8());
+    Diagnostic::new(
+        Code::XmlSyntax,
+        format!("malformed XML at {}:{}: {error}", pos.row, pos.col),
+        offset..end,
+        "here",
+    )
+}
+
+/// The byte offset of the 1-based `row` and `col` (in characters).
+fn offset_of(text: &str, row: usize, col: usize) -> usize {
+    let mut line_start = 0;
+    for _ in 1..row {
+        match text[line_start..].find('\n') {
+            Some(i) => line_start += i + 1,
+            None => return text.len(),
+        }
+    }
+    let line = &text[line_start..];
+    line.char_indices()
+        .nth(col.saturating_sub(1))
+        .map_or(text.len(), |(i, _)| line_start + i)
+}
+
+/// One leaf of the leaves block being built.
+struct Leaf {
+    kind: LeafKind,
+    name: String,
+    ports: Vec<Port>,
+}
+
+struct Port {
+    /// The name in the XML, which instances use as an attribute.
+    xml_name: String,
+    /// The parameter's name.
+    name: String,
+    /// The parameter's Rust type.
+    ty: String,
+    default: Option<String>,
+}
+
+/// A converted node, ready to print.
+enum Out {
+    Control(String, Vec<Out>),
+    Decorator(String, Box<Out>),
+    Use(String, Vec<String>),
+    /// What could not be converted, said in a comment.
+    Missing(String),
+}
+
+struct Importer {
+    diagnostics: Vec<Diagnostic>,
+    leaves: Vec<Leaf>,
+    /// XML ID to index into `leaves`.
+    leaf_index: HashMap<String, usize>,
+    has_model: bool,
+    /// XML tree ID to our tree name.
+    trees: HashMap<String, String>,
+}
+
+fn tag_span(node: Node<'_, '_>) -> Span {
+    let start = node.range().start;
+    start..start + 1 + node.tag_name().name().len()
+}
+
+fn elements<'a, 'input>(node: Node<'a, 'input>) -> impl Iterator<Item = Node<'a, 'input>> {
+    node.children().filter(Node::is_element)
+}
+
+/// A name that can be written as a leaf, parameter or tree name: an identifier that is
+/// neither a Rust keyword nor one of ours.
+fn valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && chars.all(|c| c.is_alphanumeric() || c == '_')
+        && name != "_"
+        && !names::RUST_KEYWORDS.contains(&name)
+        && !names::RESERVED.contains(&name)
+}
+
+impl Importer {
+    fn error(&mut self, code: Code, message: String, span: Span, label: &str) -> &mut Diagnostic {
+        self.diagnostics
+            .push(Diagnostic::new(code, message, span, label));
+        self.diagnostics.last_mut().expect("just pushed")
+    }
+
+    fn document(&mut self, doc: &Document<'_>, leaves_name: &str) -> String {
+        let root = doc.root_element();
+        if root.tag_name().name() != "root" {
+            self.error(
+                Code::XmlStructure,
+                format!(
+                    "the document element is `<{}>`, not `<root>`",
+                    root.tag_name().name()
+                ),
+                tag_span(root),
+                "expected `<root BTCPP_format=\"4\">`",
+            );
+            return String::new();
+        }
+        self.root_attributes(root);
+        for model in elements(root).filter(|n| n.tag_name().name() == "TreeNodesModel") {
+            self.has_model = true;
+            self.model(model);
+        }
+        let trees: Vec<Node<'_, '_>> = elements(root)
+            .filter(|n| n.tag_name().name() == "BehaviorTree")
+            .collect();
+        let mut names: Vec<(String, Span)> = Vec::new();
+        for tree in &trees {
+            let name = self.tree_name(*tree, &mut names);
+            names.push((name, tag_span(*tree)));
+        }
+        for child in elements(root) {
+            match child.tag_name().name() {
+                "BehaviorTree" | "TreeNodesModel" => {}
+                "include" => {
+                    self.error(
+                        Code::XmlUnsupportedNode,
+                        "`<include>` has no equivalent".into(),
+                        tag_span(child),
+                        "not imported",
+                    )
+                    .help = Some(
+                        "import the included file separately and put the trees in one file".into(),
+                    );
+                }
+                other => {
+                    self.error(
+                        Code::XmlStructure,
+                        format!("unexpected `<{other}>` in `<root>`"),
+                        tag_span(child),
+                        "not imported",
+                    );
+                }
+            }
+        }
+        let mut bodies = Vec::new();
+        for (tree, (name, _)) in trees.iter().zip(&names) {
+            let body = self.tree_body(*tree);
+            bodies.push((name.clone(), body));
+        }
+        if trees.is_empty() {
+            self.error(
+                Code::XmlStructure,
+                "the document has no `<BehaviorTree>`".into(),
+                tag_span(root),
+                "no tree in here",
+            );
+        }
+        self.print(leaves_name, &bodies)
+    }
+
+    fn root_attributes(&mut self, root: Node<'_, '_>) {
+        match root.attribute("BTCPP_format") {
+            Some("4") => {}
+            Some(other) => {
+                let span = root
+                    .attributes()
+                    .find(|a| a.name() == "BTCPP_format")
+                    .map_or_else(|| tag_span(root), |a| a.range());
+                self.error(
+                    Code::XmlFormat,
+                    format!("`BTCPP_format=\"{other}\"`: only format 4 is read"),
+                    span,
+                    "read as format 4",
+                );
+            }
+            None => {
+                self.error(
+                    Code::XmlFormat,
+                    "no `BTCPP_format` attribute: read as format 4".into(),
+                    tag_span(root),
+                    "format 3 names some nodes differently",
+                );
+            }
+        }
+        for attribute in root.attributes() {
+            // Which tree runs first is the program's choice in the language, not the file's.
+            if !matches!(attribute.name(), "BTCPP_format" | "main_tree_to_execute") {
+                self.error(
+                    Code::XmlIgnoredAttribute,
+                    format!("attribute `{}` of `<root>` is ignored", attribute.name()),
+                    attribute.range(),
+                    "ignored",
+                );
+            }
+        }
+    }
+
+    fn model(&mut self, model: Node<'_, '_>) {
+        for entry in elements(model) {
+            let kind = match entry.tag_name().name() {
+                "Action" => LeafKind::Action,
+                "Condition" => LeafKind::Condition,
+                // Custom controls and decorators are reported where they are used; the
+                // subtrees are in the file.
+                "Control" | "Decorator" | "SubTree" => continue,
+                other => {
+                    self.error(
+                        Code::XmlIgnoredAttribute,
+                        format!("`<{other}>` in `<TreeNodesModel>` is ignored"),
+                        tag_span(entry),
+                        "ignored",
+                    );
+                    continue;
+                }
+            };
+            let Some(id) = entry.attribute("ID") else {
+                self.error(
+                    Code::XmlStructure,
+                    "a model entry without an `ID`".into(),
+                    tag_span(entry),
+                    "needs `ID=\"...\"`",
+                );
+                continue;
+            };
+            if self.leaf_index.contains_key(id) {
+                self.error(
+                    Code::XmlBadName,
+                    format!("`{id}` is declared twice in the model"),
+                    tag_span(entry),
+                    "second declaration, ignored",
+                );
+                continue;
+            }
+            let mut ports = Vec::new();
+            for port in elements(entry) {
+                match port.tag_name().name() {
+                    "input_port" => {
+                        if let Some(port) = self.port(port, id) {
+                            ports.push(port);
+                        }
+                    }
+                    "output_port" | "inout_port" => {
+                        self.error(
+                            Code::XmlBlackboard,
+                            format!(
+                                "`{id}` has an output port `{}`: leaves have no outputs here",
+                                port.attribute("name").unwrap_or("?")
+                            ),
+                            tag_span(port),
+                            "not imported",
+                        )
+                        .help =
+                            Some("keep such state in the type that implements the leaves".into());
+                    }
+                    // Groot2 keeps descriptions and editor data here.
+                    _ => {}
+                }
+            }
+            self.add_leaf(id, kind, ports, tag_span(entry));
+        }
+    }
+
+    fn port(&mut self, port: Node<'_, '_>, id: &str) -> Option<Port> {
+        let Some(xml_name) = port.attribute("name") else {
+            self.error(
+                Code::XmlStructure,
+                format!("a port of `{id}` without a `name`"),
+                tag_span(port),
+                "needs `name=\"...\"`",
+            );
+            return None;
+        };
+        let name = names::to_snake_case(xml_name);
+        if !valid_name(&name) {
+            self.error(
+                Code::XmlBadName,
+                format!("port `{xml_name}` of `{id}` cannot be a parameter name"),
+                tag_span(port),
+                "not an identifier, or a keyword",
+            );
+            return None;
+        }
+        let ty = match port.attribute("type") {
+            Some(ty) => match rust_type(ty) {
+                Some(ty) => ty,
+                None => {
+                    self.error(
+                        Code::XmlBadValue,
+                        format!("the type `{ty}` of port `{xml_name}` is not a Rust type"),
+                        tag_span(port),
+                        "imported as `&str`",
+                    );
+                    "&str".to_owned()
+                }
+            },
+            None => {
+                self.error(
+                    Code::XmlUntypedPort,
+                    format!("port `{xml_name}` of `{id}` has no type: imported as `&str`"),
+                    tag_span(port),
+                    "no `type`",
+                );
+                "&str".to_owned()
+            }
+        };
+        Some(Port {
+            xml_name: xml_name.to_owned(),
+            name,
+            ty,
+            default: port.attribute("default").map(str::to_owned),
+        })
+    }
+
+    fn add_leaf(&mut self, id: &str, kind: LeafKind, ports: Vec<Port>, span: Span) -> usize {
+        let name = names::to_snake_case(id);
+        if !valid_name(&name) {
+            self.error(
+                Code::XmlBadName,
+                format!("`{id}` cannot be a leaf name"),
+                span.clone(),
+                "not an identifier, or a keyword",
+            );
+        } else if let Some(other) = self.leaves.iter().find(|leaf| leaf.name == name) {
+            let other = other.name.clone();
+            self.error(
+                Code::XmlBadName,
+                format!("`{id}` and another ID both become the leaf name `{other}`"),
+                span.clone(),
+                "same name",
+            );
+        }
+        self.leaves.push(Leaf { kind, name, ports });
+        self.leaf_index.insert(id.to_owned(), self.leaves.len() - 1);
+        self.leaves.len() - 1
+    }
+
+    fn tree_name(&mut self, tree: Node<'_, '_>, taken: &mut [(String, Span)]) -> String {
+        let Some(id) = tree.attribute("ID") else {
+            self.error(
+                Code::XmlStructure,
+                "a `<BehaviorTree>` without an `ID`".into(),
+                tag_span(tree),
+                "needs `ID=\"...\"`",
+            );
+            return format!("Tree{}", taken.len() + 1);
+        };
+        let name = names::to_upper_camel_case(id);
+        if !valid_name(&name) {
+            self.error(
+                Code::XmlBadName,
+                format!("`{id}` cannot be a tree name"),
+                tag_span(tree),
+                "not an identifier, or a keyword",
+            );
+        } else if let Some((_, span)) = taken.iter().find(|(other, _)| *other == name) {
+            let span = span.clone();
+            self.error(
+                Code::XmlBadName,
+                format!("two trees become `{name}`"),
+                tag_span(tree),
+                "this one",
+            )
+            .labels
+            .push(crate::diagnostic::Label {
+                span,
+                message: "and this one".into(),
+            });
+        }
+        self.trees.insert(id.to_owned(), name.clone());
+        for attribute in tree.attributes() {
+            if attribute.name() != "ID" {
+                self.error(
+                    Code::XmlIgnoredAttribute,
+                    format!(
+                        "attribute `{}` of `<BehaviorTree>` is ignored",
+                        attribute.name()
+                    ),
+                    attribute.range(),
+                    "ignored",
+                );
+            }
+        }
+        name
+    }
+
+    fn tree_body(&mut self, tree: Node<'_, '_>) -> Out {
+        let children: Vec<_> = elements(tree).collect();
+        if children.len() != 1 {
+            self.error(
+                Code::XmlStructure,
+                format!(
+                    "a `<BehaviorTree>` needs exactly one root node, not {}",
+                    children.len()
+                ),
+                tag_span(tree),
+                "here",
+            );
+        }
+        match children.first() {
+            Some(root) => self.node(*root, 1),
+            None => Out::Missing("empty tree".into()),
+        }
+    }
+
+    /// Converts one node element and what it holds.
+    fn node(&mut self, el: Node<'_, '_>, depth: usize) -> Out {
+        let span = tag_span(el);
+        let line = el.document().text_pos_at(el.range().start).row;
+        let tag = el.tag_name().name();
+        if depth > MAX_DEPTH {
+            self.error(
+                Code::TooDeep,
+                format!("nodes nested deeper than {MAX_DEPTH}"),
+                span,
+                "too deep",
+            );
+            return Out::Missing(format!("line {line}: nested too deep"));
+        }
+        // `<Action ID="x"/>` and `<x/>` are the same node, and so are `<Control ID="Sequence">`
+        // and `<Sequence>`.
+        let generic = matches!(tag, "Action" | "Condition" | "Control" | "Decorator");
+        let kind = if generic {
+            match el.attribute("ID") {
+                Some(id) => id,
+                None => {
+                    self.error(
+                        Code::XmlStructure,
+                        format!("`<{tag}>` without an `ID`"),
+                        span,
+                        "needs `ID=\"...\"`",
+                    );
+                    return Out::Missing(format!("line {line}: <{tag}> without ID"));
+                }
+            }
+        } else {
+            tag
+        };
+        let mut handled: Vec<&str> = if generic { vec!["ID"] } else { Vec::new() };
+        let out = match kind {
+            "ReactiveSequence" => self.control(el, "sequence", depth),
+            "Sequence" => self.control(el, "sequence*", depth),
+            "SequenceWithMemory" => {
+                self.error(
+                    Code::XmlSemantics,
+                    "`SequenceWithMemory` is imported as `sequence*`, which forgets on failure".into(),
+                    span.clone(),
+                    "imported as `sequence*`",
+                )
+                .help = Some(
+                    "after a child fails, `SequenceWithMemory` resumes at that child on its next tick; `sequence*` starts again from the first".into(),
+                );
+                self.control(el, "sequence*", depth)
+            }
+            "ReactiveFallback" => self.control(el, "fallback", depth),
+            "Fallback" => self.control(el, "fallback*", depth),
+            "Parallel" => {
+                handled.extend(["success_count", "failure_count"]);
+                self.parallel(el, depth)
+            }
+            "Inverter" => self.decorator(el, "invert".into(), depth),
+            "ForceSuccess" => self.decorator(el, "force_success".into(), depth),
+            "ForceFailure" => self.decorator(el, "force_failure".into(), depth),
+            "RetryUntilSuccessful" => {
+                handled.push("num_attempts");
+                match self.count(el, "num_attempts") {
+                    Some(n) => self.decorator(el, format!("retry({n})"), depth),
+                    None => Out::Missing(format!("line {line}: <RetryUntilSuccessful>")),
+                }
+            }
+            "Repeat" => {
+                handled.push("num_cycles");
+                match self.count(el, "num_cycles") {
+                    Some(n) => self.decorator(el, format!("repeat({n})"), depth),
+                    None => Out::Missing(format!("line {line}: <Repeat>")),
+                }
+            }
+            "SubTree" => {
+                handled.push("ID");
+                self.subtree(el)
+            }
+            _ if UNSUPPORTED.contains(&kind) => {
+                let help = unsupported_help(kind);
+                self.error(
+                    Code::XmlUnsupportedNode,
+                    format!("`{kind}` has no equivalent in the language"),
+                    span,
+                    "not imported",
+                )
+                .help = Some(help.into());
+                return Out::Missing(format!("line {line}: <{kind}> has no equivalent"));
+            }
+            _ if elements(el).next().is_some() || tag == "Control" || tag == "Decorator" => {
+                self.error(
+                    Code::XmlUnsupportedNode,
+                    format!("`{kind}` is a custom control or decorator: it has no equivalent"),
+                    span,
+                    "not imported",
+                )
+                .help = Some(
+                    "only leaves can be user-defined; express it with the built-in nodes".into(),
+                );
+                return Out::Missing(format!("line {line}: <{kind}> has no equivalent"));
+            }
+            _ => {
+                let kind_hint = (tag == "Condition").then_some(LeafKind::Condition);
+                return self.leaf(el, kind, kind_hint);
+            }
+        };
+        self.common_attributes(el, &handled);
+        out
+    }
+
+    /// Attributes every node may carry; `handled` are the ones the node itself read.
+    fn common_attributes(&mut self, el: Node<'_, '_>, handled: &[&str]) {
+        for attribute in el.attributes() {
+            let name = attribute.name();
+            if handled.contains(&name) || name == "name" {
+                continue;
+            }
+            if SCRIPT_ATTRIBUTES.contains(&name) {
+                self.error(
+                    Code::XmlScriptAttribute,
+                    format!("`{name}` has no equivalent"),
+                    attribute.range(),
+                    "not imported",
+                )
+                .help = Some(
+                    "write the condition as a leaf and combine it with a sequence or fallback"
+                        .into(),
+                );
+            } else if name == "_autoremap" {
+                self.error(
+                    Code::XmlBlackboard,
+                    "`_autoremap` has no equivalent: there is no blackboard".into(),
+                    attribute.range(),
+                    "not imported",
+                );
+            } else {
+                self.error(
+                    Code::XmlIgnoredAttribute,
+                    format!(
+                        "attribute `{name}` of `<{}>` is ignored",
+                        el.tag_name().name()
+                    ),
+                    attribute.range(),
+                    "ignored",
+                );
+            }
+        }
+    }
+
+    fn children(&mut self, el: Node<'_, '_>, depth: usize) -> Vec<Out> {
+        let children: Vec<_> = elements(el).collect();
+        if children.is_empty() {
+            self.error(
+                Code::XmlStructure,
+                format!("`<{}>` has no children", el.tag_name().name()),
+                tag_span(el),
+                "needs at least one child",
+            );
+        }
+        children
+            .into_iter()
+            .map(|child| self.node(child, depth + 1))
+            .collect()
+    }
+
+    fn control(&mut self, el: Node<'_, '_>, keyword: &str, depth: usize) -> Out {
+        Out::Control(keyword.to_owned(), self.children(el, depth))
+    }
+
+    fn parallel(&mut self, el: Node<'_, '_>, depth: usize) -> Out {
+        let children = self.children(el, depth);
+        let n = i64::try_from(children.len()).unwrap_or(i64::MAX);
+        // Negative counts count from the number of children: -1 is all of them.
+        let read = |this: &mut Self, name: &str, default: i64| -> Option<i64> {
+            let Some(attribute) = el.attributes().find(|a| a.name() == name) else {
+                return Some(default);
+            };
+            if is_blackboard(attribute.value()) {
+                this.blackboard_value(&attribute);
+                return None;
+            }
+            match attribute.value().trim().parse::<i64>() {
+                Ok(v) if v < 0 => Some(n + v + 1),
+                Ok(v) => Some(v),
+                Err(_) => {
+                    this.error(
+                        Code::XmlBadValue,
+                        format!("`{name}` must be an integer"),
+                        attribute.range(),
+                        "not an integer",
+                    );
+                    None
+                }
+            }
+        };
+        let success = read(self, "success_count", -1);
+        let failure = read(self, "failure_count", 1);
+        let (Some(success), Some(failure)) = (success, failure) else {
+            return Out::Control("parallel(1)".into(), children);
+        };
+        if failure != n - success + 1 {
+            self.error(
+                Code::XmlBadValue,
+                format!(
+                    "`Parallel` with {n} children, success_count {success} and failure_count {failure} has no equivalent"
+                ),
+                tag_span(el),
+                "not imported as written",
+            )
+            .help = Some(format!(
+                "`parallel(M)` fails when success can no longer be reached: failure_count = {n} - M + 1"
+            ));
+        }
+        if !(1..=n).contains(&success) {
+            self.error(
+                Code::XmlBadValue,
+                format!("success_count {success} is outside 1..={n}"),
+                tag_span(el),
+                "out of range",
+            );
+        }
+        Out::Control(format!("parallel({success})"), children)
+    }
+
+    fn decorator(&mut self, el: Node<'_, '_>, keyword: String, depth: usize) -> Out {
+        let mut children = self.children(el, depth);
+        if children.len() > 1 {
+            self.error(
+                Code::XmlStructure,
+                format!(
+                    "`<{}>` has {} children: a decorator takes one",
+                    el.tag_name().name(),
+                    children.len()
+                ),
+                tag_span(el),
+                "only the first is imported",
+            );
+        }
+        let child = if children.is_empty() {
+            Out::Missing("no child".into())
+        } else {
+            children.swap_remove(0)
+        };
+        Out::Decorator(keyword, Box::new(child))
+    }
+
+    /// A count of at least 1, for `retry` and `repeat`.
+    fn count(&mut self, el: Node<'_, '_>, name: &str) -> Option<u32> {
+        let Some(attribute) = el.attributes().find(|a| a.name() == name) else {
+            self.error(
+                Code::XmlBadValue,
+                format!("`<{}>` without `{name}`", el.tag_name().name()),
+                tag_span(el),
+                "needs a count",
+            );
+            return None;
+        };
+        if is_blackboard(attribute.value()) {
+            self.blackboard_value(&attribute);
+            return None;
+        }
+        match attribute.value().trim().parse::<i64>() {
+            Ok(n) if n >= 1 => match u32::try_from(n) {
+                Ok(n) => Some(n),
+                Err(_) => {
+                    self.error(
+                        Code::XmlBadValue,
+                        format!("`{name}` is too large"),
+                        attribute.range(),
+                        "too large",
+                    );
+                    None
+                }
+            },
+            Ok(n) if n < 0 => {
+                self.error(
+                    Code::XmlBadValue,
+                    format!("`{name}=\"{n}\"` (forever) has no equivalent"),
+                    attribute.range(),
+                    "counts are finite here",
+                )
+                .help = Some("give a finite count".into());
+                None
+            }
+            _ => {
+                self.error(
+                    Code::XmlBadValue,
+                    format!("`{name}` must be an integer of at least 1"),
+                    attribute.range(),
+                    "not a count",
+                );
+                None
+            }
+        }
+    }
+
+    fn blackboard_value(&mut self, attribute: &roxmltree::Attribute<'_, '_>) {
+        self.error(
+            Code::XmlBlackboard,
+            format!(
+                "`{}=\"{}\"` reads the blackboard, which has no equivalent",
+                attribute.name(),
+                attribute.value()
+            ),
+            attribute.range(),
+            "not imported",
+        )
+        .help = Some("arguments are constants here; a value that changes belongs to the type implementing the leaves".into());
+    }
+
+    fn subtree(&mut self, el: Node<'_, '_>) -> Out {
+        let line = el.document().text_pos_at(el.range().start).row;
+        for attribute in el.attributes() {
+            if !matches!(attribute.name(), "ID" | "name" | "_autoremap")
+                && !SCRIPT_ATTRIBUTES.contains(&attribute.name())
+            {
+                self.error(
+                    Code::XmlBlackboard,
+                    format!(
+                        "SubTree port remapping `{}=\"{}\"` has no equivalent",
+                        attribute.name(),
+                        attribute.value()
+                    ),
+                    attribute.range(),
+                    "not imported",
+                );
+            }
+        }
+        let handled: Vec<&str> = el
+            .attributes()
+            .map(|a| a.name())
+            .filter(|name| !SCRIPT_ATTRIBUTES.contains(name) && *name != "_autoremap")
+            .collect();
+        self.common_attributes(el, &handled);
+        let Some(id) = el.attribute("ID") else {
+            self.error(
+                Code::XmlStructure,
+                "`<SubTree>` without an `ID`".into(),
+                tag_span(el),
+                "needs `ID=\"...\"`",
+            );
+            return Out::Missing(format!("line {line}: <SubTree> without ID"));
+        };
+        match self.trees.get(id) {
+            Some(name) => Out::Use(name.clone(), Vec::new()),
+            None => {
+                self.error(
+                    Code::XmlStructure,
+                    format!("no `<BehaviorTree ID=\"{id}\">` in this document"),
+                    tag_span(el),
+                    "unknown tree",
+                );
+                Out::Missing(format!("line {line}: <SubTree ID=\"{id}\">"))
+            }
+        }
+    }
+
+    fn leaf(&mut self, el: Node<'_, '_>, id: &str, hint: Option<LeafKind>) -> Out {
+        let span = tag_span(el);
+        let generic = matches!(el.tag_name().name(), "Action" | "Condition");
+        let ports_given: Vec<roxmltree::Attribute<'_, '_>> = el
+            .attributes()
+            .filter(|a| {
+                !(generic && a.name() == "ID") && a.name() != "name" && !a.name().starts_with('_')
+            })
+            .collect();
+        let index = match self.leaf_index.get(id) {
+            Some(&index) => index,
+            None => {
+                // Without a model entry, the first use decides the ports, all strings.
+                let ports = ports_given
+                    .iter()
+                    .map(|a| Port {
+                        xml_name: a.name().to_owned(),
+                        name: names::to_snake_case(a.name()),
+                        ty: "&str".into(),
+                        default: None,
+                    })
+                    .collect();
+                let kind = hint.unwrap_or(LeafKind::Action);
+                let where_ = if self.has_model {
+                    "is not in the `<TreeNodesModel>`"
+                } else {
+                    "has no model (the document has no `<TreeNodesModel>`)"
+                };
+                self.error(
+                    Code::XmlUndeclaredLeaf,
+                    format!(
+                        "`{id}` {where_}: declared as {} with `&str` parameters",
+                        if kind == LeafKind::Condition {
+                            "a condition"
+                        } else {
+                            "an action"
+                        }
+                    ),
+                    span.clone(),
+                    "first use",
+                );
+                self.add_leaf(id, kind, ports, span.clone())
+            }
+        };
+        let handled: Vec<&str> = ports_given
+            .iter()
+            .map(|a| a.name())
+            .chain(generic.then_some("ID"))
+            .collect();
+        self.common_attributes(el, &handled);
+        let mut args = Vec::new();
+        let mut ok = true;
+        let ports: Vec<(String, String, Option<String>)> = self.leaves[index]
+            .ports
+            .iter()
+            .map(|p| (p.xml_name.clone(), p.ty.clone(), p.default.clone()))
+            .collect();
+        let name = self.leaves[index].name.clone();
+        for (xml_name, ty, default) in &ports {
+            let given = ports_given.iter().find(|a| a.name() == xml_name);
+            let (value, value_span) = match (given, default) {
+                (Some(a), _) => (a.value().to_owned(), a.range()),
+                (None, Some(default)) => (default.clone(), span.clone()),
+                (None, None) => {
+                    self.error(
+                        Code::XmlPortMismatch,
+                        format!("`{id}` needs a value for its port `{xml_name}`"),
+                        span.clone(),
+                        "port missing",
+                    );
+                    ok = false;
+                    continue;
+                }
+            };
+            if is_blackboard(&value) {
+                if let Some(a) = given {
+                    self.blackboard_value(a);
+                }
+                ok = false;
+                continue;
+            }
+            match argument(&value, ty) {
+                Ok(arg) => args.push(arg),
+                Err(reason) => {
+                    self.error(
+                        Code::XmlBadValue,
+                        format!(
+                            "`{value}` cannot be an argument of type `{ty}` for port `{xml_name}`"
+                        ),
+                        value_span,
+                        "cannot convert",
+                    )
+                    .help = Some(reason);
+                    ok = false;
+                }
+            }
+        }
+        for extra in ports_given
+            .iter()
+            .filter(|a| !ports.iter().any(|(p, _, _)| p == a.name()))
+        {
+            self.error(
+                Code::XmlPortMismatch,
+                format!("`{id}` has no port `{}` in the model", extra.name()),
+                extra.range(),
+                "unknown port",
+            );
+            ok = false;
+        }
+        if !ok {
+            let line = el.document().text_pos_at(el.range().start).row;
+            return Out::Missing(format!(
+                "line {line}: <{}> with ports that do not convert",
+                el.tag_name().name()
+            ));
+        }
+        Out::Use(name, args)
+    }
+
+    fn print(&self, leaves_name: &str, trees: &[(String, Out)]) -> String {
+        let mut out = String::new();
+        if !self.leaves.is_empty() {
+            let _ = writeln!(out, "leaves {leaves_name} {{");
+            for leaf in &self.leaves {
+                let kind = match leaf.kind {
+                    LeafKind::Condition => "condition",
+                    LeafKind::Action => "action",
+                };
+                let _ = write!(out, "    {kind} {}", leaf.name);
+                if !leaf.ports.is_empty() {
+                    let params: Vec<String> = leaf
+                        .ports
+                        .iter()
+                        .map(|p| format!("{}: {}", p.name, p.ty))
+                        .collect();
+                    let _ = write!(out, "({})", params.join(", "));
+                }
+                out.push('\n');
+            }
+            out.push_str("}\n");
+        }
+        for (name, body) in trees {
+            if !out.is_empty() {
+                out.push('\n');
+            }
+            let _ = write!(out, "tree {name} {{\n    ");
+            print_node(&mut out, body, 1);
+            out.push_str("\n}\n");
+        }
+        out
+    }
+}
+
+fn print_node(out: &mut String, node: &Out, depth: usize) {
+    match node {
+        Out::Control(keyword, children) => {
+            let _ = writeln!(out, "{keyword} {{");
+            for child in children {
+                out.push_str(&"    ".repeat(depth + 1));
+                print_node(out, child, depth + 1);
+                out.push('\n');
+            }
+            out.push_str(&"    ".repeat(depth));
+            out.push('}');
+        }
+        Out::Decorator(keyword, child) => {
+            let _ = write!(out, "{keyword} ");
+            print_node(out, child, depth);
+        }
+        Out::Use(name, args) if args.is_empty() => out.push_str(name),
+        Out::Use(name, args) => {
+            let _ = write!(out, "{name}({})", args.join(", "));
+        }
+        Out::Missing(what) => {
+            let _ = write!(out, "/* not imported: {} */", what.replace("*/", "* /"));
+        }
+    }
+}
+
+fn is_blackboard(value: &str) -> bool {
+    let value = value.trim();
+    value.len() >= 2 && value.starts_with('{') && value.ends_with('}')
+}
+
+fn unsupported_help(kind: &str) -> &'static str {
+    match kind {
+        "Delay" | "Sleep" | "Timeout" => {
+            "time is the leaves' business here: write an action that waits or times out"
+        }
+        "Script" | "ScriptCondition" | "SetBlackboard" | "UnsetBlackboard" | "Precondition" => {
+            "there is no blackboard or script: write a leaf"
+        }
+        "KeepRunningUntilFailure" => "`repeat(n)` repeats a bounded number of times",
+        "IfThenElse" | "WhileDoElse" => "write it with `fallback { sequence { cond then } else }`",
+        "AlwaysSuccess" | "AlwaysFailure" => "write a leaf that returns the status",
+        _ => "express it with the built-in nodes and leaves",
+    }
+}
+
+/// The Rust type for a port type of the model: C++ names of common types are mapped,
+/// Rust types are kept; `None` when it is neither.
+fn rust_type(ty: &str) -> Option<String> {
+    let ty = ty.trim();
+    let bare = ty.trim_start_matches("std::");
+    let mapped = match bare {
+        "string" | "string_view" => "&str",
+        "int" | "int32_t" | "signed" | "signed int" => "i32",
+        "unsigned" | "unsigned int" | "uint32_t" => "u32",
+        "long" | "long int" | "long long" | "int64_t" => "i64",
+        "unsigned long" | "unsigned long long" | "uint64_t" => "u64",
+        "short" | "int16_t" => "i16",
+        "unsigned short" | "uint16_t" => "u16",
+        "int8_t" | "signed char" => "i8",
+        "uint8_t" | "unsigned char" => "u8",
+        "size_t" => "usize",
+        "double" => "f64",
+        "float" => "f32",
+        _ if bare.starts_with("__cxx11::basic_string<char")
+            || bare.starts_with("basic_string<char") =>
+        {
+            "&str"
+        }
+        _ => {
+            return syn::parse_str::<syn::Type>(ty)
+                .is_ok()
+                .then(|| ty.to_owned());
+        }
+    };
+    Some(mapped.to_owned())
+}
+
+fn primitive_kind(ty: &str) -> &'static str {
+    match ty {
+        "&str" | "&'static str" | "& str" | "& 'static str" => "str",
+        "char" => "char",
+        "bool" => "bool",
+        "u8" | "u16" | "u32" | "u64" | "u128" | "usize" | "i8" | "i16" | "i32" | "i64" | "i128"
+        | "isize" => "int",
+        "f32" | "f64" => "float",
+        _ => "other",
+    }
+}
+
+/// The argument, as source text of the language, for the port value `value` of type `ty`.
+fn argument(value: &str, ty: &str) -> Result<String, String> {
+    match primitive_kind(ty) {
+        "str" => Ok(format!("{value:?}")),
+        "char" => {
+            let mut chars = value.chars();
+            match (chars.next(), chars.next()) {
+                (Some(c), None) => Ok(format!("{c:?}")),
+                _ => Err("a `char` is exactly one character".into()),
+            }
+        }
+        "bool" => match value.trim() {
+            v if v.eq_ignore_ascii_case("true") || v == "1" => Ok("true".into()),
+            v if v.eq_ignore_ascii_case("false") || v == "0" => Ok("false".into()),
+            _ => Err("a `bool` is `true` or `false`".into()),
+        },
+        "int" => {
+            let v = value.trim();
+            let digits = v.strip_prefix('-').unwrap_or(v);
+            match syn::parse_str::<syn::LitInt>(digits) {
+                Ok(lit) if lit.suffix().is_empty() || lit.suffix() == ty => Ok(v.to_owned()),
+                _ => Err(format!("a `{ty}` is written as an integer")),
+            }
+        }
+        "float" => {
+            let v = value.trim();
+            let digits = v.strip_prefix('-').unwrap_or(v);
+            if let Ok(lit) = syn::parse_str::<syn::Lit>(digits) {
+                match lit {
+                    syn::Lit::Float(f) if f.suffix().is_empty() || f.suffix() == ty => {
+                        return Ok(v.to_owned());
+                    }
+                    syn::Lit::Int(i) if i.suffix().is_empty() => return Ok(format!("{v}.0")),
+                    _ => {}
+                }
+            }
+            match v.parse::<f64>() {
+                Ok(f) if f.is_finite() => Ok(format!("{f:?}")),
+                _ => Err(format!("a `{ty}` is written as a finite number")),
+            }
+        }
+        _ => {
+            let v = value.trim();
+            let digits = v.strip_prefix('-').unwrap_or(v);
+            let literal = match syn::parse_str::<syn::Lit>(digits) {
+                Ok(syn::Lit::Int(_) | syn::Lit::Float(_)) => true,
+                Ok(syn::Lit::Str(_) | syn::Lit::Char(_) | syn::Lit::Bool(_)) => digits == v,
+                _ => false,
+            };
+            let path = digits == v
+                && syn::parse_str::<syn::Path>(v).is_ok_and(|path| {
+                    path.segments
+                        .iter()
+                        .all(|s| matches!(s.arguments, syn::PathArguments::None))
+                });
+            if literal || path {
+                Ok(v.to_owned())
+            } else {
+                Err(format!(
+                    "for a `{ty}`, write a Rust literal or path such as `{ty}::Variant`; or give the port a string type"
+                ))
+            }
+        }
+    }
+}
