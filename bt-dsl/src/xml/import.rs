@@ -84,6 +84,17 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
         allow_dtd: false,
         ..ParsingOptions::default()
     };
+    if let Some(at) = too_deep(xml) {
+        return Import {
+            text: String::new(),
+            diagnostics: vec![Diagnostic::new(
+                Code::TooDeep,
+                format!("elements nested deeper than {XML_DEPTH}"),
+                at..at + 1,
+                "too deep",
+            )],
+        };
+    }
     let doc = match Document::parse_with_options(xml, options) {
         Ok(doc) => doc,
         Err(error) => {
@@ -106,6 +117,63 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
     Import { text, diagnostics }
 }
 
+/// How deeply elements may nest: the language's limit and room for `<root>` and
+/// `<BehaviorTree>`. The XML parser recurses, so deeper input is refused before it.
+const XML_DEPTH: usize = MAX_DEPTH + 8;
+
+/// The offset of the first start tag nested deeper than [`XML_DEPTH`], by a scan that
+/// skips comments, CDATA, declarations and quoted attribute values.
+fn too_deep(xml: &str) -> Option<usize> {
+    let bytes = xml.as_bytes();
+    let skip_past = |from: usize, end: &str| {
+        xml[from..]
+            .find(end)
+            .map_or(bytes.len(), |i| from + i + end.len())
+    };
+    let mut depth = 0usize;
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &xml[i..];
+        if rest.starts_with("<!--") {
+            i = skip_past(i, "-->");
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_past(i, "]]>");
+        } else if rest.starts_with("<?") {
+            i = skip_past(i, "?>");
+        } else if rest.starts_with("<!") {
+            i = skip_past(i, ">");
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            i = skip_past(i, ">");
+        } else {
+            let start = i;
+            let mut quote = None;
+            i += 1;
+            while i < bytes.len() {
+                match (quote, bytes[i]) {
+                    (Some(q), c) if c == q => quote = None,
+                    (None, c @ (b'"' | b'\'')) => quote = Some(c),
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                i += 1;
+            }
+            if bytes.get(i.wrapping_sub(1)) != Some(&b'/') {
+                depth += 1;
+                if depth > XML_DEPTH {
+                    return Some(start);
+                }
+            }
+            i += 1;
+        }
+    }
+    None
+}
+
 fn syntax_error(xml: &str, error: &roxmltree::Error) -> Diagnostic {
     let pos = error.pos();
     let offset = offset_of(xml, pos.row as usize, pos.col as usize);
@@ -115,7 +183,7 @@ fn syntax_error(xml: &str, error: &roxmltree::Error) -> Diagnostic {
         .map_or(offset, |c| offset + c.len_utf8());
     Diagnostic::new(
         Code::XmlSyntax,
-        format!("malformed XML at {}:{}: {error}", pos.row, pos.col),
+        format!("malformed XML: {error}"),
         offset..end,
         "here",
     )
@@ -582,10 +650,8 @@ impl Importer {
                     None => Out::Missing(format!("line {line}: <Repeat>")),
                 }
             }
-            "SubTree" => {
-                handled.push("ID");
-                self.subtree(el)
-            }
+            // It reads its own attributes.
+            "SubTree" => return self.subtree(el),
             _ if UNSUPPORTED.contains(&kind) => {
                 let help = unsupported_help(kind);
                 self.error(

@@ -1,0 +1,92 @@
+//! `btc export` and `btc import` as a user runs them.
+
+use assert_cmd::Command;
+
+fn fixture(name: &str) -> String {
+    format!("{}/tests/fixtures/xml/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn btc() -> Command {
+    let mut cmd = Command::cargo_bin("btc").expect("the btc binary");
+    cmd.env("NO_COLOR", "1");
+    cmd
+}
+
+#[test]
+fn export_writes_xml_with_the_chosen_main_tree() {
+    let out = btc()
+        .args(["export", "--xml", "--tree", "Grasp"])
+        .arg(fixture("pick_and_place.bt"))
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let xml = String::from_utf8(out).unwrap();
+    assert!(xml.contains(r#"main_tree_to_execute="Grasp""#), "{xml}");
+}
+
+#[test]
+fn export_of_an_unknown_tree_fails() {
+    let assert = btc()
+        .args(["export", "--xml", "--tree", "Nope"])
+        .arg(fixture("pick_and_place.bt"))
+        .assert()
+        .code(1);
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert!(stderr.contains("there is no tree `Nope`"), "{stderr}");
+}
+
+#[test]
+fn import_exits_0_with_warnings_and_1_with_errors() {
+    let ok = btc()
+        .arg("import")
+        .arg(fixture("without_model.xml"))
+        .assert()
+        .success();
+    let output = ok.get_output();
+    assert!(String::from_utf8_lossy(&output.stdout).starts_with("leaves Leaves {"));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("W0301"));
+
+    let bad = btc()
+        .arg("import")
+        .arg(fixture("unsupported.xml"))
+        .assert()
+        .code(1);
+    let output = bad.get_output();
+    // The draft is still printed.
+    assert!(String::from_utf8_lossy(&output.stdout).contains("tree Sub {"));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("E0303") && stderr.contains("unsupported.xml:6:7"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn export_then_import_on_the_command_line() {
+    let xml = btc()
+        .args(["export", "--xml"])
+        .arg(fixture("pick_and_place.bt"))
+        .output()
+        .unwrap()
+        .stdout;
+    let dir = std::env::temp_dir().join(format!("btc-xml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("pp.xml");
+    std::fs::write(&path, xml).unwrap();
+    let out = btc()
+        .args(["import", "--leaves", "Manipulator"])
+        .arg(&path)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(
+        text.contains("action grasp(hand: Hand)") && text.contains("tree Grasp {"),
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
