@@ -65,10 +65,10 @@ pub fn main_tree(program: &Program, requested: Option<&str>) -> Result<usize, Ex
 }
 
 fn mark_subtrees(node: &Node, used: &mut [bool]) {
-    if let Node::Subtree { tree, .. } = node {
-        if let Some(slot) = used.get_mut(*tree) {
-            *slot = true;
-        }
+    if let Node::Subtree { tree, .. } = node
+        && let Some(slot) = used.get_mut(*tree)
+    {
+        *slot = true;
     }
     for child in node.children() {
         mark_subtrees(child, used);
