@@ -109,21 +109,21 @@ fn main_tree_is_the_requested_one_or_the_first_unused_one() {
 
 #[test]
 fn round_trips_give_back_the_same_program() {
-    for (file, leaves) in [
-        ("pick_and_place.bt", "Manipulator"),
-        ("every_construct.bt", "Robot"),
-    ] {
-        let original = program(&fixture(file));
+    let examples = format!("{}/../examples/trees", env!("CARGO_MANIFEST_DIR"));
+    let mut sources = vec![fixture("pick_and_place.bt"), fixture("every_construct.bt")];
+    for entry in std::fs::read_dir(&examples).unwrap() {
+        sources.push(std::fs::read_to_string(entry.unwrap().path()).unwrap());
+    }
+    assert!(sources.len() > 2, "the examples are found");
+    for source in sources {
+        let original = program(&source);
+        let leaves = original.leaves.as_ref().map_or("Leaves", |l| l.name.name.as_str());
         let exported = xml::export(&original, None).unwrap();
         let imported = xml::import(&exported, leaves);
-        assert!(
-            imported.diagnostics.is_empty(),
-            "{file}: {}",
-            render_all(&imported, &exported)
-        );
+        assert!(imported.diagnostics.is_empty(), "{}", render_all(&imported, &exported));
         let back = program(&imported.text);
-        assert_eq!(shape(&back), shape(&original), "{file}:\n{}", imported.text);
-        // And the import prints what the export reads again, unchanged.
+        assert_eq!(shape(&back), shape(&original), "{}", imported.text);
+        // And the import exports to the same XML again.
         assert_eq!(xml::export(&back, None).unwrap(), exported);
     }
 }
