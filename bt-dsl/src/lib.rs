@@ -5,7 +5,7 @@
 //! structure implies (cycles, unreachable children, unused leaves, naming). The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
-//! over these.
+//! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
 #![warn(missing_docs)]
 
 pub mod ast;

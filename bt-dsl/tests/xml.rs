@@ -117,10 +117,17 @@ fn round_trips_give_back_the_same_program() {
     assert!(sources.len() > 2, "the examples are found");
     for source in sources {
         let original = program(&source);
-        let leaves = original.leaves.as_ref().map_or("Leaves", |l| l.name.name.as_str());
+        let leaves = original
+            .leaves
+            .as_ref()
+            .map_or("Leaves", |l| l.name.name.as_str());
         let exported = xml::export(&original, None).unwrap();
         let imported = xml::import(&exported, leaves);
-        assert!(imported.diagnostics.is_empty(), "{}", render_all(&imported, &exported));
+        assert!(
+            imported.diagnostics.is_empty(),
+            "{}",
+            render_all(&imported, &exported)
+        );
         let back = program(&imported.text);
         assert_eq!(shape(&back), shape(&original), "{}", imported.text);
         // And the import exports to the same XML again.
