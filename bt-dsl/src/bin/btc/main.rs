@@ -6,6 +6,8 @@ use clap::{Parser, Subcommand};
 
 mod fmt;
 mod graph;
+mod export;
+mod import;
 mod run;
 
 /// The behavior-tree compiler.
@@ -24,6 +26,10 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Draws a tree as a Graphviz or Mermaid diagram.
     Graph(graph::GraphArgs),
+    /// Writes a `.bt` file as BehaviorTree.CPP 4 XML.
+    Export(export::ExportArgs),
+    /// Reads BehaviorTree.CPP 4 XML into the language.
+    Import(import::ImportArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,5 +37,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run::main(args),
         Command::Fmt(args) => fmt::main(args),
         Command::Graph(args) => graph::main(args),
+        Command::Export(args) => export::main(args),
+        Command::Import(args) => import::main(args),
     }
 }
