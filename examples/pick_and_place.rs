@@ -1,0 +1,107 @@
+//! The paper's Example 1 in a simulated world: a reactive pick and place.
+//!
+//! While the robot is picking, a person moves the object away: the tree aborts
+//! `pick_object` (its halt is in the trace) and approaches again. Later the object slips
+//! out of the hand while the robot places it: the tree goes back to picking. The task
+//! completes anyway; no state machine had to foresee either event.
+
+use bt_examples::Trace;
+use bt_runtime::Status;
+
+bt_runtime::bt_file!("trees/pick_and_place.bt");
+
+/// The simulated world and the robot's actions in it.
+#[derive(Default)]
+struct World {
+    /// Steps the robot still has to go to reach the object.
+    distance: u32,
+    /// Ticks spent closing the gripper on the object.
+    grip: u32,
+    /// Ticks spent moving the object to the goal.
+    carry: u32,
+    holding: bool,
+    placed: bool,
+    trace: Trace,
+}
+
+impl Manipulator for World {
+    fn object_close(&mut self) -> bool {
+        let holds = self.distance == 0;
+        self.trace.checked("object_close", holds)
+    }
+
+    fn object_picked(&mut self) -> bool {
+        let holds = self.holding;
+        self.trace.checked("object_picked", holds)
+    }
+
+    fn object_placed(&mut self) -> bool {
+        let holds = self.placed;
+        self.trace.checked("object_placed", holds)
+    }
+
+    fn approach_object(&mut self) -> Status {
+        self.distance = self.distance.saturating_sub(1);
+        let status = if self.distance == 0 { Status::Success } else { Status::Running };
+        self.trace.ticked("approach_object", status)
+    }
+
+    fn pick_object(&mut self) -> Status {
+        self.grip += 1;
+        let status = if self.grip >= 3 {
+            self.holding = true;
+            self.grip = 0;
+            Status::Success
+        } else {
+            Status::Running
+        };
+        self.trace.ticked("pick_object", status)
+    }
+
+    fn halt_pick_object(&mut self) {
+        self.grip = 0;
+        self.trace.halted("pick_object");
+    }
+
+    fn place_object(&mut self) -> Status {
+        self.carry += 1;
+        let status = if self.carry >= 3 {
+            self.placed = true;
+            self.holding = false;
+            Status::Success
+        } else {
+            Status::Running
+        };
+        self.trace.ticked("place_object", status)
+    }
+
+    fn halt_place_object(&mut self) {
+        self.carry = 0;
+        self.trace.halted("place_object");
+    }
+}
+
+fn main() {
+    let mut world = World { distance: 2, ..World::default() };
+    let mut tree = PickAndPlace::new();
+    for tick in 1..=30 {
+        match tick {
+            4 => {
+                world.distance = 2;
+                world.trace.note("a person moves the object away while the robot picks it");
+            }
+            9 => {
+                world.holding = false;
+                world.trace.note("the object slips out of the hand while the robot places it");
+            }
+            _ => {}
+        }
+        let status = tree.tick(&mut world);
+        world.trace.finish(tick, status);
+        if status != Status::Running {
+            println!("\nthe task ended with {status:?} after {tick} ticks");
+            return;
+        }
+    }
+    println!("\nthe task did not finish in 30 ticks");
+}
