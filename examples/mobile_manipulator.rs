@@ -2,7 +2,8 @@
 //! `trees/mobile_manipulator.bt` (compiled with `bt_file!`). It searches two shelves
 //! (memory fallback), retries a slipping grasp, waits while its path is blocked, and,
 //! when the battery runs low on the way home, the parallel's monitor fails: the task is
-//! halted and the robot goes to its dock and charges.
+//! halted and the robot goes to its dock and charges; then the mission starts again,
+//! and the robot, still holding the object, brings it home.
 
 use bt_examples::Trace;
 use bt_runtime::Status;
@@ -134,7 +135,11 @@ impl Robot for World {
     }
 
     fn wait_ticks(&mut self, count: u16) -> Status {
-        let status = if self.step(u32::from(count)) { Status::Success } else { Status::Running };
+        let status = if self.step(u32::from(count)) {
+            Status::Success
+        } else {
+            Status::Running
+        };
         self.trace.ticked(&format!("wait_ticks({count})"), status)
     }
 
@@ -149,7 +154,11 @@ impl Robot for World {
     }
 
     fn dock(&mut self) -> Status {
-        let status = if self.step(2) { Status::Success } else { Status::Running };
+        let status = if self.step(2) {
+            Status::Success
+        } else {
+            Status::Running
+        };
         self.trace.ticked("dock", status)
     }
 
@@ -168,7 +177,7 @@ fn main() {
     let mut world = World {
         at: Place::Home,
         driving: None,
-        battery: 60,
+        battery: 45,
         holding: false,
         delivered: false,
         pick_attempts: 0,
@@ -177,20 +186,28 @@ fn main() {
         trace: Trace::default(),
     };
     let mut mission = Mission::new();
-    for tick in 1..=60 {
-        world.path_blocked = (14..=15).contains(&tick);
-        if tick == 14 {
+    for tick in 1..=80 {
+        world.path_blocked = (13..=14).contains(&tick);
+        if tick == 13 {
             world.trace.note("a person steps into the robot's path");
         }
         let status = mission.tick(&mut world);
         world.trace.finish(tick, status);
-        println!("         battery {}%, at {:?}, holding: {}", world.battery, world.at, world.holding);
-        if status != Status::Running {
+        println!(
+            "         battery {}%, at {:?}, holding: {}",
+            world.battery, world.at, world.holding
+        );
+        if status == Status::Running {
+            continue;
+        }
+        if world.delivered {
             println!(
-                "\nthe mission ended with {status:?} after {tick} ticks; object delivered: {}, battery {}%",
-                world.delivered, world.battery
+                "\nthe object is home after {tick} ticks; battery {}%",
+                world.battery
             );
             return;
         }
+        // The mission recharged instead: the next tick starts it afresh.
+        world.trace.note("recharged: the mission starts again");
     }
 }

@@ -42,7 +42,11 @@ impl Manipulator for World {
 
     fn approach_object(&mut self) -> Status {
         self.distance = self.distance.saturating_sub(1);
-        let status = if self.distance == 0 { Status::Success } else { Status::Running };
+        let status = if self.distance == 0 {
+            Status::Success
+        } else {
+            Status::Running
+        };
         self.trace.ticked("approach_object", status)
     }
 
@@ -82,17 +86,24 @@ impl Manipulator for World {
 }
 
 fn main() {
-    let mut world = World { distance: 2, ..World::default() };
+    let mut world = World {
+        distance: 2,
+        ..World::default()
+    };
     let mut tree = PickAndPlace::new();
     for tick in 1..=30 {
         match tick {
             4 => {
                 world.distance = 2;
-                world.trace.note("a person moves the object away while the robot picks it");
+                world
+                    .trace
+                    .note("a person moves the object away while the robot picks it");
             }
             9 => {
                 world.holding = false;
-                world.trace.note("the object slips out of the hand while the robot places it");
+                world
+                    .trace
+                    .note("the object slips out of the hand while the robot places it");
             }
             _ => {}
         }

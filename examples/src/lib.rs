@@ -38,7 +38,10 @@ impl Trace {
         for note in self.notes.drain(..) {
             println!("tick {tick:>2}  ! {note}");
         }
-        println!("tick {tick:>2}  {:<90} ⇒ {status:?}", self.events.join(", "));
+        println!(
+            "tick {tick:>2}  {:<90} ⇒ {status:?}",
+            self.events.join(", ")
+        );
         self.events.clear();
     }
 }

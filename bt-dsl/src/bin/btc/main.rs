@@ -4,9 +4,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod export;
 mod fmt;
 mod graph;
-mod export;
 mod import;
 mod run;
 
