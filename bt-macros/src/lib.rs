@@ -100,9 +100,10 @@ fn expand(
     }
 }
 
-/// `error[E0101]: message`, the help line, and the secondary labels with their place.
+/// `message [E0101]` (rustc puts `error: ` before it), the help line, and the secondary
+/// labels with their place.
 fn inline_message(diagnostic: &Diagnostic, rendered: &Rendered) -> String {
-    let mut message = format!("error[{}]: {}", diagnostic.code, diagnostic.message);
+    let mut message = format!("{} [{}]", diagnostic.message, diagnostic.code);
     if let Some(help) = &diagnostic.help {
         message.push_str(&format!("\n= help: {help}"));
     }
