@@ -9,8 +9,10 @@ use clap::{Parser, Subcommand};
 
 mod check;
 mod emit;
+mod export;
 mod fmt;
 mod graph;
+mod import;
 mod input;
 mod run;
 
@@ -34,6 +36,10 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Draws a tree as a Graphviz or Mermaid diagram.
     Graph(graph::GraphArgs),
+    /// Writes a `.bt` file as BehaviorTree.CPP 4 XML.
+    Export(export::ExportArgs),
+    /// Reads BehaviorTree.CPP 4 XML into the language.
+    Import(import::ImportArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,5 +49,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run::main(args),
         Command::Fmt(args) => fmt::main(args),
         Command::Graph(args) => graph::main(args),
+        Command::Export(args) => export::main(args),
+        Command::Import(args) => import::main(args),
     }
 }
