@@ -1,8 +1,9 @@
-//! Every fixture in `tests/fixtures/diagnostics/*.bt`, rendered as a user sees it
+//! Every fixture in `tests/fixtures/diagnostics`, rendered as a user sees it
 //! (colour-free), one snapshot per fixture; and every diagnostic code has a fixture.
 //!
-//! A fixture's first line names the codes it must produce: `// expect: E0101` or
-//! `// expect: E0101 W0201`. Review a wording change by reading the `.snap` diff
+//! A fixture is a `.bt` source, compiled, or a BehaviorTree.CPP `.xml` document,
+//! imported. Its first line names the codes it must produce: `// expect: E0101`,
+//! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
 //! (`cargo insta review`).
 
 use std::collections::BTreeSet;
@@ -16,7 +17,10 @@ fn fixtures() -> Vec<PathBuf> {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|entry| entry.expect("a directory entry").path())
-        .filter(|path| path.extension().is_some_and(|ext| ext == "bt"))
+        .filter(|path| {
+            path.extension()
+                .is_some_and(|ext| ext == "bt" || ext == "xml")
+        })
         .collect();
     paths.sort();
     paths
@@ -29,12 +33,26 @@ fn name(path: &Path) -> String {
         .into_owned()
 }
 
-/// The codes on the fixture's `// expect:` line.
+fn is_xml(path: &Path) -> bool {
+    path.extension().is_some_and(|ext| ext == "xml")
+}
+
+/// The codes on the fixture's `expect:` line.
 fn expected(path: &Path, source: &str) -> Vec<String> {
     let first = source.lines().next().unwrap_or_default();
-    let codes = first
-        .strip_prefix("// expect:")
-        .unwrap_or_else(|| panic!("{} must begin with `// expect: CODE`", path.display()));
+    let codes = if is_xml(path) {
+        first
+            .strip_prefix("<!-- expect:")
+            .and_then(|rest| rest.strip_suffix("-->"))
+    } else {
+        first.strip_prefix("// expect:")
+    };
+    let codes = codes.unwrap_or_else(|| {
+        panic!(
+            "{} must begin with an `expect: CODE` comment",
+            path.display()
+        )
+    });
     codes
         .split([' ', ','])
         .filter(|code| !code.is_empty())
@@ -49,22 +67,22 @@ fn fixtures_render_as_in_their_snapshots() {
     for path in paths {
         let source = std::fs::read_to_string(&path).expect("a readable fixture");
         let name = name(&path);
-        let compilation = bt_dsl::compile(&source);
-        let produced: BTreeSet<&str> = compilation
-            .diagnostics
-            .iter()
-            .map(|d| d.code.as_str())
-            .collect();
+        let diagnostics = if is_xml(&path) {
+            bt_dsl::xml::import(&source, "Leaves").diagnostics
+        } else {
+            bt_dsl::compile(&source).diagnostics
+        };
+        let produced: BTreeSet<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();
         for code in expected(&path, &source) {
             assert!(
                 produced.contains(code.as_str()),
                 "{name}: expected {code}, got {produced:?}"
             );
         }
-        let rendered: Vec<String> = compilation
-            .diagnostics
+        let file_name = path.file_name().expect("a file name").to_string_lossy();
+        let rendered: Vec<String> = diagnostics
             .iter()
-            .map(|d| report::render(d, &format!("{name}.bt"), &source, Style::Plain))
+            .map(|d| report::render(d, &file_name, &source, Style::Plain))
             .collect();
         insta::assert_snapshot!(name, rendered.join("\n"));
     }
