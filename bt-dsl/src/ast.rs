@@ -20,6 +20,9 @@ pub struct Ident {
 pub struct File {
     /// The items, in source order.
     pub items: Vec<Item>,
+    /// Names that items which failed to parse seem to declare (`tree X`, `action y`).
+    /// Uses of them are not reported as unknown: the syntax error already explains them.
+    pub unparsed_names: Vec<String>,
 }
 
 /// A top-level item.

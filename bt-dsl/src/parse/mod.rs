@@ -38,11 +38,12 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
         if !chunk.has_tokens {
             continue;
         }
+        let text = &source[chunk.span.clone()];
         if let Some(at) = chunk.too_deep_at {
             diagnostics.push(too_deep(source, at, max_depth));
+            file.unparsed_names.extend(declared_names(text));
             continue;
         }
-        let text = &source[chunk.span.clone()];
         match Grammar::parse(Rule::item, text) {
             Ok(mut pairs) => {
                 let pair = pairs.next().expect("the item rule yields one pair");
@@ -62,11 +63,29 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
                     InputLocation::Pos(at) | InputLocation::Span((at, _)) => at,
                 };
                 diagnostics.push(too_deep(source, chunk.span.start + at, max_depth));
+                file.unparsed_names.extend(declared_names(text));
             }
-            Err(error) => diagnostics.push(errors::syntax_error(&error, source, chunk.span.start)),
+            Err(error) => {
+                diagnostics.push(errors::syntax_error(&error, source, chunk.span.start));
+                file.unparsed_names.extend(declared_names(text));
+            }
         }
     }
     (file, diagnostics)
+}
+
+/// The names that a chunk which failed to parse seems to declare: each word after
+/// `tree`, `condition` or `action`.
+fn declared_names(text: &str) -> Vec<String> {
+    let words: Vec<&str> = text
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .filter(|w| !w.is_empty())
+        .collect();
+    words
+        .windows(2)
+        .filter(|pair| matches!(pair[0], "tree" | "condition" | "action"))
+        .map(|pair| pair[1].to_owned())
+        .collect()
 }
 
 /// [`Code::TooDeep`] at byte `at`, which opens one level too many.

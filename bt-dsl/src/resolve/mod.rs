@@ -29,6 +29,7 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     let scope = nodes::Scope {
         leaves: leaves.as_ref(),
         trees: &trees,
+        unparsed: &file.unparsed_names,
     };
     let mut program_trees = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).

@@ -13,6 +13,8 @@ pub struct Scope<'a> {
     pub leaves: Option<&'a ir::Leaves>,
     /// Tree names and their index in the program.
     pub trees: &'a HashMap<&'a str, usize>,
+    /// Names declared by items that failed to parse.
+    pub unparsed: &'a [String],
 }
 
 impl Scope<'_> {
@@ -307,7 +309,10 @@ impl Scope<'_> {
             }
             return Some(ir::Node::Subtree { tree, span });
         }
-        diagnostics.push(self.unknown_name(use_));
+        // A name declared in an item with a syntax error is not unknown, only unchecked.
+        if !self.unparsed.iter().any(|unparsed| unparsed == name) {
+            diagnostics.push(self.unknown_name(use_));
+        }
         None
     }
 
