@@ -90,6 +90,12 @@ impl bt_dsl::codegen::SpanMap for Rendered {
     fn span(&self, range: &bt_dsl::ast::Span) -> Span {
         self.ends(range).0
     }
+
+    /// Where the token at `offset` is in the user's file, as the compiler knows it.
+    fn line_col(&self, _source: &str, offset: usize) -> (usize, usize) {
+        let span = self.ends(&(offset..offset + 1)).0.unwrap();
+        (span.line(), span.column())
+    }
 }
 
 #[cfg(test)]

@@ -193,6 +193,10 @@ mod pick_and_place {
             ]
         );
         assert_eq!(info.nodes[3].kind, bt_runtime::NodeKind::Action);
+        // Positions are in this file, not in the text the macro rebuilt from tokens:
+        // `approach_object` on the first fallback's line, below the `sequence`.
+        assert_eq!((info.nodes[0].line, info.nodes[0].column), (31, 13));
+        assert_eq!((info.nodes[3].line, info.nodes[3].column), (32, 42));
     }
 
     /// Records what an observer is told.

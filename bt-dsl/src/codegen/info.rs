@@ -6,7 +6,6 @@ use quote::quote;
 use super::layout::Layout;
 use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program};
-use crate::report::line_col;
 
 /// The initializer of the tree's static `TreeInfo`.
 pub(crate) fn tree_info(
@@ -14,6 +13,7 @@ pub(crate) fn tree_info(
     name: &str,
     layout: &Layout<'_>,
     source: &str,
+    spans: &dyn super::SpanMap,
 ) -> TokenStream {
     let nodes = layout.nodes.iter().map(|slot| {
         let (kind, label) = describe(program, slot.node);
@@ -25,7 +25,7 @@ pub(crate) fn tree_info(
             }
             None => quote! { None },
         };
-        let (line, column) = line_col(source, slot.node.span().start);
+        let (line, column) = spans.line_col(source, slot.node.span().start);
         let (line, column) = (
             super::tokens::int(line as u64),
             super::tokens::int(column as u64),

@@ -25,6 +25,13 @@ pub use skeleton::skeleton;
 pub trait SpanMap {
     /// The span for the source bytes `range`.
     fn span(&self, range: &ast::Span) -> Span;
+
+    /// The 1-based line and column (in characters) of byte `offset` of `source` in the
+    /// file the user wrote: by default counted in `source`; the macro asks the compiler,
+    /// since its `source` is rebuilt from tokens.
+    fn line_col(&self, source: &str, offset: usize) -> (usize, usize) {
+        crate::report::line_col(source, offset)
+    }
 }
 
 /// The [`SpanMap`] that gives every token the call-site span.

@@ -85,8 +85,8 @@ pub(crate) fn tree(
     };
 
     let vis = visibility(tree.vis.as_ref(), spans);
-    let info = tree_info(program, &tree.name.name, &layout, source);
-    let doc = struct_doc(tree, source);
+    let info = tree_info(program, &tree.name.name, &layout, source, spans);
+    let doc = struct_doc(tree, source, spans);
     let allow = super::allowed_lints();
     quote! {
         #[doc = #doc]
@@ -184,8 +184,8 @@ pub(crate) fn tree(
     }
 }
 
-fn struct_doc(tree: &Tree, source: &str) -> String {
-    let (line, _) = crate::report::line_col(source, tree.span.start);
+fn struct_doc(tree: &Tree, source: &str, spans: &dyn SpanMap) -> String {
+    let (line, _) = spans.line_col(source, tree.span.start);
     format!(
         " The behavior tree `{}` (line {line} of its source): create it with `new`, then \
          `tick` it with the leaves.",
