@@ -1,11 +1,19 @@
 //! `btc`, the behavior-tree compiler.
+//!
+//! Exit codes, for every command: 0 when nothing is wrong, 1 when a source has errors
+//! (or warnings, with `--deny-warnings`), 2 for bad usage or a file that cannot be read.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod check;
+mod emit;
+mod export;
 mod fmt;
 mod graph;
+mod import;
+mod input;
 mod run;
 
 /// The behavior-tree compiler.
@@ -18,18 +26,30 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Checks sources and reports every error and warning.
+    Check(check::CheckArgs),
+    /// Prints the Rust code generated for a source.
+    Emit(emit::EmitArgs),
     /// Runs a tree against scripted leaves.
     Run(run::RunArgs),
     /// Rewrites files in the canonical layout.
     Fmt(fmt::FmtArgs),
     /// Draws a tree as a Graphviz or Mermaid diagram.
     Graph(graph::GraphArgs),
+    /// Writes a `.bt` file as BehaviorTree.CPP 4 XML.
+    Export(export::ExportArgs),
+    /// Reads BehaviorTree.CPP 4 XML into the language.
+    Import(import::ImportArgs),
 }
 
 fn main() -> ExitCode {
     match Cli::parse().command {
+        Command::Check(args) => check::main(args),
+        Command::Emit(args) => emit::main(args),
         Command::Run(args) => run::main(args),
         Command::Fmt(args) => fmt::main(args),
         Command::Graph(args) => graph::main(args),
+        Command::Export(args) => export::main(args),
+        Command::Import(args) => import::main(args),
     }
 }
