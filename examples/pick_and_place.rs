@@ -4,9 +4,15 @@
 //! `pick_object` (its halt is in the trace) and approaches again. Later the object slips
 //! out of the hand while the robot places it: the tree goes back to picking. The task
 //! completes anyway; no state machine had to foresee either event.
+//!
+//! `cargo run --example pick_and_place` prints what the leaves did, one line a tick.
+//! With `-- --log`, the runtime's `StatusChangeLogger` prints the nodes whose status
+//! changed instead; with `-- --json`, `JsonLinesTrace` prints the lines of `btc run --json`.
 
 use bt_examples::Trace;
 use bt_runtime::Status;
+use bt_runtime::trace::{JsonLinesTrace, StatusChangeLogger, TickTrace, tick_traced};
+use std::io::Stdout;
 
 bt_runtime::bt_file!("trees/pick_and_place.bt");
 
@@ -85,7 +91,22 @@ impl Manipulator for World {
     }
 }
 
+/// How the run is shown.
+enum Show {
+    /// The example's own line per tick.
+    Leaves,
+    /// The runtime's status-change logger.
+    Log(StatusChangeLogger<Stdout>),
+    /// The runtime's JSON-lines trace.
+    Json(JsonLinesTrace<Stdout>),
+}
+
 fn main() {
+    let mut show = match std::env::args().nth(1).as_deref() {
+        Some("--log") => Show::Log(StatusChangeLogger::new(std::io::stdout())),
+        Some("--json") => Show::Json(JsonLinesTrace::new(std::io::stdout())),
+        _ => Show::Leaves,
+    };
     let mut world = World {
         distance: 2,
         ..World::default()
@@ -107,12 +128,33 @@ fn main() {
             }
             _ => {}
         }
-        let status = tree.tick(&mut world);
-        world.trace.finish(tick, status);
+        let status = match &mut show {
+            Show::Leaves => {
+                let status = tree.tick(&mut world);
+                world.trace.finish(tick, status);
+                status
+            }
+            Show::Log(trace) => traced(tick, &mut tree, &mut world, trace),
+            Show::Json(trace) => traced(tick, &mut tree, &mut world, trace),
+        };
         if status != Status::Running {
             println!("\nthe task ended with {status:?} after {tick} ticks");
             return;
         }
     }
     println!("\nthe task did not finish in 30 ticks");
+}
+
+/// One tick shown by one of the runtime's observers instead of the world's own trace;
+/// the world's notes go to stderr, so that stdout is the observer's alone.
+fn traced(
+    tick: u32,
+    tree: &mut PickAndPlace,
+    world: &mut World,
+    trace: &mut impl TickTrace,
+) -> Status {
+    world.trace.eprint_notes(tick);
+    let status = tick_traced(tree, world, trace).expect("stdout is writable");
+    world.trace.clear();
+    status
 }

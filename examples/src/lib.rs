@@ -33,11 +33,28 @@ impl Trace {
         self.notes.push(note.into());
     }
 
-    /// Prints the tick's line and clears the trace for the next one.
-    pub fn finish(&mut self, tick: u32, status: Status) {
+    /// Prints the notes recorded so far.
+    pub fn print_notes(&mut self, tick: u32) {
         for note in self.notes.drain(..) {
             println!("tick {tick:>2}  ! {note}");
         }
+    }
+
+    /// Prints the notes recorded so far on stderr, when stdout belongs to something else.
+    pub fn eprint_notes(&mut self, tick: u32) {
+        for note in self.notes.drain(..) {
+            eprintln!("tick {tick:>2}  ! {note}");
+        }
+    }
+
+    /// Forgets the leaves recorded so far (when something else shows the tick).
+    pub fn clear(&mut self) {
+        self.events.clear();
+    }
+
+    /// Prints the tick's line and clears the trace for the next one.
+    pub fn finish(&mut self, tick: u32, status: Status) {
+        self.print_notes(tick);
         println!(
             "tick {tick:>2}  {:<90} ⇒ {status:?}",
             self.events.join(", ")
