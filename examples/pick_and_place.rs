@@ -138,11 +138,11 @@ fn main() {
             Show::Json(trace) => traced(tick, &mut tree, &mut world, trace),
         };
         if status != Status::Running {
-            println!("\nthe task ended with {status:?} after {tick} ticks");
+            eprintln!("\nthe task ended with {status:?} after {tick} ticks");
             return;
         }
     }
-    println!("\nthe task did not finish in 30 ticks");
+    eprintln!("\nthe task did not finish in 30 ticks");
 }
 
 /// One tick shown by one of the runtime's observers instead of the world's own trace;
