@@ -242,7 +242,7 @@ fn a_key_for_a_use_that_does_not_exist() {
 fn a_script_that_cannot_be_read() {
     let stderr = script_error("PickAndPlace", "missing.json");
     assert!(
-        stderr.starts_with("error: cannot read tests/fixtures/run/missing.json: "),
+        stderr.starts_with("btc: cannot read `tests/fixtures/run/missing.json`: "),
         "{stderr}"
     );
 }

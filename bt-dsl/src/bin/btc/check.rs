@@ -1,13 +1,12 @@
 //! `btc check`: compile sources and report every diagnostic, without generating code.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bt_dsl::report::{self, Style};
-use bt_dsl::{Diagnostic, Severity};
+use bt_dsl::Severity;
+use bt_dsl::report;
 
-use crate::input::{self, ColorChoice};
+use crate::input::{self, Sink};
 
 /// The arguments of `btc check`.
 ///
@@ -33,9 +32,8 @@ pub struct CheckArgs {
     /// Treat warnings as errors for the exit status.
     #[arg(long)]
     pub deny_warnings: bool,
-    /// When to colour human reports.
-    #[arg(long, value_enum, default_value_t = ColorChoice::Auto, value_name = "WHEN")]
-    pub color: ColorChoice,
+    #[command(flatten)]
+    pub color: input::Color,
 }
 
 const AFTER_HELP: &str = "\
@@ -67,31 +65,25 @@ struct Totals {
 /// Runs `btc check`.
 pub fn main(args: CheckArgs) -> ExitCode {
     let style = args.color.style();
-    let mut out = Sink::new(std::io::stdout());
-    let mut err = Sink::new(std::io::stderr());
+    let mut out = Sink::stdout();
+    let mut err = Sink::stderr();
     let mut totals = Totals::default();
     for path in &args.files {
-        let source = match input::read(path) {
-            Ok(source) => source,
-            Err(message) => {
-                err.line(&message);
-                totals.unreadable += 1;
-                continue;
-            }
-        };
-        totals.files += 1;
-        let compilation = bt_dsl::compile(&source.text);
-        for diagnostic in &compilation.diagnostics {
+        let print = |diagnostic: &bt_dsl::Diagnostic, source: &input::Source| {
             match diagnostic.severity() {
                 Severity::Error => totals.errors += 1,
                 Severity::Warning => totals.warnings += 1,
             }
             match args.format {
-                Format::Human => err.text(&human(diagnostic, &source, style)),
+                Format::Human => err.text(&input::human(diagnostic, source, style)),
                 Format::Json => {
                     out.line(&report::render_json(diagnostic, &source.name, &source.text))
                 }
             }
+        };
+        match input::load(path, print) {
+            Ok(_) => totals.files += 1,
+            Err(_) => totals.unreadable += 1,
         }
     }
     err.line(&summary(&totals));
@@ -103,16 +95,6 @@ pub fn main(args: CheckArgs) -> ExitCode {
         input::OK
     };
     input::exit(code)
-}
-
-/// One graphical report, ending in a blank line so that reports stand apart.
-pub fn human(diagnostic: &Diagnostic, source: &input::Source, style: Style) -> String {
-    let mut text = report::render(diagnostic, &source.name, &source.text, style);
-    while text.ends_with('\n') {
-        text.pop();
-    }
-    text.push_str("\n\n");
-    text
 }
 
 fn summary(totals: &Totals) -> String {
@@ -129,37 +111,4 @@ fn summary(totals: &Totals) -> String {
         ));
     }
     line
-}
-
-/// A writer that stops writing after the first failure (a closed pipe, as in
-/// `btc check --format json | head -1`) instead of panicking as `println!` would.
-pub struct Sink<W: Write> {
-    writer: W,
-    broken: bool,
-}
-
-impl<W: Write> Sink<W> {
-    /// Wraps `writer`.
-    pub fn new(writer: W) -> Self {
-        Sink {
-            writer,
-            broken: false,
-        }
-    }
-
-    /// Writes `text` as it is.
-    pub fn text(&mut self, text: &str) {
-        if !self.broken {
-            self.broken = self
-                .writer
-                .write_all(text.as_bytes())
-                .and_then(|()| self.writer.flush())
-                .is_err();
-        }
-    }
-
-    /// Writes `text` and a newline.
-    pub fn line(&mut self, text: &str) {
-        self.text(&format!("{text}\n"));
-    }
 }

@@ -6,8 +6,7 @@ use std::process::ExitCode;
 
 use bt_dsl::ir::{Node, Program};
 
-use crate::check::{Sink, human};
-use crate::input::{self, ColorChoice};
+use crate::input::{self, Sink};
 
 /// The arguments of `btc emit`.
 ///
@@ -24,45 +23,23 @@ pub struct EmitArgs {
     /// Emit only this tree, with the leaves trait and the trees it uses.
     #[arg(long, value_name = "NAME")]
     pub tree: Option<String>,
-    /// When to colour diagnostics.
-    #[arg(long, value_enum, default_value_t = ColorChoice::Auto, value_name = "WHEN")]
-    pub color: ColorChoice,
+    #[command(flatten)]
+    pub color: input::Color,
 }
 
 /// Runs `btc emit`.
 pub fn main(args: EmitArgs) -> ExitCode {
-    let mut err = Sink::new(std::io::stderr());
-    let source = match input::read(&args.file) {
-        Ok(source) => source,
-        Err(message) => {
-            err.line(&message);
-            return input::exit(input::TROUBLE);
+    let input::Compiled { source, program } = match input::compile(&args.file, args.color.style()) {
+        Ok(compiled) => compiled,
+        Err(input::Failure::Errors(errors)) => {
+            Sink::stderr().line(&format!(
+                "{} in `{}`; nothing emitted",
+                input::count(errors, "error"),
+                input::name(&args.file)
+            ));
+            return input::exit(input::FOUND);
         }
-    };
-    let compilation = bt_dsl::compile(&source.text);
-    let style = args.color.style();
-    for diagnostic in &compilation.diagnostics {
-        err.text(&human(diagnostic, &source, style));
-    }
-    if compilation.has_errors() {
-        let errors = compilation
-            .diagnostics
-            .iter()
-            .filter(|d| d.is_error())
-            .count();
-        err.line(&format!(
-            "{} in `{}`; nothing emitted",
-            input::count(errors, "error"),
-            source.name
-        ));
-        return input::exit(input::FOUND);
-    }
-    let Some(program) = compilation.program else {
-        err.line(&format!(
-            "btc: `{}` compiled without errors but produced no program",
-            source.name
-        ));
-        return input::exit(input::TROUBLE);
+        Err(failure) => return failure.into(),
     };
     let program = match &args.tree {
         None => program,
@@ -79,7 +56,7 @@ pub fn main(args: EmitArgs) -> ExitCode {
                 } else {
                     names.join(", ")
                 };
-                err.line(&format!(
+                Sink::stderr().line(&format!(
                     "btc: no tree `{name}` in `{}` (trees: {known})",
                     source.name
                 ));
@@ -87,7 +64,7 @@ pub fn main(args: EmitArgs) -> ExitCode {
             }
         },
     };
-    Sink::new(std::io::stdout()).text(&bt_dsl::codegen::emit(&program, &source.text));
+    Sink::stdout().text(&bt_dsl::codegen::emit(&program, &source.text));
     input::exit(input::OK)
 }
 

@@ -1,16 +1,25 @@
-//! What the commands share: reading sources, choosing colours, exit codes.
+//! What the commands share: reading and compiling sources, printing diagnostics in the
+//! right colours, and exit codes.
+//!
+//! Exit codes are the same for every command: [`OK`], [`FOUND`] when the input has
+//! errors (their diagnostics printed) or, for `fmt --check`, files would change, and
+//! [`TROUBLE`] for everything else that stops a command: bad usage, a file that cannot
+//! be read or written, a tree that does not exist, a script that does not fit.
 
-use std::io::{IsTerminal, Read};
+use std::io::{IsTerminal, Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
-use bt_dsl::report::Style;
+use bt_dsl::report::{self, Style};
+use bt_dsl::{Compilation, Diagnostic};
 
-/// No errors (and no warnings, with `--deny-warnings`).
+/// Nothing is wrong.
 pub const OK: u8 = 0;
-/// A source has errors, or warnings with `--deny-warnings`.
+/// The input has errors (or warnings, with `check --deny-warnings`), or `fmt --check`
+/// found files that would change.
 pub const FOUND: u8 = 1;
-/// Bad usage, or a file that cannot be read.
+/// Bad usage, a file that cannot be read or written, a tree that does not exist, a
+/// script that does not fit.
 pub const TROUBLE: u8 = 2;
 
 /// The exit code for `code`.
@@ -28,13 +37,8 @@ pub struct Source {
 
 /// Reads `path`, or standard input for `-`. The error is one line that names the file.
 pub fn read(path: &Path) -> Result<Source, String> {
-    let stdin = path.as_os_str() == "-";
-    let name = if stdin {
-        "<stdin>".to_owned()
-    } else {
-        path.display().to_string()
-    };
-    let bytes = if stdin {
+    let name = name(path);
+    let bytes = if is_stdin(path) {
         let mut bytes = Vec::new();
         std::io::stdin().read_to_end(&mut bytes).map(|_| bytes)
     } else {
@@ -51,12 +55,165 @@ pub fn read(path: &Path) -> Result<Source, String> {
     }
 }
 
+/// Whether `path` is `-`, standard input (or output).
+pub fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// The name of `path` in reports: the path as given, or `<stdin>` for `-`.
+pub fn name(path: &Path) -> String {
+    if is_stdin(path) {
+        "<stdin>".to_owned()
+    } else {
+        path.display().to_string()
+    }
+}
+
 /// `std::io::Error`'s message without the `(os error 2)` tail.
-fn describe(error: &std::io::Error) -> String {
+pub fn describe(error: &std::io::Error) -> String {
     let text = error.to_string();
     match text.find(" (os error") {
         Some(at) => text[..at].to_owned(),
         None => text,
+    }
+}
+
+/// A source read and compiled, whether or not it has errors.
+pub struct Loaded {
+    /// The source.
+    pub source: Source,
+    /// What compiling it gave.
+    pub compilation: Compilation,
+}
+
+/// A source read and compiled without errors.
+pub struct Compiled {
+    /// The source.
+    pub source: Source,
+    /// The checked program.
+    pub program: bt_dsl::ir::Program,
+}
+
+/// Why [`open`], [`load`] or [`compile`] gave nothing back; what went wrong has been printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Failure {
+    /// The file could not be read.
+    Unreadable,
+    /// The source has this many errors.
+    Errors(usize),
+}
+
+impl Failure {
+    /// The exit code: [`TROUBLE`] for an unreadable file, [`FOUND`] for errors.
+    pub fn code(self) -> u8 {
+        match self {
+            Failure::Unreadable => TROUBLE,
+            Failure::Errors(_) => FOUND,
+        }
+    }
+}
+
+impl From<Failure> for ExitCode {
+    fn from(failure: Failure) -> ExitCode {
+        exit(failure.code())
+    }
+}
+
+/// Reads `path` as [`read`] does; a file that cannot be read gets its one-line message
+/// on stderr and [`Failure::Unreadable`].
+pub fn open(path: &Path) -> Result<Source, Failure> {
+    read(path).map_err(|message| {
+        Sink::stderr().line(&message);
+        Failure::Unreadable
+    })
+}
+
+/// Reads `path` (or standard input for `-`) as [`open`] does and compiles it, handing
+/// every diagnostic to `report` in source order.
+pub fn load(path: &Path, mut report: impl FnMut(&Diagnostic, &Source)) -> Result<Loaded, Failure> {
+    let source = open(path)?;
+    let compilation = bt_dsl::compile(&source.text);
+    for diagnostic in &compilation.diagnostics {
+        report(diagnostic, &source);
+    }
+    Ok(Loaded {
+        source,
+        compilation,
+    })
+}
+
+/// Reads and compiles `path` as [`load`] does, printing every diagnostic on stderr in
+/// `style`; the checked program, or [`Failure::Errors`] when the source has errors.
+pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
+    let mut err = Sink::stderr();
+    let Loaded {
+        source,
+        compilation,
+    } = load(path, |diagnostic, source| {
+        err.text(&human(diagnostic, source, style));
+    })?;
+    match compilation.program {
+        Some(program) => Ok(Compiled { source, program }),
+        None => Err(Failure::Errors(
+            compilation
+                .diagnostics
+                .iter()
+                .filter(|diagnostic| diagnostic.is_error())
+                .count(),
+        )),
+    }
+}
+
+/// Writes a command's `output` on stdout and gives [`OK`]; or, when there is none, its
+/// error on stderr and [`TROUBLE`] (as for a tree that does not exist).
+pub fn finish(output: Result<String, impl std::fmt::Display>) -> ExitCode {
+    match output {
+        Ok(text) => {
+            Sink::stdout().text(&text);
+            exit(OK)
+        }
+        Err(error) => {
+            Sink::stderr().line(&format!("error: {error}"));
+            exit(TROUBLE)
+        }
+    }
+}
+
+/// Prints `diagnostics` of `source` on stderr in `style`, as [`compile`] does.
+pub fn print_diagnostics(diagnostics: &[Diagnostic], source: &Source, style: Style) {
+    let mut err = Sink::stderr();
+    for diagnostic in diagnostics {
+        err.text(&human(diagnostic, source, style));
+    }
+}
+
+/// One graphical report, ending in a blank line so that reports stand apart.
+pub fn human(diagnostic: &Diagnostic, source: &Source, style: Style) -> String {
+    let mut text = report::render(diagnostic, &source.name, &source.text, style);
+    while text.ends_with('\n') {
+        text.pop();
+    }
+    text.push_str("\n\n");
+    text
+}
+
+/// The `--color` option of every command that prints diagnostics.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct Color {
+    /// When to colour diagnostics.
+    #[arg(
+        long = "color",
+        value_enum,
+        default_value_t = ColorChoice::Auto,
+        value_name = "WHEN"
+    )]
+    pub when: ColorChoice,
+}
+
+impl Color {
+    /// The style of reports written to stderr.
+    pub fn style(self) -> Style {
+        self.when.style()
     }
 }
 
@@ -90,5 +247,52 @@ pub fn count(n: usize, noun: &str) -> String {
         format!("1 {noun}")
     } else {
         format!("{n} {noun}s")
+    }
+}
+
+/// A writer that stops writing after the first failure (a closed pipe, as in
+/// `btc check --format json | head -1`) instead of panicking as `println!` would.
+pub struct Sink<W: Write> {
+    writer: W,
+    broken: bool,
+}
+
+impl Sink<std::io::Stderr> {
+    /// A sink for standard error.
+    pub fn stderr() -> Self {
+        Sink::new(std::io::stderr())
+    }
+}
+
+impl Sink<std::io::Stdout> {
+    /// A sink for standard output.
+    pub fn stdout() -> Self {
+        Sink::new(std::io::stdout())
+    }
+}
+
+impl<W: Write> Sink<W> {
+    /// Wraps `writer`.
+    pub fn new(writer: W) -> Self {
+        Sink {
+            writer,
+            broken: false,
+        }
+    }
+
+    /// Writes `text` as it is.
+    pub fn text(&mut self, text: &str) {
+        if !self.broken {
+            self.broken = self
+                .writer
+                .write_all(text.as_bytes())
+                .and_then(|()| self.writer.flush())
+                .is_err();
+        }
+    }
+
+    /// Writes `text` and a newline.
+    pub fn line(&mut self, text: &str) {
+        self.text(&format!("{text}\n"))
     }
 }

@@ -1,16 +1,18 @@
 //! `btc run`: a dry run of a tree against scripted leaves.
 //!
 //! Exit codes: 0 when the run happened, 1 when the source has errors, 2 for usage
-//! errors, files that cannot be read, and scripts that do not fit the tree.
+//! errors, files that cannot be read, trees that cannot be chosen, and scripts that do
+//! not fit the tree.
 
-use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use bt_dsl::interpret::{Interpreter, Script, ScriptError, ScriptedLeaves, Ticks, Trace};
 use bt_dsl::ir::Program;
 use bt_dsl::names::did_you_mean;
-use bt_dsl::report::{Style, render};
+
+use crate::input;
 
 /// How many ticks a run lasts at most when `--ticks` does not say.
 const DEFAULT_MAX_TICKS: usize = 100;
@@ -18,12 +20,13 @@ const DEFAULT_MAX_TICKS: usize = 100;
 /// The arguments of `btc run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// The `.bt` file.
+    /// The `.bt` file; `-` reads standard input.
     pub file: PathBuf,
     /// The tree to run; may be left out when the file has only one.
     #[arg(long, value_name = "NAME")]
     pub tree: Option<String>,
-    /// The JSON script: for each leaf, the statuses it returns tick by tick.
+    /// The JSON script: for each leaf, the statuses it returns tick by tick; `-` reads
+    /// standard input.
     #[arg(long, value_name = "SCRIPT.json")]
     pub script: PathBuf,
     /// Run exactly K ticks (with --until-done: stop earlier when the tree finishes).
@@ -36,52 +39,54 @@ pub struct RunArgs {
     /// Print one JSON object per tick instead of the tree-shaped trace.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub color: input::Color,
 }
 
 /// Runs `btc run`.
 pub fn main(args: RunArgs) -> ExitCode {
     match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Source) => ExitCode::from(1),
+        Ok(()) => input::exit(input::OK),
+        Err(Failure::Reported(failure)) => failure.into(),
         Err(Failure::Usage(message)) => {
             eprintln!("error: {message}");
-            ExitCode::from(2)
+            input::exit(input::TROUBLE)
         }
     }
 }
 
 /// Why a run did not happen.
 enum Failure {
-    /// The source has errors; they have been printed.
-    Source,
+    /// The source has errors, or a file cannot be read; this has been printed.
+    Reported(input::Failure),
     /// Anything else, with the message to print.
     Usage(String),
 }
 
-fn run(args: &RunArgs) -> Result<(), Failure> {
-    let source = read(&args.file)?;
-    let name = args.file.display().to_string();
-    let compilation = bt_dsl::compile(&source);
-    let style = diagnostic_style();
-    for diagnostic in &compilation.diagnostics {
-        let rendered = render(diagnostic, &name, &source, style);
-        eprintln!("{}", rendered.trim_end());
+impl From<input::Failure> for Failure {
+    fn from(failure: input::Failure) -> Self {
+        Failure::Reported(failure)
     }
-    let program = match compilation.program {
-        Some(program) if !compilation.has_errors() => program,
-        _ => return Err(Failure::Source),
-    };
-    let tree = pick_tree(&program, args.tree.as_deref(), &name)?;
+}
 
-    let script_name = args.script.display().to_string();
+fn run(args: &RunArgs) -> Result<(), Failure> {
+    if input::is_stdin(&args.file) && input::is_stdin(&args.script) {
+        return Err(Failure::Usage(
+            "FILE and --script cannot both be `-` (standard input)".to_owned(),
+        ));
+    }
+    let input::Compiled { source, program } = input::compile(&args.file, args.color.style())?;
+    let tree = pick_tree(&program, args.tree.as_deref(), &source.name)?;
+
+    let script_file = input::open(&args.script)?;
     let script_errors = |errors: Vec<ScriptError>| {
         let lines: Vec<String> = errors
             .iter()
-            .map(|error| located(&script_name, error))
+            .map(|error| located(&script_file.name, error))
             .collect();
         Failure::Usage(lines.join("\nerror: "))
     };
-    let script = Script::parse(&read(&args.script)?).map_err(script_errors)?;
+    let script = Script::parse(&script_file.text).map_err(script_errors)?;
     let mut leaves = ScriptedLeaves::new(&program, tree, &script).map_err(script_errors)?;
 
     let ticks = match (args.ticks, args.until_done) {
@@ -158,25 +163,10 @@ fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usiz
     }
 }
 
-fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path)
-        .map_err(|error| Failure::Usage(format!("cannot read {}: {error}", path.display())))
-}
-
 /// `file:line:column: message`, or `file: message` for an error without a position.
 fn located(file: &str, error: &ScriptError) -> String {
     match error.at {
         Some((line, column)) => format!("{file}:{line}:{column}: {}", error.message),
         None => format!("{file}: {}", error.message),
-    }
-}
-
-/// Colours only for a terminal, and never when `NO_COLOR` is set.
-fn diagnostic_style() -> Style {
-    let no_color = std::env::var_os("NO_COLOR").is_some_and(|value| !value.is_empty());
-    if no_color || !std::io::stderr().is_terminal() {
-        Style::Plain
-    } else {
-        Style::Color
     }
 }
