@@ -78,7 +78,7 @@ fn graph_draws_or_explains() {
         .arg(&file)
         .args(["--tree", "Mainn"])
         .assert()
-        .code(1);
+        .code(2);
     assert!(String::from_utf8_lossy(&out.get_output().stderr).contains("did you mean `Main`?"));
     let bad = temp("bad.bt", "tree Main { nope }");
     let out = btc().arg("graph").arg(&bad).assert().code(1);

@@ -32,7 +32,7 @@ fn export_of_an_unknown_tree_fails() {
         .args(["export", "--xml", "--tree", "Nope"])
         .arg(fixture("pick_and_place.bt"))
         .assert()
-        .code(1);
+        .code(2);
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
     assert!(stderr.contains("there is no tree `Nope`"), "{stderr}");
 }

@@ -1,10 +1,12 @@
 //! `btc fmt`: rewrites `.bt` files in the canonical layout.
 
-use std::io::{IsTerminal, Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use bt_dsl::report::{self, Style};
+use bt_dsl::report::Style;
+
+use crate::input;
 
 /// The arguments of `btc fmt`.
 #[derive(Debug, clap::Args)]
@@ -15,72 +17,59 @@ pub struct FmtArgs {
     /// The `.bt` files; `-` reads standard input and writes standard output.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub color: input::Color,
 }
 
-/// Runs `btc fmt`: 0 when every file is (or now is) formatted, 1 otherwise.
+/// Runs `btc fmt`: 0 when every file is (or now is) formatted; 1 when a file has syntax
+/// errors or, with `--check`, would change; 2 when a file cannot be read or written,
+/// which wins over 1.
 pub fn main(args: FmtArgs) -> ExitCode {
-    let mut ok = true;
+    let style = args.color.style();
+    let mut code = input::OK;
     for path in &args.files {
-        ok &= one(path, args.check);
+        code = code.max(one(path, args.check, style));
     }
-    if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::FAILURE
-    }
+    input::exit(code)
 }
 
-fn one(path: &Path, check: bool) -> bool {
-    let stdin = path == Path::new("-");
-    let name = if stdin {
-        "<stdin>".to_owned()
-    } else {
-        path.display().to_string()
+/// Formats the file at `path`, or checks it; the exit code for it.
+fn one(path: &Path, check: bool, style: Style) -> u8 {
+    let source = match input::open(path) {
+        Ok(source) => source,
+        Err(failure) => return failure.code(),
     };
-    let mut source = String::new();
-    let read = if stdin {
-        std::io::stdin().read_to_string(&mut source).map(drop)
-    } else {
-        std::fs::read_to_string(path).map(|text| source = text)
-    };
-    if let Err(error) = read {
-        eprintln!("error: cannot read {name}: {error}");
-        return false;
-    }
-    let formatted = match bt_dsl::format::format(&source) {
+    let formatted = match bt_dsl::format::format(&source.text) {
         Ok(formatted) => formatted,
         Err(diagnostics) => {
-            print_diagnostics(&diagnostics, &name, &source);
-            return false;
+            input::print_diagnostics(&diagnostics, &source, style);
+            return input::FOUND;
         }
     };
     if check {
-        if formatted != source {
-            println!("{name}");
-            return false;
+        if formatted != source.text {
+            println!("{}", source.name);
+            return input::FOUND;
         }
-        return true;
+        return input::OK;
     }
-    if stdin {
-        return std::io::stdout().write_all(formatted.as_bytes()).is_ok();
-    }
-    if formatted == source {
-        return true;
-    }
-    match std::fs::write(path, formatted) {
-        Ok(()) => true,
+    let written = if input::is_stdin(path) {
+        std::io::stdout().write_all(formatted.as_bytes())
+    } else if formatted == source.text {
+        Ok(())
+    } else {
+        std::fs::write(path, formatted)
+    };
+    match written {
+        Ok(()) => input::OK,
         Err(error) => {
-            eprintln!("error: cannot write {name}: {error}");
-            false
+            let name = if input::is_stdin(path) {
+                "<stdout>"
+            } else {
+                &source.name
+            };
+            eprintln!("btc: cannot write `{name}`: {}", input::describe(&error));
+            input::TROUBLE
         }
-    }
-}
-
-/// Writes `diagnostics` to standard error, in colour only on a terminal without `NO_COLOR`.
-pub fn print_diagnostics(diagnostics: &[bt_dsl::Diagnostic], name: &str, source: &str) {
-    let plain = !std::io::stderr().is_terminal() || std::env::var_os("NO_COLOR").is_some();
-    let style = if plain { Style::Plain } else { Style::Color };
-    for diagnostic in diagnostics {
-        eprint!("{}", report::render(diagnostic, name, source, style));
     }
 }

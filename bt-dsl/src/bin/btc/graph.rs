@@ -3,6 +3,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use crate::input;
+
 /// The diagram languages `btc graph` writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum GraphFormat {
@@ -15,7 +17,7 @@ pub enum GraphFormat {
 /// The arguments of `btc graph`.
 #[derive(Debug, clap::Args)]
 pub struct GraphArgs {
-    /// The `.bt` file.
+    /// The `.bt` file; `-` reads standard input.
     pub file: PathBuf,
     /// The tree to draw; without it, the only tree, or every tree as a cluster.
     #[arg(long)]
@@ -23,40 +25,19 @@ pub struct GraphArgs {
     /// The diagram language.
     #[arg(long, value_enum, default_value_t = GraphFormat::Dot)]
     pub format: GraphFormat,
+    #[command(flatten)]
+    pub color: input::Color,
 }
 
-/// Runs `btc graph`: the diagram on standard output, or diagnostics and exit 1.
+/// Runs `btc graph`: the diagram on standard output; diagnostics on stderr and exit 1
+/// when the file has errors; exit 2 when it cannot be read or has no such tree.
 pub fn main(args: GraphArgs) -> ExitCode {
-    let name = args.file.display().to_string();
-    let source = match std::fs::read_to_string(&args.file) {
-        Ok(source) => source,
-        Err(error) => {
-            eprintln!("error: cannot read {name}: {error}");
-            return ExitCode::FAILURE;
-        }
+    let program = match input::compile(&args.file, args.color.style()) {
+        Ok(compiled) => compiled.program,
+        Err(failure) => return failure.into(),
     };
-    let compilation = bt_dsl::compile(&source);
-    let Some(program) = &compilation.program else {
-        let errors: Vec<_> = compilation
-            .diagnostics
-            .into_iter()
-            .filter(bt_dsl::Diagnostic::is_error)
-            .collect();
-        crate::fmt::print_diagnostics(&errors, &name, &source);
-        return ExitCode::FAILURE;
-    };
-    let drawn = match args.format {
-        GraphFormat::Dot => bt_dsl::graph::dot(program, args.tree.as_deref()),
-        GraphFormat::Mermaid => bt_dsl::graph::mermaid(program, args.tree.as_deref()),
-    };
-    match drawn {
-        Ok(text) => {
-            print!("{text}");
-            ExitCode::SUCCESS
-        }
-        Err(error) => {
-            eprintln!("error: {error}");
-            ExitCode::FAILURE
-        }
-    }
+    input::finish(match args.format {
+        GraphFormat::Dot => bt_dsl::graph::dot(&program, args.tree.as_deref()),
+        GraphFormat::Mermaid => bt_dsl::graph::mermaid(&program, args.tree.as_deref()),
+    })
 }

@@ -3,42 +3,36 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bt_dsl::report;
+use crate::input;
 
 /// The arguments of `btc import`.
 #[derive(Debug, clap::Args)]
 pub struct ImportArgs {
-    /// The XML file.
+    /// The XML file; `-` reads standard input.
     pub file: PathBuf,
     /// The name of the leaves trait, which the XML does not give.
     #[arg(long, value_name = "NAME", default_value = "Leaves")]
     pub leaves: String,
+    #[command(flatten)]
+    pub color: input::Color,
 }
 
 /// Runs `btc import`: the program on stdout, diagnostics on stderr.
 ///
 /// The text is printed even when there are errors, as a draft with a comment in the
-/// place of each node that could not be converted; the exit code is then 1.
+/// place of each node that could not be converted; the exit code is then 1. A file that
+/// cannot be read exits 2.
 pub fn main(args: ImportArgs) -> ExitCode {
-    let name = args.file.display().to_string();
-    let xml = match std::fs::read_to_string(&args.file) {
+    let xml = match input::open(&args.file) {
         Ok(xml) => xml,
-        Err(error) => {
-            eprintln!("error: cannot read {name}: {error}");
-            return ExitCode::FAILURE;
-        }
+        Err(failure) => return failure.into(),
     };
-    let imported = bt_dsl::xml::import(&xml, &args.leaves);
-    for diagnostic in &imported.diagnostics {
-        eprintln!(
-            "{}",
-            report::render(diagnostic, &name, &xml, crate::export::style())
-        );
-    }
-    print!("{}", imported.text);
+    let imported = bt_dsl::xml::import(&xml.text, &args.leaves);
+    input::print_diagnostics(&imported.diagnostics, &xml, args.color.style());
+    input::Sink::stdout().text(&imported.text);
     if imported.has_errors() {
-        ExitCode::FAILURE
+        input::exit(input::FOUND)
     } else {
-        ExitCode::SUCCESS
+        input::exit(input::OK)
     }
 }
