@@ -93,7 +93,7 @@ fn too_deep(source: &str, at: usize, max_depth: usize) -> Diagnostic {
     let len = source[at..].chars().next().map_or(0, char::len_utf8);
     let diagnostic = Diagnostic::new(
         Code::TooDeep,
-        format!("nested more than {max_depth} levels deep"),
+        format!("the source nests more than {max_depth} levels deep"),
         at..at + len,
         "this opens one level too many",
     );
