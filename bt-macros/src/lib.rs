@@ -57,7 +57,8 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     };
     let span = literal.span();
     let relative = literal.value();
-    let path = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default()).join(&relative);
+    let path =
+        PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default()).join(&relative);
     let source = match std::fs::read_to_string(&path) {
         Ok(source) => source,
         Err(error) => {
@@ -82,7 +83,11 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 }
 
 /// Compiles `source`: the generated code, or the errors and a skeleton.
-fn expand(source: &str, spans: &dyn SpanMap, errors: impl Fn(&[Diagnostic]) -> TokenStream) -> TokenStream {
+fn expand(
+    source: &str,
+    spans: &dyn SpanMap,
+    errors: impl Fn(&[Diagnostic]) -> TokenStream,
+) -> TokenStream {
     let compilation = bt_dsl::compile(source);
     match compilation.program {
         Some(program) if !compilation.has_errors() => codegen::generate(&program, source, spans),
@@ -95,9 +100,10 @@ fn expand(source: &str, spans: &dyn SpanMap, errors: impl Fn(&[Diagnostic]) -> T
     }
 }
 
-/// `error[E0101]: message`, the help line, and the secondary labels with their place.
+/// `message [E0101]` (rustc puts `error: ` before it), the help line, and the secondary
+/// labels with their place.
 fn inline_message(diagnostic: &Diagnostic, rendered: &Rendered) -> String {
-    let mut message = format!("error[{}]: {}", diagnostic.code, diagnostic.message);
+    let mut message = format!("{} [{}]", diagnostic.message, diagnostic.code);
     if let Some(help) = &diagnostic.help {
         message.push_str(&format!("\n= help: {help}"));
     }

@@ -1,5 +1,7 @@
 //! Helpers shared by the integration tests.
 
+pub mod diff;
+pub mod random_trees;
 pub mod scale;
 
 use std::collections::{HashMap, VecDeque};

@@ -6,6 +6,7 @@
 
 use pest::iterators::Pair;
 
+use super::MAX_TYPE_DEPTH;
 use super::Rule;
 use crate::ast::*;
 use crate::diagnostic::{Code, Diagnostic};
@@ -65,7 +66,11 @@ impl Builder<'_> {
                     vec![p]
                 }
             })
-            .map(|p| p.as_str().split_whitespace().collect::<String>())
+            .map(|p| {
+                strip_comments(p.as_str())
+                    .split_whitespace()
+                    .collect::<String>()
+            })
             .collect::<Vec<_>>();
         let text = match text.as_slice() {
             [pub_] => pub_.clone(),
@@ -100,7 +105,7 @@ impl Builder<'_> {
         }
     }
 
-    fn leaf_decl(&self, pair: Pair<'_, Rule>) -> LeafDecl {
+    fn leaf_decl(&mut self, pair: Pair<'_, Rule>) -> LeafDecl {
         let span = self.span(&pair);
         let mut inner = pair.into_inner();
         let kind = match inner.next().expect("leaf_kind").as_str().trim() {
@@ -126,16 +131,35 @@ impl Builder<'_> {
         }
     }
 
-    fn param(&self, pair: Pair<'_, Rule>) -> Param {
+    fn param(&mut self, pair: Pair<'_, Rule>) -> Param {
         let span = self.span(&pair);
         let mut inner = pair.into_inner();
         let name = self.ident(inner.next().expect("ident"));
         let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
-        let ty = TypeText {
-            text: normalise_type(ty.as_str()),
-            span: self.span(&ty),
+        let ty_span = self.span(&ty);
+        let text = if type_depth(&ty) > MAX_TYPE_DEPTH {
+            self.diagnostics.push(
+                Diagnostic::new(
+                    Code::TooDeep,
+                    format!("this type is nested more than {MAX_TYPE_DEPTH} levels deep"),
+                    ty_span.clone(),
+                    "too deep",
+                )
+                .with_help("name the inner part with a type alias in Rust and use the alias"),
+            );
+            // `_` is a valid type that says nothing, so no later pass trips over this one.
+            "_".to_owned()
+        } else {
+            normalise_type(&strip_comments(ty.as_str()))
         };
-        Param { name, ty, span }
+        Param {
+            name,
+            ty: TypeText {
+                text,
+                span: ty_span,
+            },
+            span,
+        }
     }
 
     fn tree_def(&mut self, vis: Option<Visibility>, pair: Pair<'_, Rule>) -> Option<TreeDef> {
@@ -304,10 +328,24 @@ impl Builder<'_> {
         // `- 5` (as rendered from macro tokens) and `Hand :: Left` become `-5`, `Hand::Left`.
         let text = match kind {
             ArgKind::Str | ArgKind::Char => text,
-            _ => text.split_whitespace().collect(),
+            _ => strip_comments(&text).split_whitespace().collect(),
         };
         Arg { kind, text, span }
     }
+}
+
+/// How many types nest inside `ty` (`u8` is 0, `&u8` 1); counted without recursion.
+fn type_depth(ty: &Pair<'_, Rule>) -> usize {
+    let mut deepest = 0;
+    let mut pending = vec![(ty.clone(), 0)];
+    while let Some((pair, depth)) = pending.pop() {
+        deepest = deepest.max(depth);
+        for inner in pair.into_inner() {
+            let deeper = depth + usize::from(inner.as_rule() == Rule::type_);
+            pending.push((inner, deeper));
+        }
+    }
+    deepest
 }
 
 fn token_is_float(body: &str) -> bool {
@@ -326,6 +364,48 @@ fn parse_int(body: &str) -> Option<u128> {
         _ => (10, &digits[..]),
     };
     u128::from_str_radix(digits, radix).ok()
+}
+
+/// `text` with each comment replaced by a space. Pest lets comments sit between the
+/// tokens of a type, a path or a number (and its spans of those may end with one), but
+/// they are not part of the type or value the text stands for.
+fn strip_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find('/') {
+        out.push_str(&rest[..at]);
+        let tail = &rest[at..];
+        if tail.starts_with("//") {
+            rest = tail.find('\n').map_or("", |end| &tail[end..]);
+            out.push(' ');
+        } else if tail.starts_with("/*") {
+            let mut depth = 0usize;
+            let mut end = tail.len();
+            let mut i = 0;
+            while i < tail.len() {
+                if tail[i..].starts_with("/*") {
+                    depth += 1;
+                    i += 2;
+                } else if tail[i..].starts_with("*/") {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        end = i;
+                        break;
+                    }
+                } else {
+                    i += tail[i..].chars().next().map_or(1, char::len_utf8);
+                }
+            }
+            rest = &tail[end..];
+            out.push(' ');
+        } else {
+            out.push('/');
+            rest = &tail[1..];
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Joins a type's tokens the way Rust prints them: no spaces around `::`, `<`, `>`, `&`
@@ -359,7 +439,21 @@ fn normalise_type(text: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::normalise_type;
+    use super::{normalise_type, strip_comments};
+
+    #[test]
+    fn comments_are_not_part_of_types_or_paths() {
+        assert_eq!(
+            normalise_type(&strip_comments("Vec < /* a /* nested */ */ u8 > // b")),
+            "Vec<u8>"
+        );
+        assert_eq!(
+            strip_comments("Hand /*r*/ :: Left")
+                .split_whitespace()
+                .collect::<String>(),
+            "Hand::Left"
+        );
+    }
 
     #[test]
     fn types_are_normalised() {

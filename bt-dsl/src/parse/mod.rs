@@ -6,6 +6,7 @@ mod errors;
 pub mod split;
 
 use pest::Parser as _;
+use pest::error::{ErrorVariant, InputLocation};
 
 use crate::ast::File;
 use crate::diagnostic::{Code, Diagnostic};
@@ -23,6 +24,11 @@ mod grammar {
 use grammar::Grammar;
 pub(crate) use grammar::Rule;
 
+/// How deeply a parameter's type may nest: each `&`, tuple, array and generic argument
+/// is one level. Deeper types get [`Code::TooDeep`]. Lower than [`crate::MAX_DEPTH`]
+/// because `syn`, which validates types, spends tens of kilobytes of stack per level.
+pub const MAX_TYPE_DEPTH: usize = 32;
+
 /// Parses `source`. Items that fail to parse are reported and left out; the others are
 /// returned, so later passes can still check them.
 pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
@@ -32,19 +38,12 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
         if !chunk.has_tokens {
             continue;
         }
+        let text = &source[chunk.span.clone()];
         if let Some(at) = chunk.too_deep_at {
-            diagnostics.push(
-                Diagnostic::new(
-                    Code::TooDeep,
-                    format!("nodes are nested more than {max_depth} levels deep"),
-                    at..at + 1,
-                    "this opens one level too many",
-                )
-                .with_help("split the tree into smaller trees and use them by name"),
-            );
+            diagnostics.push(too_deep(source, at, max_depth));
+            file.unparsed_names.extend(declared_names(text));
             continue;
         }
-        let text = &source[chunk.span.clone()];
         match Grammar::parse(Rule::item, text) {
             Ok(mut pairs) => {
                 let pair = pairs.next().expect("the item rule yields one pair");
@@ -57,10 +56,54 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
                     file.items.push(item);
                 }
             }
-            Err(error) => diagnostics.push(errors::syntax_error(&error, source, chunk.span.start)),
+            // pest gives up with a custom error when it runs short of stack, which the
+            // depth limit above should prevent; should it not, this is still too deep.
+            Err(error) if matches!(error.variant, ErrorVariant::CustomError { .. }) => {
+                let at = match error.location {
+                    InputLocation::Pos(at) | InputLocation::Span((at, _)) => at,
+                };
+                diagnostics.push(too_deep(source, chunk.span.start + at, max_depth));
+                file.unparsed_names.extend(declared_names(text));
+            }
+            Err(error) => {
+                diagnostics.push(errors::syntax_error(&error, source, chunk.span.start));
+                file.unparsed_names.extend(declared_names(text));
+            }
         }
     }
     (file, diagnostics)
+}
+
+/// The names that a chunk which failed to parse seems to declare: each word after
+/// `tree`, `condition` or `action`.
+fn declared_names(text: &str) -> Vec<String> {
+    let words: Vec<&str> = text
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .filter(|w| !w.is_empty())
+        .collect();
+    words
+        .windows(2)
+        .filter(|pair| matches!(pair[0], "tree" | "condition" | "action"))
+        .map(|pair| pair[1].to_owned())
+        .collect()
+}
+
+/// [`Code::TooDeep`] at byte `at`, which opens one level too many.
+fn too_deep(source: &str, at: usize, max_depth: usize) -> Diagnostic {
+    let len = source[at..].chars().next().map_or(0, char::len_utf8);
+    let diagnostic = Diagnostic::new(
+        Code::TooDeep,
+        format!("the source nests more than {max_depth} levels deep"),
+        at..at + len,
+        "this opens one level too many",
+    );
+    if source[at..].starts_with('{') {
+        diagnostic.with_help("split the tree into smaller trees and use them by name")
+    } else {
+        diagnostic.with_help(format!(
+            "nodes, types, arguments and comments nest at most {max_depth} levels deep"
+        ))
+    }
 }
 
 #[cfg(test)]

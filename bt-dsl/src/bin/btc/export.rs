@@ -1,0 +1,31 @@
+//! `btc export`: a `.bt` file to BehaviorTree.CPP 4 XML.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use crate::input;
+
+/// The arguments of `btc export`.
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The `.bt` file; `-` reads standard input.
+    pub file: PathBuf,
+    /// Write BehaviorTree.CPP 4 XML (the only format so far).
+    #[arg(long, required = true)]
+    pub xml: bool,
+    /// The tree to execute; by default the first tree that no other tree uses.
+    #[arg(long, value_name = "NAME")]
+    pub tree: Option<String>,
+    #[command(flatten)]
+    pub color: input::Color,
+}
+
+/// Runs `btc export`: the XML on stdout, diagnostics on stderr; exit 1 when the file has
+/// errors, 2 when it cannot be read or has no such tree.
+pub fn main(args: ExportArgs) -> ExitCode {
+    let program = match input::compile(&args.file, args.color.style()) {
+        Ok(compiled) => compiled.program,
+        Err(failure) => return failure.into(),
+    };
+    input::finish(bt_dsl::xml::export(&program, args.tree.as_deref()))
+}
