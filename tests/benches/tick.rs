@@ -18,7 +18,11 @@ fn main() {
 
 /// One benchmark iteration: `n` ticks, a whole cycle of the world, so that every
 /// iteration does the same work. Divide a time by `n` for the time of one tick.
-#[inline(always)]
+///
+/// Not inlined: every implementation then runs in a function of its own with the same
+/// loop around its tick, instead of in whatever shape each benchmark's closure is
+/// unrolled and laid out into (which moved the ratios by tens of percent between runs).
+#[inline(never)]
 fn ticks(n: usize, mut tick: impl FnMut() -> Status) {
     for _ in 0..n {
         black_box(tick());

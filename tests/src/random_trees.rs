@@ -268,8 +268,14 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
         names.push(name);
         uses.push(used);
     }
-    let budget = 6 + rng.below(12);
-    let (body, used) = tree_body(rng, &names, MAX_DEPTH, budget);
+    // Every sixteenth tree is large, so that the code generator splits some of its nodes
+    // into methods of their own (see `SPLIT_NODES` in bt-dsl's codegen).
+    let (depth, budget) = if index % 16 == 15 {
+        (MAX_DEPTH + 3, 150 + rng.below(50))
+    } else {
+        (MAX_DEPTH, 6 + rng.below(12))
+    };
+    let (body, used) = tree_body(rng, &names, depth, budget);
     let _ = writeln!(text, "pub tree {tree} {{ {body} }}");
 
     // The keys of every leaf use the tree reaches, through its subtrees.

@@ -117,10 +117,15 @@ fn the_cases_cover_every_node_kind() {
     assert!(CASES.len() >= 300, "{} cases", CASES.len());
     let mut cov = Coverage::default();
     let mut deep = 0;
+    let mut split = 0;
     for case in CASES {
         let program = bt_dsl::compile(case.source)
             .program
             .expect("every case compiles");
+        // Large nodes become methods of their own: those must be compared too.
+        split += bt_dsl::codegen::emit(&program, case.source)
+            .matches("fn __bt_node")
+            .count();
         let tree = program
             .tree(case.tree)
             .expect("the case's tree is in its source");
@@ -168,6 +173,7 @@ fn the_cases_cover_every_node_kind() {
     );
     assert!(cov.deepest >= 6, "{cov:?}");
     assert!(cov.shared_subtrees >= 30, "{cov:?}");
+    assert!(split >= 10, "only {split} nodes split into methods");
 }
 
 /// The embedded cases are what the generator makes now (build.rs ran on this source).

@@ -2,7 +2,10 @@
 //!
 //! Every node compiles to statements that leave its status in a local `__bt_s` and then
 //! report it to the observer. A sequence or fallback is a labeled block that breaks out
-//! at its deciding child; nothing loops and nothing recurses at tick time.
+//! at its deciding child; nothing loops and nothing recurses at tick time. Nodes with more
+//! than [`SPLIT_NODES`] nodes below them get methods of their own.
+
+use std::cell::RefCell;
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -23,15 +26,18 @@ pub(crate) fn tree(
 ) -> TokenStream {
     let tree = &program.trees[index];
     let layout = Layout::new(program, &tree.root);
-    let generator = Generator {
-        program,
-        layout: &layout,
-        spans,
-    };
     let name = ident(&tree.name.name, spans.span(&tree.name.span));
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
     let (gl, go) = generic_names(program);
+    let generator = Generator {
+        program,
+        layout: &layout,
+        spans,
+        sizes: subtree_sizes(&layout),
+        signature: (bound.clone(), id_ty.clone(), gl.clone(), go.clone()),
+        methods: RefCell::new(Vec::new()),
+    };
 
     let mut fields = Vec::new();
     let mut inits = Vec::new();
@@ -83,6 +89,7 @@ pub(crate) fn tree(
         };
         (body, generator.halt_fn(&bound, &id_ty, (&gl, &go)))
     };
+    let node_fns = generator.methods.take();
 
     let vis = visibility(tree.vis.as_ref(), spans);
     let info = tree_info(program, &tree.name.name, &layout, source, spans);
@@ -140,6 +147,8 @@ pub(crate) fn tree(
                 }
 
                 #halt_fn
+
+                #(#node_fns)*
             }
 
             #[automatically_derived]
@@ -243,6 +252,36 @@ struct Generator<'a> {
     program: &'a Program,
     layout: &'a Layout<'a>,
     spans: &'a dyn SpanMap,
+    /// The number of nodes in each node's subtree (itself included).
+    sizes: Vec<usize>,
+    /// The leaves bound, the element id type and the two generic parameter names.
+    signature: (
+        TokenStream,
+        proc_macro2::Ident,
+        proc_macro2::Ident,
+        proc_macro2::Ident,
+    ),
+    /// Methods holding large nodes, split out of `tick_with` (see [`SPLIT_NODES`]).
+    methods: RefCell<Vec<TokenStream>>,
+}
+
+/// A node with more nodes than this below it gets a method of its own. One function per
+/// tree would grow with the tree, and the optimiser's time grows faster than linearly
+/// with the size of a function; methods of bounded size keep `cargo build --release`
+/// linear in the tree. Smaller trees, the common case, stay one straight-line function.
+const SPLIT_NODES: usize = 64;
+
+/// The size of every node's subtree, children before parents (ids are pre-order).
+fn subtree_sizes(layout: &Layout<'_>) -> Vec<usize> {
+    let mut sizes = vec![1; layout.nodes.len()];
+    for id in (0..layout.nodes.len()).rev() {
+        sizes[id] += layout.nodes[id]
+            .children
+            .iter()
+            .map(|&c| sizes[c])
+            .sum::<usize>();
+    }
+    sizes
 }
 
 const SUCCESS: &str = "Success";
@@ -255,7 +294,41 @@ fn status(name: &str) -> TokenStream {
 
 impl Generator<'_> {
     /// The statements of node `id`: they leave its status in `__bt_s` and report it.
+    /// A large node below the root is moved into a method of its own and called.
     fn node(&self, id: usize) -> TokenStream {
+        if id == 0 || self.sizes[id] <= SPLIT_NODES {
+            return self.node_inline(id);
+        }
+        let body = self.node_inline(id);
+        let (bound, id_ty, gl, go) = &self.signature;
+        let method = internal("__bt_node", id);
+        // The node reads the saved Running element of its region, if the region has one.
+        let (param, arg) = match self.layout.regions[self.layout.nodes[id].region] {
+            true => {
+                let prev = self.prev(id);
+                (quote! { , #prev: #id_ty }, quote! { , #prev })
+            }
+            false => (TokenStream::new(), TokenStream::new()),
+        };
+        let doc = format!(" Ticks node {id}, which is too large to inline into its parent.");
+        self.methods.borrow_mut().push(quote! {
+            #[doc = #doc]
+            #[inline(never)]
+            fn #method<#gl: #bound, #go: ::bt_runtime::Observer>(
+                &mut self,
+                leaves: &mut #gl,
+                observer: &mut #go
+                #param
+            ) -> ::bt_runtime::Status {
+                #body
+                __bt_s
+            }
+        });
+        quote! { let __bt_s = self.#method(leaves, observer #arg); }
+    }
+
+    /// The statements of node `id`, written out in place.
+    fn node_inline(&self, id: usize) -> TokenStream {
         let slot = &self.layout.nodes[id];
         let body = match slot.node {
             Node::Leaf { decl, args, span } => {
