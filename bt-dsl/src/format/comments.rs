@@ -2,6 +2,7 @@
 //! from the text: everything between tokens that is not whitespace is a comment.
 
 use crate::ast::Span;
+use crate::parse::scan;
 
 /// One comment as written.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,63 +30,19 @@ pub fn comments(source: &str) -> Vec<Comment> {
                 i = end;
             }
             b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                let end = block_end(bytes, i);
+                let (end, _) = scan::block_comment_end(bytes, i, usize::MAX);
                 out.push(Comment {
                     span: i..end,
                     line: false,
                 });
                 i = end;
             }
-            b'"' => i = quoted_end(bytes, i),
-            b'\'' => i = char_or_lifetime_end(source, i),
+            b'"' => i = scan::quoted_end(bytes, i),
+            b'\'' => i = scan::char_or_lifetime_end(source, i),
             _ => i += 1,
         }
     }
     out
-}
-
-/// The end of the (nested) block comment that starts at `i`.
-fn block_end(bytes: &[u8], mut i: usize) -> usize {
-    let mut depth = 0usize;
-    while i < bytes.len() {
-        if bytes[i..].starts_with(b"/*") {
-            depth += 1;
-            i += 2;
-        } else if bytes[i..].starts_with(b"*/") {
-            depth -= 1;
-            i += 2;
-            if depth == 0 {
-                return i;
-            }
-        } else {
-            i += 1;
-        }
-    }
-    bytes.len()
-}
-
-fn quoted_end(bytes: &[u8], mut i: usize) -> usize {
-    let quote = bytes[i];
-    i += 1;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'\\' => i += 2,
-            b if b == quote => return i + 1,
-            _ => i += 1,
-        }
-    }
-    bytes.len()
-}
-
-/// A character literal is a quote, one character or an escape, and a quote; any other
-/// quote begins a lifetime (`&'a str`, `<'a, 'b>`).
-fn char_or_lifetime_end(source: &str, i: usize) -> usize {
-    let mut chars = source[i + 1..].chars();
-    match chars.next() {
-        Some('\\') => quoted_end(source.as_bytes(), i),
-        Some(c) if chars.next() == Some('\'') => i + 1 + c.len_utf8() + 1,
-        _ => i + 1,
-    }
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 
 mod build;
 mod errors;
+pub(crate) mod scan;
 pub mod split;
 
 use pest::Parser as _;

@@ -6,6 +6,7 @@
 //! and literals) starts a new chunk, whatever the braces around it: an unclosed brace
 //! costs the one item it is in.
 
+use super::scan;
 use crate::ast::Span;
 
 /// A run of the source that should hold exactly one item.
@@ -83,7 +84,8 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 continue;
             }
             b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                let (end, levels) = skip_block_comment(bytes, i, max_depth.saturating_sub(depth));
+                let (end, levels) =
+                    scan::block_comment_end(bytes, i, max_depth.saturating_sub(depth));
                 if let Some(at) = levels.too_deep_at {
                     current.too_deep_at.get_or_insert(at);
                 }
@@ -92,10 +94,10 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 continue;
             }
             b'"' => {
-                i = skip_quoted(bytes, i, b'"');
+                i = scan::quoted_end(bytes, i);
             }
             b'\'' => {
-                i = skip_char_or_lifetime(bytes, i);
+                i = scan::char_or_lifetime_end(source, i);
             }
             b'{' | b'(' | b'[' | b'<' => {
                 braces += usize::from(b == b'{');
@@ -190,67 +192,6 @@ fn word_end(source: &str, i: usize) -> usize {
         .char_indices()
         .find(|&(_, c)| !(c == '_' || c.is_alphanumeric()))
         .map_or(source.len(), |(j, _)| i + j)
-}
-
-/// How deeply a block comment nests.
-struct CommentLevels {
-    deepest: usize,
-    too_deep_at: Option<usize>,
-}
-
-/// Skips the comment that starts at `i`; the grammar reads nested comments recursively,
-/// so nesting deeper than `max_levels` is flagged like nested braces.
-fn skip_block_comment(bytes: &[u8], mut i: usize, max_levels: usize) -> (usize, CommentLevels) {
-    let mut level = 0usize;
-    let mut levels = CommentLevels {
-        deepest: 0,
-        too_deep_at: None,
-    };
-    while i < bytes.len() {
-        if bytes[i] == b'/' && bytes.get(i + 1) == Some(&b'*') {
-            level += 1;
-            levels.deepest = levels.deepest.max(level);
-            if level > max_levels && levels.too_deep_at.is_none() {
-                levels.too_deep_at = Some(i);
-            }
-            i += 2;
-        } else if bytes[i] == b'*' && bytes.get(i + 1) == Some(&b'/') {
-            level -= 1;
-            i += 2;
-            if level == 0 {
-                return (i, levels);
-            }
-        } else {
-            i += 1;
-        }
-    }
-    (i, levels)
-}
-
-fn skip_quoted(bytes: &[u8], mut i: usize, quote: u8) -> usize {
-    i += 1;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'\\' => i += 2,
-            b if b == quote => return i + 1,
-            _ => i += 1,
-        }
-    }
-    bytes.len()
-}
-
-/// `'a'`, `'\n'` and `'\u{1F600}'` are characters; `'a` in `&'a str` is a lifetime.
-fn skip_char_or_lifetime(bytes: &[u8], i: usize) -> usize {
-    if bytes.get(i + 1) == Some(&b'\\') {
-        return skip_quoted(bytes, i, b'\'');
-    }
-    // One character (of up to four bytes) and a closing quote make a char literal.
-    for len in 1..=4 {
-        if bytes.get(i + 1 + len) == Some(&b'\'') {
-            return i + 2 + len;
-        }
-    }
-    i + 1
 }
 
 #[cfg(test)]
