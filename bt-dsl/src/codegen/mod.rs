@@ -1,9 +1,10 @@
 //! Code generation: a checked program to Rust tokens.
 //!
-//! The leaves block becomes a trait ([`leaves`]), each tree a struct whose `tick_with`
-//! is straight-line code ([`tree`]) over a state laid out in [`layout`], with a static
-//! node table for observers ([`info`]). When a source has errors, [`skeleton`] gives the
-//! same items with no behaviour, so code around a `bt!` call keeps type-checking.
+//! The leaves block becomes a trait (module `leaves`), each tree a struct whose
+//! `tick_with` is straight-line code (module `tree`) over a state laid out in module
+//! `layout`, with a static node table for observers (module `info`). When a source has
+//! errors, [`skeleton`] gives the same items with no behaviour, so code around a `bt!`
+//! call keeps type-checking.
 
 mod info;
 mod layout;

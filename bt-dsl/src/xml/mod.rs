@@ -1,5 +1,6 @@
-//! Interchange with BehaviorTree.CPP 4: [`export`] writes its XML (`BTCPP_format="4"`),
-//! which Groot2 also opens; [`import`] reads it back into the language.
+//! Interchange with BehaviorTree.CPP 4: [`export`](fn@export) writes its XML
+//! (`BTCPP_format="4"`), which Groot2 also opens; [`import`](fn@import) reads it back
+//! into the language.
 //!
 //! `docs/interop.md` has the mapping table and the semantic differences.
 
