@@ -243,3 +243,18 @@ fn import_never_panics_on_odd_input() {
             .any(|d| d.code == bt_dsl::Code::TooDeep)
     );
 }
+
+#[test]
+fn a_parallel_without_counts_needs_all_its_children() {
+    // BehaviorTree.CPP's defaults: success_count -1 (all children), failure_count 1.
+    let source = r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Parallel><Action ID="walk"/><Action ID="talk"/></Parallel>
+    </BehaviorTree></root>"#;
+    let imported = xml::import(source, "Leaves");
+    assert!(
+        imported.diagnostics.iter().all(|d| !d.is_error()),
+        "{:?}",
+        imported.diagnostics
+    );
+    assert!(imported.text.contains("parallel(2)"), "{}", imported.text);
+}

@@ -258,7 +258,8 @@ fn json_error(error: &serde_json::Error) -> ScriptError {
     let message = error.to_string();
     let suffix = format!(" at line {} column {}", error.line(), error.column());
     let message = message.strip_suffix(&suffix).unwrap_or(&message).to_owned();
-    let at = (error.line() > 0).then(|| (error.line(), error.column()));
+    // serde_json gives column 0 at the end of a line (the newline); columns here start at 1.
+    let at = (error.line() > 0).then(|| (error.line(), error.column().max(1)));
     ScriptError::new(
         ScriptErrorKind::Json,
         format!("invalid script: {message}"),

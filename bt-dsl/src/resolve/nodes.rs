@@ -258,7 +258,11 @@ impl Scope<'_> {
                     "no node after this",
                 )
                 .with_help(format!(
-                    "a decorator applies to the one node after it: `{word} object_close`"
+                    "a decorator applies to the one node after it: `{word}{} object_close`",
+                    match decorator.kind {
+                        ast::DecoratorKind::Retry | ast::DecoratorKind::Repeat => "(3)",
+                        _ => "",
+                    }
                 )),
             );
             return None;

@@ -747,17 +747,17 @@ impl Importer {
         let children = self.children(el, depth);
         let n = i64::try_from(children.len()).unwrap_or(i64::MAX);
         // Negative counts count from the number of children: -1 is all of them.
+        let from_n = |v: i64| if v < 0 { n + v + 1 } else { v };
         let read = |this: &mut Self, name: &str, default: i64| -> Option<i64> {
             let Some(attribute) = el.attributes().find(|a| a.name() == name) else {
-                return Some(default);
+                return Some(from_n(default));
             };
             if is_blackboard(attribute.value()) {
                 this.blackboard_value(&attribute);
                 return None;
             }
             match attribute.value().trim().parse::<i64>() {
-                Ok(v) if v < 0 => Some(n + v + 1),
-                Ok(v) => Some(v),
+                Ok(v) => Some(from_n(v)),
                 Err(_) => {
                     this.error(
                         Code::XmlBadValue,
