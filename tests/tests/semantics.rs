@@ -634,3 +634,47 @@ mod kinds {
         assert!(leaves.is_done());
     }
 }
+
+/// Arguments are the user's paths: the generated methods' own parameters must not
+/// shadow them.
+mod hygiene {
+    use super::*;
+
+    #[allow(non_upper_case_globals)]
+    const observer: u8 = 7;
+
+    bt_runtime::bt! {
+        leaves Grip {
+            action grasp(n: u8)
+        }
+        tree Grab { parallel(2) { grasp(observer) grasp(7) } }
+    }
+
+    #[derive(Default)]
+    struct Seen(Vec<(&'static str, u8)>);
+
+    impl Grip for Seen {
+        fn grasp(&mut self, n: u8) -> Status {
+            self.0.push(("tick", n));
+            Running
+        }
+        fn halt_grasp(&mut self, n: u8) {
+            self.0.push(("halt", n));
+        }
+    }
+
+    #[test]
+    fn an_argument_named_observer_is_the_users() {
+        let mut seen = Seen::default();
+        let mut tree = Grab::new();
+        assert_eq!(
+            tree.tick_with(&mut seen, &mut bt_runtime::NoObserver),
+            Running
+        );
+        tree.halt(&mut seen);
+        assert_eq!(
+            seen.0,
+            [("tick", observer), ("tick", 7), ("halt", 7), ("halt", 7)]
+        );
+    }
+}

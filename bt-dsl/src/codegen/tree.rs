@@ -29,13 +29,14 @@ pub(crate) fn tree(
     let name = ident(&tree.name.name, spans.span(&tree.name.span));
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
-    let (gl, go) = generic_names(program);
+    let Names { gl, go, vl, vo } = names(program);
     let generator = Generator {
         program,
         layout: &layout,
         spans,
         sizes: subtree_sizes(&layout),
         signature: (bound.clone(), id_ty.clone(), gl.clone(), go.clone()),
+        locals: (vl.clone(), vo.clone()),
         methods: RefCell::new(Vec::new()),
     };
 
@@ -78,13 +79,13 @@ pub(crate) fn tree(
         false => quote! { #root __bt_s },
     };
     let (halt_body, halt_fn) = if layout.elements == 0 {
-        (quote! { let _ = (leaves, observer); }, TokenStream::new())
+        (quote! { let _ = (#vl, #vo); }, TokenStream::new())
     } else {
         let body = quote! {
             let __bt_id = self.__bt_r0;
             self.__bt_r0 = 0;
             if __bt_id != 0 {
-                self.__bt_halt(leaves, observer, __bt_id);
+                self.__bt_halt(#vl, #vo, __bt_id);
             }
         };
         (body, generator.halt_fn(&bound, &id_ty, (&gl, &go)))
@@ -117,31 +118,31 @@ pub(crate) fn tree(
 
                 /// Ticks the tree once from its root.
                 #[inline]
-                pub fn tick<#gl: #bound>(&mut self, leaves: &mut #gl) -> ::bt_runtime::Status {
-                    self.tick_with(leaves, &mut ::bt_runtime::NoObserver)
+                pub fn tick<#gl: #bound>(&mut self, #vl: &mut #gl) -> ::bt_runtime::Status {
+                    self.tick_with(#vl, &mut ::bt_runtime::NoObserver)
                 }
 
                 /// Ticks the tree once, reporting each node's status to `observer`.
                 #[inline]
                 pub fn tick_with<#gl: #bound, #go: ::bt_runtime::Observer>(
                     &mut self,
-                    leaves: &mut #gl,
-                    observer: &mut #go,
+                    #vl: &mut #gl,
+                    #vo: &mut #go,
                 ) -> ::bt_runtime::Status {
                     #tick_body
                 }
 
                 /// Halts the Running leaves, if any, and resets every counter and memory.
                 #[inline]
-                pub fn halt<#gl: #bound>(&mut self, leaves: &mut #gl) {
-                    self.halt_with(leaves, &mut ::bt_runtime::NoObserver)
+                pub fn halt<#gl: #bound>(&mut self, #vl: &mut #gl) {
+                    self.halt_with(#vl, &mut ::bt_runtime::NoObserver)
                 }
 
                 /// Halts the tree like `halt`, reporting each halted leaf to `observer`.
                 pub fn halt_with<#gl: #bound, #go: ::bt_runtime::Observer>(
                     &mut self,
-                    leaves: &mut #gl,
-                    observer: &mut #go,
+                    #vl: &mut #gl,
+                    #vo: &mut #go,
                 ) {
                     #halt_body
                 }
@@ -162,27 +163,27 @@ pub(crate) fn tree(
             #[automatically_derived]
             impl<#gl: #bound> ::bt_runtime::Tree<#gl> for #name {
                 #[inline]
-                fn tick(&mut self, leaves: &mut #gl) -> ::bt_runtime::Status {
-                    Self::tick(self, leaves)
+                fn tick(&mut self, #vl: &mut #gl) -> ::bt_runtime::Status {
+                    Self::tick(self, #vl)
                 }
 
                 #[inline]
                 fn tick_with<#go: ::bt_runtime::Observer>(
                     &mut self,
-                    leaves: &mut #gl,
-                    observer: &mut #go,
+                    #vl: &mut #gl,
+                    #vo: &mut #go,
                 ) -> ::bt_runtime::Status {
-                    Self::tick_with(self, leaves, observer)
+                    Self::tick_with(self, #vl, #vo)
                 }
 
                 #[inline]
-                fn halt(&mut self, leaves: &mut #gl) {
-                    Self::halt(self, leaves)
+                fn halt(&mut self, #vl: &mut #gl) {
+                    Self::halt(self, #vl)
                 }
 
                 #[inline]
-                fn halt_with<#go: ::bt_runtime::Observer>(&mut self, leaves: &mut #gl, observer: &mut #go) {
-                    Self::halt_with(self, leaves, observer)
+                fn halt_with<#go: ::bt_runtime::Observer>(&mut self, #vl: &mut #gl, #vo: &mut #go) {
+                    Self::halt_with(self, #vl, #vo)
                 }
 
                 #[inline]
@@ -214,10 +215,22 @@ pub(crate) fn leaves_bound(program: &Program, spans: &dyn SpanMap) -> TokenStrea
     }
 }
 
-/// The names of the leaves and observer type parameters: `L` and `O`, as in the docs,
-/// unless the program uses one of those names itself (a trait `L`, an argument `O::X`),
-/// which the type parameter would shadow.
-fn generic_names(program: &Program) -> (proc_macro2::Ident, proc_macro2::Ident) {
+/// The names the generated methods bind around the user's argument paths.
+struct Names {
+    /// The leaves type parameter.
+    gl: proc_macro2::Ident,
+    /// The observer type parameter.
+    go: proc_macro2::Ident,
+    /// The leaves parameter.
+    vl: proc_macro2::Ident,
+    /// The observer parameter.
+    vo: proc_macro2::Ident,
+}
+
+/// The type parameters `L` and `O` and the parameters `leaves` and `observer`, as in
+/// the docs, unless the program uses one of those names itself (a trait `L`, an argument
+/// `O::X` or `observer`), which the parameter would shadow.
+fn names(program: &Program) -> Names {
     let mut used: Vec<&str> = program.trees.iter().map(|t| t.name.name.as_str()).collect();
     used.extend(program.leaves.iter().map(|l| l.name.name.as_str()));
     let mut args = String::new();
@@ -229,7 +242,12 @@ fn generic_names(program: &Program) -> (proc_macro2::Ident, proc_macro2::Ident) 
         let name = if used.contains(&short) { long } else { short };
         proc_macro2::Ident::new(name, proc_macro2::Span::call_site())
     };
-    (pick("L", "__BtL"), pick("O", "__BtO"))
+    Names {
+        gl: pick("L", "__BtL"),
+        go: pick("O", "__BtO"),
+        vl: pick("leaves", "__bt_leaves"),
+        vo: pick("observer", "__bt_observer"),
+    }
 }
 
 fn collect_args(node: &Node, out: &mut String) {
@@ -261,6 +279,8 @@ struct Generator<'a> {
         proc_macro2::Ident,
         proc_macro2::Ident,
     ),
+    /// The names of the leaves and observer parameters.
+    locals: (proc_macro2::Ident, proc_macro2::Ident),
     /// Methods holding large nodes, split out of `tick_with` (see [`SPLIT_NODES`]).
     methods: RefCell<Vec<TokenStream>>,
 }
@@ -296,6 +316,7 @@ impl Generator<'_> {
     /// The statements of node `id`: they leave its status in `__bt_s` and report it.
     /// A large node below the root is moved into a method of its own and called.
     fn node(&self, id: usize) -> TokenStream {
+        let (vl, vo) = &self.locals;
         if id == 0 || self.sizes[id] <= SPLIT_NODES {
             return self.node_inline(id);
         }
@@ -316,19 +337,20 @@ impl Generator<'_> {
             #[inline(never)]
             fn #method<#gl: #bound, #go: ::bt_runtime::Observer>(
                 &mut self,
-                leaves: &mut #gl,
-                observer: &mut #go
+                #vl: &mut #gl,
+                #vo: &mut #go
                 #param
             ) -> ::bt_runtime::Status {
                 #body
                 __bt_s
             }
         });
-        quote! { let __bt_s = self.#method(leaves, observer #arg); }
+        quote! { let __bt_s = self.#method(#vl, #vo #arg); }
     }
 
     /// The statements of node `id`, written out in place.
     fn node_inline(&self, id: usize) -> TokenStream {
+        let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let body = match slot.node {
             Node::Leaf { decl, args, span } => {
@@ -337,12 +359,12 @@ impl Generator<'_> {
                 let args = self.args(args);
                 match decl_info.kind {
                     LeafKind::Condition => quote! {
-                        let __bt_s = ::bt_runtime::Status::from_bool(leaves.#method(#(#args),*));
+                        let __bt_s = ::bt_runtime::Status::from_bool(#vl.#method(#(#args),*));
                     },
                     LeafKind::Action => {
                         let store = self.store(id);
                         quote! {
-                            let __bt_s = leaves.#method(#(#args),*);
+                            let __bt_s = #vl.#method(#(#args),*);
                             #store
                         }
                     }
@@ -352,7 +374,7 @@ impl Generator<'_> {
                 let field = internal("__bt_s", slot.element.expect("subtree uses are elements"));
                 let store = self.store(id);
                 quote! {
-                    let __bt_s = self.#field.tick_with(leaves, observer);
+                    let __bt_s = self.#field.tick_with(#vl, #vo);
                     #store
                 }
             }
@@ -364,7 +386,7 @@ impl Generator<'_> {
         let node = int(id as u64);
         quote! {
             #body
-            observer.on_tick(Self::INFO, #node, __bt_s);
+            #vo.on_tick(Self::INFO, #node, __bt_s);
         }
     }
 
@@ -412,6 +434,7 @@ impl Generator<'_> {
     /// A sequence (`pass` = Success) or a fallback (`pass` = Failure): the first child
     /// that does not return `pass` decides.
     fn sequence(&self, id: usize, memory: bool, pass: &str) -> TokenStream {
+        let (vl, vo) = &self.locals;
         let children = &self.layout.nodes[id].children;
         let pass = status(pass);
         let label = syn::Lifetime::new(&format!("'__bt_n{id}"), proc_macro2::Span::call_site());
@@ -433,7 +456,7 @@ impl Generator<'_> {
                     let prev = self.prev(id);
                     quote! {
                         if #check {
-                            self.__bt_halt(leaves, observer, #prev);
+                            self.__bt_halt(#vl, #vo, #prev);
                         }
                     }
                 }
@@ -471,6 +494,7 @@ impl Generator<'_> {
     }
 
     fn parallel(&self, id: usize, threshold: usize) -> TokenStream {
+        let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let mut body = TokenStream::new();
         for (&child, &region) in slot.children.iter().zip(&slot.child_regions) {
@@ -496,7 +520,7 @@ impl Generator<'_> {
             .child_regions
             .iter()
             .any(|&r| self.layout.regions[r])
-            .then(|| quote! { self.__bt_halt(leaves, observer, #element); });
+            .then(|| quote! { self.__bt_halt(#vl, #vo, #element); });
         let needed = int(threshold as u64);
         let tolerated = int((slot.children.len() - threshold) as u64);
         let store = internal("__bt_r", slot.region);
@@ -584,6 +608,7 @@ impl Generator<'_> {
         id_ty: &proc_macro2::Ident,
         (gl, go): (&proc_macro2::Ident, &proc_macro2::Ident),
     ) -> TokenStream {
+        let (vl, vo) = &self.locals;
         let arms: Vec<TokenStream> = self
             .layout
             .nodes
@@ -602,13 +627,13 @@ impl Generator<'_> {
                         let args = self.args(args);
                         let node = int(node as u64);
                         quote! {
-                            leaves.#halt(#(#args),*);
-                            observer.on_halt(Self::INFO, #node);
+                            #vl.#halt(#(#args),*);
+                            #vo.on_halt(Self::INFO, #node);
                         }
                     }
                     Node::Subtree { .. } => {
                         let field = internal("__bt_s", slot.element?);
-                        quote! { self.#field.halt_with(leaves, observer); }
+                        quote! { self.#field.halt_with(#vl, #vo); }
                     }
                     Node::Parallel { .. } => {
                         let regions = slot
@@ -621,7 +646,7 @@ impl Generator<'_> {
                                 let __bt_child = self.#field;
                                 self.#field = 0;
                                 if __bt_child != 0 {
-                                    self.__bt_halt(leaves, observer, __bt_child);
+                                    self.__bt_halt(#vl, #vo, __bt_child);
                                 }
                             }
                         });
@@ -634,7 +659,7 @@ impl Generator<'_> {
             })
             .collect();
         let body = if arms.is_empty() {
-            quote! { let _ = (leaves, observer, __bt_id); }
+            quote! { let _ = (#vl, #vo, __bt_id); }
         } else {
             quote! {
                 match __bt_id {
@@ -647,8 +672,8 @@ impl Generator<'_> {
             /// Halts element `__bt_id`, the Running one of its region.
             fn __bt_halt<#gl: #bound, #go: ::bt_runtime::Observer>(
                 &mut self,
-                leaves: &mut #gl,
-                observer: &mut #go,
+                #vl: &mut #gl,
+                #vo: &mut #go,
                 __bt_id: #id_ty,
             ) {
                 #body
