@@ -117,6 +117,29 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
             });
         }
     }
+    // An action's halt hook is a method of the same trait: a leaf with its name would
+    // be a second method of that name.
+    for decl in &decls {
+        let hook = format!("halt_{}", decl.name.name);
+        if let (ast::LeafKind::Action, Some(&clash)) = (decl.kind, by_name.get(hook.as_str())) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::DuplicateLeaf,
+                    format!(
+                        "the leaf `{hook}` has the name of the halt hook of `{}`",
+                        decl.name.name
+                    ),
+                    decls[clash].name.span.clone(),
+                    "declared here",
+                )
+                .with_label(
+                    decl.name.span.clone(),
+                    format!("an action, whose halt hook is `{hook}`"),
+                )
+                .with_help(format!("rename `{hook}`")),
+            );
+        }
+    }
     Some(ir::Leaves {
         vis: first.vis.clone(),
         name: first.name.clone(),
