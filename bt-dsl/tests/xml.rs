@@ -243,3 +243,15 @@ fn import_never_panics_on_odd_input() {
             .any(|d| d.code == bt_dsl::Code::TooDeep)
     );
 }
+
+#[test]
+fn a_tag_span_covers_the_prefixed_name() {
+    let source = "<root BTCPP_format=\"4\" xmlns:ab=\"u\"><ab:\u{e9}\u{e9}/></root>";
+    let imported = xml::import(source, "Leaves");
+    let spans: Vec<&str> = imported
+        .diagnostics
+        .iter()
+        .filter_map(|d| source.get(d.span()))
+        .collect();
+    assert!(spans.contains(&"<ab:\u{e9}\u{e9}"), "{spans:?}");
+}

@@ -240,9 +240,18 @@ struct Importer {
     trees: HashMap<String, String>,
 }
 
+/// `<` and the tag's name as written, prefix included (`<bt:Sequence`).
 fn tag_span(node: Node<'_, '_>) -> Span {
     let start = node.range().start;
-    start..start + 1 + node.tag_name().name().len()
+    let name = node
+        .document()
+        .input_text()
+        .get(start + 1..)
+        .unwrap_or_default();
+    let len = name
+        .find(|c: char| c.is_whitespace() || c == '/' || c == '>')
+        .unwrap_or(name.len());
+    start..start + 1 + len
 }
 
 fn elements<'a, 'input>(node: Node<'a, 'input>) -> impl Iterator<Item = Node<'a, 'input>> {
