@@ -8,6 +8,7 @@ use pest::iterators::Pair;
 
 use super::MAX_TYPE_DEPTH;
 use super::Rule;
+use super::scan;
 use crate::ast::*;
 use crate::diagnostic::{Code, Diagnostic};
 
@@ -379,24 +380,7 @@ fn strip_comments(text: &str) -> String {
             rest = tail.find('\n').map_or("", |end| &tail[end..]);
             out.push(' ');
         } else if tail.starts_with("/*") {
-            let mut depth = 0usize;
-            let mut end = tail.len();
-            let mut i = 0;
-            while i < tail.len() {
-                if tail[i..].starts_with("/*") {
-                    depth += 1;
-                    i += 2;
-                } else if tail[i..].starts_with("*/") {
-                    depth -= 1;
-                    i += 2;
-                    if depth == 0 {
-                        end = i;
-                        break;
-                    }
-                } else {
-                    i += tail[i..].chars().next().map_or(1, char::len_utf8);
-                }
-            }
+            let (end, _) = scan::block_comment_end(tail.as_bytes(), 0, usize::MAX);
             rest = &tail[end..];
             out.push(' ');
         } else {
