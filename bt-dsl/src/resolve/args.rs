@@ -143,6 +143,35 @@ fn fits(arg: &Arg, ty: &str, primitive: &Primitive) -> Result<(), String> {
     }
 }
 
+/// A diagnostic when the literal `arg` is not one Rust accepts. The grammar takes any
+/// escape (`"\q"`, `'\u{110000}'`) and a radix prefix without digits (`0x`), and the
+/// generated code could not hold them.
+pub fn check_literal(arg: &Arg) -> Option<Diagnostic> {
+    let (what, help) = match arg.kind {
+        ArgKind::Str | ArgKind::Char => (
+            describe(arg),
+            "escapes are `\\n`, `\\r`, `\\t`, `\\\\`, `\\0`, `\\'`, `\\\"`, `\\x00` to `\\x7F` and `\\u{...}` naming a character",
+        ),
+        ArgKind::Int { .. } | ArgKind::Float { .. } => (
+            describe(arg),
+            "a `0x`, `0o` or `0b` prefix needs digits of its base after it",
+        ),
+        ArgKind::Bool(_) | ArgKind::Path => return None,
+    };
+    if arg.text.parse::<proc_macro2::TokenStream>().is_ok() {
+        return None;
+    }
+    Some(
+        Diagnostic::new(
+            Code::Syntax,
+            format!("`{}` is not a valid Rust literal", arg.text),
+            arg.span.clone(),
+            format!("{what} Rust does not accept"),
+        )
+        .with_help(help),
+    )
+}
+
 /// A diagnostic when the literal `arg` cannot be a value of `param`'s type.
 pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, decl: &LeafDecl) -> Option<Diagnostic> {
     let primitive = primitive(&ty.text)?;

@@ -286,7 +286,9 @@ impl Scope<'_> {
             }
             let mut ok = true;
             for (arg, (param, ty)) in given.iter().zip(&decl.params) {
-                if let Some(diagnostic) = super::args::check(arg, param, ty, decl) {
+                if let Some(diagnostic) = super::args::check_literal(arg)
+                    .or_else(|| super::args::check(arg, param, ty, decl))
+                {
                     diagnostics.push(diagnostic);
                     ok = false;
                 }
