@@ -258,3 +258,15 @@ fn a_parallel_without_counts_needs_all_its_children() {
     );
     assert!(imported.text.contains("parallel(2)"), "{}", imported.text);
 }
+
+#[test]
+fn a_tag_span_covers_the_prefixed_name() {
+    let source = "<root BTCPP_format=\"4\" xmlns:ab=\"u\"><ab:\u{e9}\u{e9}/></root>";
+    let imported = xml::import(source, "Leaves");
+    let spans: Vec<&str> = imported
+        .diagnostics
+        .iter()
+        .filter_map(|d| source.get(d.span()))
+        .collect();
+    assert!(spans.contains(&"<ab:\u{e9}\u{e9}"), "{spans:?}");
+}
