@@ -88,6 +88,8 @@ codes! {
     RustKeyword = "E0118", Error, "name is a Rust keyword";
     /// A visibility that is not Rust visibility syntax.
     InvalidVisibility = "E0119", Error, "invalid visibility";
+    /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
+    TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).

@@ -29,6 +29,17 @@ pub use diagnostic::{Code, Diagnostic, Label, Severity};
 /// Deeper sources get [`Code::TooDeep`] instead of a stack overflow in the parser.
 pub const MAX_DEPTH: usize = 256;
 
+/// How many nodes a tree may have once every subtree use is counted with the nodes of
+/// the tree it uses (each use has its own state, so the state grows with this count).
+///
+/// A chain of trees that each use the next twice doubles at every link; past this count
+/// such a tree gets [`Code::TreeTooLarge`] instead of exhausting memory.
+pub const MAX_EXPANDED_NODES: u64 = 1 << 20;
+
+/// How deeply nodes may nest once subtree uses are counted with the depth of the tree
+/// they use: the depth of the calls a tick makes. Deeper trees get [`Code::TreeTooLarge`].
+pub const MAX_EXPANDED_DEPTH: u64 = 4 * MAX_DEPTH as u64;
+
 /// The outcome of compiling one source.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Compilation {

@@ -468,12 +468,16 @@ fn long_and_doubling_subtree_chains_are_quick() {
     }
     for (what, source) in [("chain", chain), ("doubling", doubling)] {
         let started = Instant::now();
-        compile_checked(&source);
+        let compilation = compile_checked(&source);
         assert!(
             started.elapsed() < Duration::from_secs(5),
             "{what} took {:?}",
             started.elapsed()
         );
+        // Neither may reach the interpreter or the code generator: one is 5,000 calls
+        // deep, the other 2^64 nodes.
+        let codes: Vec<Code> = compilation.diagnostics.iter().map(|d| d.code).collect();
+        assert_eq!(codes, [Code::TreeTooLarge], "{what}");
     }
 }
 

@@ -15,6 +15,44 @@ fn uses(node: &Node, out: &mut Vec<(usize, crate::ast::Span)>) {
     }
 }
 
+/// The trees that are on no cycle, each after every tree it uses (trees on a cycle and
+/// their callers' edges to them are left out). Kahn's algorithm, so that long chains of
+/// trees cost no call stack and each tree is visited once.
+pub fn callees_first(program: &Program, recursive: &[bool]) -> Vec<usize> {
+    let count = program.trees.len();
+    let mut pending = vec![0usize; count];
+    let mut callers: Vec<Vec<usize>> = vec![Vec::new(); count];
+    for (tree, def) in program.trees.iter().enumerate() {
+        let mut callees = Vec::new();
+        uses(&def.root, &mut callees);
+        let mut callees: Vec<usize> = callees
+            .into_iter()
+            .map(|(t, _)| t)
+            .filter(|&t| !recursive[t])
+            .collect();
+        callees.sort_unstable();
+        callees.dedup();
+        pending[tree] = callees.len();
+        for callee in callees {
+            callers[callee].push(tree);
+        }
+    }
+    let mut ready: Vec<usize> = (0..count)
+        .filter(|&t| !recursive[t] && pending[t] == 0)
+        .collect();
+    let mut order = Vec::with_capacity(count);
+    while let Some(tree) = ready.pop() {
+        order.push(tree);
+        for &caller in &callers[tree] {
+            pending[caller] -= 1;
+            if pending[caller] == 0 && !recursive[caller] {
+                ready.push(caller);
+            }
+        }
+    }
+    order
+}
+
 /// Reports every cycle; returns, per tree, whether it is on one.
 pub fn check(program: &Program, diagnostics: &mut Vec<Diagnostic>) -> Vec<bool> {
     let edges: Vec<Vec<(usize, crate::ast::Span)>> = program

@@ -1,8 +1,9 @@
-//! Checks of what the resolved structure implies: recursive trees, unreachable
-//! children, unused leaves and naming style.
+//! Checks of what the resolved structure implies: recursive trees, trees too large once
+//! their subtrees are in place, unreachable children, unused leaves and naming style.
 
 mod cycles;
 mod reachability;
+mod size;
 mod style;
 
 use crate::ast::File;
@@ -19,6 +20,7 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
     // depend on seeing every use wait until the errors are fixed.
     let complete = !diagnostics.iter().any(Diagnostic::is_error);
     let recursive = cycles::check(program, diagnostics);
+    size::check(program, &recursive, diagnostics);
     if complete {
         reachability::check(program, &recursive, diagnostics);
     }

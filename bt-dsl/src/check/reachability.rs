@@ -143,31 +143,10 @@ fn tree_statuses(program: &Program, recursive: &[bool]) -> Vec<Option<Statuses>>
             done[index] = Some(Statuses::ALL);
         }
     }
-    // Repeat until every tree is known; each round settles at least the trees whose
-    // uses are all settled, and the graph without cycles has no other kind.
-    loop {
-        let mut progress = false;
-        for (index, tree) in program.trees.iter().enumerate() {
-            if done[index].is_none() && uses_settled(&tree.root, &done) {
-                done[index] = Some(statuses(&tree.root, program, &done));
-                progress = true;
-            }
-        }
-        if !progress {
-            break;
-        }
+    for index in super::cycles::callees_first(program, recursive) {
+        done[index] = Some(statuses(&program.trees[index].root, program, &done));
     }
     done
-}
-
-fn uses_settled(node: &Node, done: &[Option<Statuses>]) -> bool {
-    match node {
-        Node::Subtree { tree, .. } => done.get(*tree).is_some_and(Option::is_some),
-        _ => node
-            .children()
-            .iter()
-            .all(|child| uses_settled(child, done)),
-    }
 }
 
 fn warn_unreachable(

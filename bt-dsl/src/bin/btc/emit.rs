@@ -84,9 +84,10 @@ fn only(program: &Program, name: &str) -> Option<Program> {
         }
     }
     // Subtree nodes index into `trees`, so they are renumbered for the shorter list.
-    let renumber: Vec<Option<usize>> = (0..program.trees.len())
-        .map(|i| keep.contains(&i).then(|| keep.range(..i).count()))
-        .collect();
+    let mut renumber: Vec<Option<usize>> = vec![None; program.trees.len()];
+    for (new, &old) in keep.iter().enumerate() {
+        renumber[old] = Some(new);
+    }
     let trees = keep
         .iter()
         .map(|&i| {
