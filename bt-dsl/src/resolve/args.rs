@@ -147,6 +147,9 @@ fn fits(arg: &Arg, ty: &str, primitive: &Primitive) -> Result<(), String> {
 /// escape (`"\q"`, `'\u{110000}'`) and a radix prefix without digits (`0x`), and the
 /// generated code could not hold them.
 pub fn check_literal(arg: &Arg) -> Option<Diagnostic> {
+    if let Some(diagnostic) = check_path(arg) {
+        return Some(diagnostic);
+    }
     let (what, help) = match arg.kind {
         ArgKind::Str | ArgKind::Char => (
             describe(arg),
@@ -189,4 +192,31 @@ pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, decl: &LeafDecl) -> Option
         .with_label(ty.span.clone(), "the parameter's type")
         .with_help(reason),
     )
+}
+
+/// A path argument that would name the generated code's own items: `self` is the tree,
+/// `Self::INFO` its node table. Arguments are evaluated inside the tree's methods, so
+/// such a path compiles and silently means something else than the user meant.
+fn check_path(arg: &Arg) -> Option<Diagnostic> {
+    if arg.kind != ArgKind::Path {
+        return None;
+    }
+    let first = arg
+        .text
+        .trim_start_matches("::")
+        .split("::")
+        .next()
+        .unwrap_or("");
+    (first == "self" || first == "Self").then(|| {
+        Diagnostic::new(
+            Code::RustKeyword,
+            format!("`{first}` cannot begin an argument"),
+            arg.span.clone(),
+            "a Rust keyword",
+        )
+        .with_help(format!(
+            "arguments are evaluated inside the generated tree, where `{first}` is the tree itself; \
+             name the item by its path (`crate::...` or its own name)"
+        ))
+    })
 }
