@@ -1,5 +1,6 @@
 //! Helpers shared by the integration tests.
 
+pub mod alloc;
 pub mod diff;
 pub mod random_trees;
 pub mod scale;

@@ -1,30 +1,11 @@
 //! Ticking and halting allocate nothing: a counting global allocator sees no call.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use bt_tests::alloc::{CountingAllocator, allocations};
 
 use bt_runtime::Status;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: the caller upholds `alloc`'s contract.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: the caller upholds `dealloc`'s contract.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 bt_runtime::bt! {
     leaves Robot {
@@ -62,7 +43,7 @@ fn ticks_and_halts_do_not_allocate() {
     let mut tree = Everything::new();
     let mut leaves = Cycle(1);
     let mut statuses = [0usize; 3];
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for i in 0..10_000 {
         let status = tree.tick(&mut leaves);
         statuses[status as usize] += 1;
@@ -70,7 +51,7 @@ fn ticks_and_halts_do_not_allocate() {
             tree.halt(&mut leaves);
         }
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0);
     // The run went through all three results, so the counting saw real work.
     assert!(statuses.iter().all(|&n| n > 0), "{statuses:?}");

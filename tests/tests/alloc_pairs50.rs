@@ -1,8 +1,7 @@
 //! Ticking the 50-pair tree of the tick benchmark allocates nothing, with and without an
 //! observer, halts included.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use bt_tests::alloc::{CountingAllocator, allocations};
 
 #[path = "../benches/common/mod.rs"]
 mod common;
@@ -10,33 +9,15 @@ mod common;
 use common::world::World;
 use common::{Counting, pairs50};
 
-struct CountingAlloc;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for CountingAlloc {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: the caller upholds `alloc`'s contract.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: the caller upholds `dealloc`'s contract.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: CountingAlloc = CountingAlloc;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn ticking_fifty_pairs_allocates_nothing() {
     let mut tree = pairs50::Pairs50::new();
     let mut world = World::<50>::default();
     let mut observer = Counting::default();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for t in 0..1_000 {
         if t % 2 == 0 {
             tree.tick(&mut world);
@@ -49,7 +30,7 @@ fn ticking_fifty_pairs_allocates_nothing() {
         }
     }
     tree.halt(&mut world);
-    let allocations = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let allocations = allocations() - before;
     assert!(
         world.halts > 0 && observer.ticks > 0,
         "the run halts and observes"
