@@ -38,12 +38,17 @@ pub(super) struct Entry {
     pub(super) canonical: String,
     /// The leaf name part of the key.
     pub(super) name: String,
-    /// Whether the key names one use (`grasp(Hand::Left)`) rather than a leaf.
-    pub(super) has_args: bool,
     /// Line and column of the key.
     pub(super) at: Option<(usize, usize)>,
     /// The statuses, with the line and column of each.
     pub(super) statuses: Vec<(Status, Option<(usize, usize)>)>,
+}
+
+impl Entry {
+    /// Whether the key names one use (`grasp(Hand::Left)`) rather than a leaf.
+    pub(super) fn has_args(&self) -> bool {
+        self.canonical != self.name
+    }
 }
 
 /// What is wrong with a script.
@@ -119,7 +124,7 @@ impl Script {
         let mut entries: Vec<Entry> = Vec::new();
         for (key, statuses) in raw {
             let at = position(json, &key);
-            let Some((name, canonical, has_args)) = parse_key(&key) else {
+            let Some((name, canonical)) = parse_key(&key) else {
                 errors.push(ScriptError::new(
                     ScriptErrorKind::BadKey,
                     format!(
@@ -166,7 +171,6 @@ impl Script {
                 key: key.to_string(),
                 canonical,
                 name,
-                has_args,
                 at,
                 statuses: parsed,
             });
@@ -195,7 +199,7 @@ fn parse_status(text: &str) -> Option<Status> {
 }
 
 /// `name` or `name(args)`: the name, the canonical key and whether it has arguments.
-fn parse_key(key: &str) -> Option<(String, String, bool)> {
+fn parse_key(key: &str) -> Option<(String, String)> {
     let (name, args) = match key.split_once('(') {
         Some((name, rest)) => (
             name.trim(),
@@ -212,8 +216,8 @@ fn parse_key(key: &str) -> Option<(String, String, bool)> {
         return None;
     }
     Some(match args.filter(|args| !args.is_empty()) {
-        Some(args) => (name.to_owned(), format!("{name}({args})"), true),
-        None => (name.to_owned(), name.to_owned(), false),
+        Some(args) => (name.to_owned(), format!("{name}({args})")),
+        None => (name.to_owned(), name.to_owned()),
     })
 }
 

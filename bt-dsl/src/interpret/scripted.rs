@@ -123,7 +123,7 @@ impl ScriptedLeaves {
                 ));
                 continue;
             };
-            if entry.has_args
+            if entry.has_args()
                 && !uses
                     .iter()
                     .any(|(_, text)| canonical(text) == entry.canonical)
@@ -167,12 +167,12 @@ impl ScriptedLeaves {
             let specific = script
                 .entries
                 .iter()
-                .position(|entry| entry.has_args && entry.canonical == key);
+                .position(|entry| entry.has_args() && entry.canonical == key);
             let bare = || {
                 script
                     .entries
                     .iter()
-                    .position(|entry| !entry.has_args && entry.name == *name)
+                    .position(|entry| !entry.has_args() && entry.name == *name)
             };
             match specific.or_else(bare) {
                 Some(entry) => {
