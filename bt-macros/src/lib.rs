@@ -4,6 +4,9 @@
 //! [`bt_dsl::codegen::generate`]. Errors become `compile_error!`s at the tokens they are
 //! about, next to a skeleton of the items so that the code using them still
 //! type-checks. Warnings are not reported by the macros: `btc check` shows them.
+//!
+//! The runtime's `bt!` and `bt_file!` call these with their own `$crate` and a `;` before
+//! the input, and the generated code reaches the runtime through that path.
 #![warn(missing_docs)]
 
 mod spans;
@@ -13,7 +16,7 @@ use std::path::PathBuf;
 use bt_dsl::Diagnostic;
 use bt_dsl::codegen::{self, CallSite, SpanMap};
 use bt_dsl::report::{Style, render};
-use proc_macro2::{Span, TokenStream};
+use proc_macro2::{Span, TokenStream, TokenTree};
 use quote::{quote, quote_spanned};
 
 use spans::Rendered;
@@ -29,7 +32,8 @@ use spans::Rendered;
 /// ```
 #[proc_macro]
 pub fn bt(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
-    let rendered = Rendered::new(input.into());
+    let (runtime, input) = runtime_path(input.into());
+    let rendered = Rendered::new(input);
     let errors = |diagnostics: &[Diagnostic]| {
         diagnostics
             .iter()
@@ -40,7 +44,7 @@ pub fn bt(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
             })
             .collect::<TokenStream>()
     };
-    expand(&rendered.text, &rendered, errors).into()
+    codegen::with_runtime(runtime, || expand(&rendered.text, &rendered, errors)).into()
 }
 
 /// Compiles behavior trees from a file, given relative to the calling crate's
@@ -51,7 +55,8 @@ pub fn bt(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 /// ```
 #[proc_macro]
 pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
-    let literal = match syn::parse::<syn::LitStr>(input) {
+    let (runtime, input) = runtime_path(input.into());
+    let literal = match syn::parse2::<syn::LitStr>(input) {
         Ok(literal) => literal,
         Err(error) => return error.to_compile_error().into(),
     };
@@ -74,12 +79,29 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
             .map(|d| compile_error(&render(d, &relative, &source, Style::Plain), span, span))
             .collect::<TokenStream>()
     };
-    let code = expand(&source, &CallSite, errors);
+    let code = codegen::with_runtime(runtime, || expand(&source, &CallSite, errors));
     quote! {
-        const _: &str = ::core::include_str!(#tracked);
+        const _: &::core::primitive::str = ::core::include_str!(#tracked);
         #code
     }
     .into()
+}
+
+/// The runtime's path before the first top-level `;` of `input` (the runtime's macros
+/// put their `$crate` there), and the rest; `::bt_runtime` when there is no `;`, which
+/// the language itself never has outside brackets.
+fn runtime_path(input: TokenStream) -> (TokenStream, TokenStream) {
+    let tokens: Vec<TokenTree> = input.into_iter().collect();
+    let semicolon = tokens
+        .iter()
+        .position(|token| matches!(token, TokenTree::Punct(p) if p.as_char() == ';'));
+    match semicolon {
+        Some(at) => (
+            tokens[..at].iter().cloned().collect(),
+            tokens[at + 1..].iter().cloned().collect(),
+        ),
+        None => (quote! { ::bt_runtime }, tokens.into_iter().collect()),
+    }
 }
 
 /// Compiles `source`: the generated code, or the errors and a skeleton.

@@ -15,7 +15,48 @@
 extern crate std;
 
 #[cfg(feature = "macros")]
-pub use bt_macros::{bt, bt_file};
+#[doc(hidden)]
+pub use bt_macros::{bt as __bt, bt_file as __bt_file};
+
+/// Compiles behavior trees written inline: a leaves block and trees, in the language's
+/// syntax, become a trait and one struct per tree.
+///
+/// ```
+/// bt_runtime::bt! {
+///     leaves Door { condition open  action push }
+///     tree Enter { fallback { open push } }
+/// }
+/// # struct D;
+/// # impl Door for D {
+/// #     fn open(&mut self) -> bool { true }
+/// #     fn push(&mut self) -> bt_runtime::Status { bt_runtime::Status::Success }
+/// # }
+/// assert_eq!(Enter::new().tick(&mut D), bt_runtime::Status::Success);
+/// ```
+///
+/// The generated code reaches this crate through the path the macro was called by, so it
+/// works under any name the dependency is given (`bt = { package = "bt-runtime" }`).
+#[cfg(feature = "macros")]
+#[macro_export]
+macro_rules! bt {
+    ($($source:tt)*) => {
+        $crate::__bt! { $crate; $($source)* }
+    };
+}
+
+/// Compiles behavior trees from a file, given relative to the calling crate's
+/// `CARGO_MANIFEST_DIR`; the crate is rebuilt when the file changes.
+///
+/// ```ignore
+/// bt_runtime::bt_file!("trees/pick_and_place.bt");
+/// ```
+#[cfg(feature = "macros")]
+#[macro_export]
+macro_rules! bt_file {
+    ($($path:tt)*) => {
+        $crate::__bt_file! { $crate; $($path)* }
+    };
+}
 
 mod observe;
 #[cfg(feature = "std")]

@@ -15,6 +15,7 @@ pub(crate) fn tree_info(
     source: &str,
     spans: &dyn super::SpanMap,
 ) -> TokenStream {
+    let rt = super::tokens::runtime();
     let lines = super::LineIndex::new(source);
     let nodes = layout.nodes.iter().map(|slot| {
         let (kind, label) = describe(program, slot.node);
@@ -36,10 +37,10 @@ pub(crate) fn tree_info(
     // The imports are local to this initializer, which holds no user tokens.
     quote! {
         {
-            use ::bt_runtime::NodeInfo;
-            use ::bt_runtime::NodeKind::*;
+            use #rt::NodeInfo;
+            use #rt::NodeKind::*;
             use ::core::option::Option::{None, Some};
-            ::bt_runtime::TreeInfo {
+            #rt::TreeInfo {
                 name: #name,
                 nodes: &[#(#nodes),*],
             }

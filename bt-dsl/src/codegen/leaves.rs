@@ -4,7 +4,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::SpanMap;
-use super::tokens::{ident, user_text, visibility};
+use super::tokens::{ident, primitive, runtime, user_text, visibility};
 use crate::ast::{self, LeafKind};
 
 /// What the trait needs to know about one declared leaf; built from the checked program
@@ -49,6 +49,8 @@ pub(crate) fn leaves_trait(
 }
 
 fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
+    let rt = runtime();
+    let bool = primitive("bool");
     let name = ident(&leaf.name.name, spans.span(&leaf.name.span));
     let mut params = Vec::new();
     for (param, ty) in &leaf.params {
@@ -61,7 +63,7 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
             let doc = format!(" The condition `{}`: whether it holds now.", leaf.name.name);
             quote! {
                 #[doc = #doc]
-                fn #name(&mut self, #(#params),*) -> bool;
+                fn #name(&mut self, #(#params),*) -> #bool;
             }
         }
         LeafKind::Action => {
@@ -76,7 +78,7 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
             let allow = (!params.is_empty()).then(|| quote! { #[allow(unused_variables)] });
             quote! {
                 #[doc = #doc]
-                fn #name(&mut self, #(#params),*) -> ::bt_runtime::Status;
+                fn #name(&mut self, #(#params),*) -> #rt::Status;
                 #[doc = #halt_doc]
                 #allow
                 fn #halt(&mut self, #(#params),*) {}

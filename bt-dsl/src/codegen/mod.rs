@@ -20,6 +20,7 @@ use crate::ast;
 use crate::ir::Program;
 
 pub use skeleton::skeleton;
+pub use tokens::with_runtime;
 
 /// Where generated tokens get their spans: the macro maps byte ranges of its input back
 /// to the tokens they came from; elsewhere every token gets [`Span::call_site`].

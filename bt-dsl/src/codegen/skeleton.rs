@@ -11,12 +11,13 @@ use quote::quote;
 
 use super::SpanMap;
 use super::leaves::{LeafSig, leaves_trait};
-use super::tokens::{ident, visibility};
+use super::tokens::{ident, runtime, visibility};
 use crate::ast::{File, Item};
 
 /// The trait (when a leaves block parsed) and one struct per tree name in `file`, with
 /// the generated API and bodies that are never reached.
 pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
+    let rt = runtime();
     let mut seen = HashSet::new();
     let trees: Vec<_> = file
         .items
@@ -49,9 +50,9 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
     let bound = match block {
         Some(block) => {
             let name = ident(&block.name.name, spans.span(&block.name.span));
-            quote! { #name + ?Sized }
+            quote! { #name + ?::core::marker::Sized }
         }
-        None => quote! { ?Sized },
+        None => quote! { ?::core::marker::Sized },
     };
 
     let trees = trees.iter().map(|tree| {
@@ -60,7 +61,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
         let label = &tree.name.name;
         quote! {
             /// A behavior tree that did not compile.
-            #[derive(Debug, Clone)]
+            #[derive(::core::fmt::Debug, ::core::clone::Clone)]
             #vis struct #name {
                 __bt_private: (),
             }
@@ -68,8 +69,8 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
             const _: () = {
                 impl #name {
                     /// The nodes of this tree: none, as it did not compile.
-                    pub const INFO: &'static ::bt_runtime::TreeInfo =
-                        &::bt_runtime::TreeInfo { name: #label, nodes: &[] };
+                    pub const INFO: &'static #rt::TreeInfo =
+                        &#rt::TreeInfo { name: #label, nodes: &[] };
 
                     /// A tree that nothing has ticked yet.
                     pub const fn new() -> Self {
@@ -77,16 +78,16 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                     }
 
                     /// Ticks the tree once from its root.
-                    pub fn tick<__BtL: #bound>(&mut self, _leaves: &mut __BtL) -> ::bt_runtime::Status {
+                    pub fn tick<__BtL: #bound>(&mut self, _leaves: &mut __BtL) -> #rt::Status {
                         ::core::unreachable!()
                     }
 
                     /// Ticks the tree once, reporting each node's status to `observer`.
-                    pub fn tick_with<__BtL: #bound, __BtO: ::bt_runtime::Observer>(
+                    pub fn tick_with<__BtL: #bound, __BtO: #rt::Observer>(
                         &mut self,
                         _leaves: &mut __BtL,
                         _observer: &mut __BtO,
-                    ) -> ::bt_runtime::Status {
+                    ) -> #rt::Status {
                         ::core::unreachable!()
                     }
 
@@ -96,7 +97,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                     }
 
                     /// Halts the tree, reporting each halted leaf to `observer`.
-                    pub fn halt_with<__BtL: #bound, __BtO: ::bt_runtime::Observer>(
+                    pub fn halt_with<__BtL: #bound, __BtO: #rt::Observer>(
                         &mut self,
                         _leaves: &mut __BtL,
                         _observer: &mut __BtO,
@@ -113,16 +114,16 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                 }
 
                 #[automatically_derived]
-                impl<__BtL: #bound> ::bt_runtime::Tree<__BtL> for #name {
-                    fn tick(&mut self, _leaves: &mut __BtL) -> ::bt_runtime::Status {
+                impl<__BtL: #bound> #rt::Tree<__BtL> for #name {
+                    fn tick(&mut self, _leaves: &mut __BtL) -> #rt::Status {
                         ::core::unreachable!()
                     }
 
-                    fn tick_with<__BtO: ::bt_runtime::Observer>(
+                    fn tick_with<__BtO: #rt::Observer>(
                         &mut self,
                         _leaves: &mut __BtL,
                         _observer: &mut __BtO,
-                    ) -> ::bt_runtime::Status {
+                    ) -> #rt::Status {
                         ::core::unreachable!()
                     }
 
@@ -130,11 +131,11 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                         ::core::unreachable!()
                     }
 
-                    fn halt_with<__BtO: ::bt_runtime::Observer>(&mut self, _leaves: &mut __BtL, _observer: &mut __BtO) {
+                    fn halt_with<__BtO: #rt::Observer>(&mut self, _leaves: &mut __BtL, _observer: &mut __BtO) {
                         ::core::unreachable!()
                     }
 
-                    fn info(&self) -> &'static ::bt_runtime::TreeInfo {
+                    fn info(&self) -> &'static #rt::TreeInfo {
                         Self::INFO
                     }
                 }

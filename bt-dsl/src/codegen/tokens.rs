@@ -1,9 +1,54 @@
-//! Small builders for generated tokens: identifiers, literals and user text with spans.
+//! Small builders for generated tokens: the runtime's path, primitive types,
+//! identifiers, literals and user text with spans.
+
+use std::cell::RefCell;
 
 use proc_macro2::{Ident, Literal, Span, TokenStream, TokenTree};
+use quote::quote;
 
 use super::SpanMap;
 use crate::ast;
+
+thread_local! {
+    /// The path of the runtime crate for the code being generated; `None` for `::bt_runtime`.
+    static RUNTIME: RefCell<Option<TokenStream>> = const { RefCell::new(None) };
+}
+
+/// Runs `generate` with `path` as the runtime's path in everything it generates.
+///
+/// The runtime's `bt!` passes its own `$crate` here, so the generated code works
+/// whatever name the user's crate gives the dependency (`bt = { package = "bt-runtime" }`).
+/// A scoped setting rather than a parameter, so that every builder of generated code
+/// gets the path from [`runtime`] alone; the previous path comes back afterwards, even
+/// when `generate` panics.
+pub fn with_runtime<R>(path: TokenStream, generate: impl FnOnce() -> R) -> R {
+    struct Restore(Option<TokenStream>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            RUNTIME.with(|runtime| *runtime.borrow_mut() = self.0.take());
+        }
+    }
+    let _restore = Restore(RUNTIME.with(|runtime| runtime.borrow_mut().replace(path)));
+    generate()
+}
+
+/// The path of the runtime crate: `::bt_runtime`, or the path set by [`with_runtime`].
+/// Every path into the runtime in generated code starts with this.
+pub(crate) fn runtime() -> TokenStream {
+    RUNTIME.with(|runtime| {
+        runtime
+            .borrow()
+            .clone()
+            .unwrap_or_else(|| quote! { ::bt_runtime })
+    })
+}
+
+/// A primitive type by its full path (`::core::primitive::u8`), so that a user's
+/// `struct u8;` or `#![no_implicit_prelude]` beside the generated code changes nothing.
+pub(crate) fn primitive(name: &str) -> TokenStream {
+    let name = Ident::new(name, Span::call_site());
+    quote! { ::core::primitive::#name }
+}
 
 /// An identifier for a name the parser accepted; a raw identifier for Rust keywords.
 pub(crate) fn ident(name: &str, span: Span) -> Ident {

@@ -13,7 +13,7 @@ use quote::quote;
 use super::SpanMap;
 use super::info::tree_info;
 use super::layout::{Layout, Range, UInt};
-use super::tokens::{ident, int, internal, user_text, visibility};
+use super::tokens::{ident, int, internal, primitive, runtime, user_text, visibility};
 use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program, Tree};
 
@@ -24,6 +24,7 @@ pub(crate) fn tree(
     source: &str,
     spans: &dyn SpanMap,
 ) -> TokenStream {
+    let rt = runtime();
     let tree = &program.trees[index];
     let layout = Layout::new(program, &tree.root);
     let name = ident(&tree.name.name, spans.span(&tree.name.span));
@@ -98,18 +99,18 @@ pub(crate) fn tree(
     let allow = super::allowed_lints();
     quote! {
         #[doc = #doc]
-        #[derive(Debug, Clone)]
+        #[derive(::core::fmt::Debug, ::core::clone::Clone)]
         #vis struct #name {
             #(#fields,)*
         }
 
         #allow
         const _: () = {
-            static __BT_INFO: ::bt_runtime::TreeInfo = #info;
+            static __BT_INFO: #rt::TreeInfo = #info;
 
             impl #name {
                 /// The nodes of this tree in depth-first pre-order: what observers are told about.
-                pub const INFO: &'static ::bt_runtime::TreeInfo = &__BT_INFO;
+                pub const INFO: &'static #rt::TreeInfo = &__BT_INFO;
 
                 /// A tree that nothing has ticked yet.
                 pub const fn new() -> Self {
@@ -118,28 +119,28 @@ pub(crate) fn tree(
 
                 /// Ticks the tree once from its root.
                 #[inline]
-                pub fn tick<#gl: #bound>(&mut self, #vl: &mut #gl) -> ::bt_runtime::Status {
-                    self.tick_with(#vl, &mut ::bt_runtime::NoObserver)
+                pub fn tick<#gl: #bound>(&mut self, #vl: &mut #gl) -> #rt::Status {
+                    self.tick_with(#vl, &mut #rt::NoObserver)
                 }
 
                 /// Ticks the tree once, reporting each node's status to `observer`.
                 #[inline]
-                pub fn tick_with<#gl: #bound, #go: ::bt_runtime::Observer>(
+                pub fn tick_with<#gl: #bound, #go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
-                ) -> ::bt_runtime::Status {
+                ) -> #rt::Status {
                     #tick_body
                 }
 
                 /// Halts the Running leaves, if any, and resets every counter and memory.
                 #[inline]
                 pub fn halt<#gl: #bound>(&mut self, #vl: &mut #gl) {
-                    self.halt_with(#vl, &mut ::bt_runtime::NoObserver)
+                    self.halt_with(#vl, &mut #rt::NoObserver)
                 }
 
                 /// Halts the tree like `halt`, reporting each halted leaf to `observer`.
-                pub fn halt_with<#gl: #bound, #go: ::bt_runtime::Observer>(
+                pub fn halt_with<#gl: #bound, #go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
@@ -161,18 +162,18 @@ pub(crate) fn tree(
             }
 
             #[automatically_derived]
-            impl<#gl: #bound> ::bt_runtime::Tree<#gl> for #name {
+            impl<#gl: #bound> #rt::Tree<#gl> for #name {
                 #[inline]
-                fn tick(&mut self, #vl: &mut #gl) -> ::bt_runtime::Status {
+                fn tick(&mut self, #vl: &mut #gl) -> #rt::Status {
                     Self::tick(self, #vl)
                 }
 
                 #[inline]
-                fn tick_with<#go: ::bt_runtime::Observer>(
+                fn tick_with<#go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
-                ) -> ::bt_runtime::Status {
+                ) -> #rt::Status {
                     Self::tick_with(self, #vl, #vo)
                 }
 
@@ -182,12 +183,12 @@ pub(crate) fn tree(
                 }
 
                 #[inline]
-                fn halt_with<#go: ::bt_runtime::Observer>(&mut self, #vl: &mut #gl, #vo: &mut #go) {
+                fn halt_with<#go: #rt::Observer>(&mut self, #vl: &mut #gl, #vo: &mut #go) {
                     Self::halt_with(self, #vl, #vo)
                 }
 
                 #[inline]
-                fn info(&self) -> &'static ::bt_runtime::TreeInfo {
+                fn info(&self) -> &'static #rt::TreeInfo {
                     Self::INFO
                 }
             }
@@ -204,14 +205,14 @@ fn struct_doc(tree: &Tree, source: &str, spans: &dyn SpanMap) -> String {
     )
 }
 
-/// `Leaves + ?Sized`, or `?Sized` when the program declares no leaves.
+/// `Leaves + ?Sized`, or `?Sized` when the program declares no leaves (by full paths).
 pub(crate) fn leaves_bound(program: &Program, spans: &dyn SpanMap) -> TokenStream {
     match &program.leaves {
         Some(leaves) => {
             let name = ident(&leaves.name.name, spans.span(&leaves.name.span));
-            quote! { #name + ?Sized }
+            quote! { #name + ?::core::marker::Sized }
         }
-        None => quote! { ?Sized },
+        None => quote! { ?::core::marker::Sized },
     }
 }
 
@@ -262,8 +263,8 @@ fn collect_args(node: &Node, out: &mut String) {
     }
 }
 
-fn uint(ty: UInt) -> proc_macro2::Ident {
-    proc_macro2::Ident::new(ty.name(), proc_macro2::Span::call_site())
+fn uint(ty: UInt) -> TokenStream {
+    primitive(ty.name())
 }
 
 struct Generator<'a> {
@@ -275,7 +276,7 @@ struct Generator<'a> {
     /// The leaves bound, the element id type and the two generic parameter names.
     signature: (
         TokenStream,
-        proc_macro2::Ident,
+        TokenStream,
         proc_macro2::Ident,
         proc_macro2::Ident,
     ),
@@ -308,14 +309,16 @@ const SUCCESS: &str = "Success";
 const FAILURE: &str = "Failure";
 
 fn status(name: &str) -> TokenStream {
+    let rt = runtime();
     let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
-    quote! { ::bt_runtime::Status::#name }
+    quote! { #rt::Status::#name }
 }
 
 impl Generator<'_> {
     /// The statements of node `id`: they leave its status in `__bt_s` and report it.
     /// A large node below the root is moved into a method of its own and called.
     fn node(&self, id: usize) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         if id == 0 || self.sizes[id] <= SPLIT_NODES {
             return self.node_inline(id);
@@ -335,12 +338,12 @@ impl Generator<'_> {
         self.methods.borrow_mut().push(quote! {
             #[doc = #doc]
             #[inline(never)]
-            fn #method<#gl: #bound, #go: ::bt_runtime::Observer>(
+            fn #method<#gl: #bound, #go: #rt::Observer>(
                 &mut self,
                 #vl: &mut #gl,
                 #vo: &mut #go
                 #param
-            ) -> ::bt_runtime::Status {
+            ) -> #rt::Status {
                 #body
                 __bt_s
             }
@@ -350,6 +353,7 @@ impl Generator<'_> {
 
     /// The statements of node `id`, written out in place.
     fn node_inline(&self, id: usize) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let body = match slot.node {
@@ -359,7 +363,7 @@ impl Generator<'_> {
                 let args = self.args(args);
                 match decl_info.kind {
                     LeafKind::Condition => quote! {
-                        let __bt_s = ::bt_runtime::Status::from_bool(#vl.#method(#(#args),*));
+                        let __bt_s = #rt::Status::from_bool(#vl.#method(#(#args),*));
                     },
                     LeafKind::Action => {
                         let store = self.store(id);
@@ -401,11 +405,12 @@ impl Generator<'_> {
 
     /// Records element `id` as its region's Running element when `__bt_s` is Running.
     fn store(&self, id: usize) -> TokenStream {
+        let rt = runtime();
         let slot = &self.layout.nodes[id];
         let field = internal("__bt_r", slot.region);
         let element = int(slot.element.expect("only elements are stored"));
         quote! {
-            if __bt_s == ::bt_runtime::Status::Running {
+            if __bt_s == #rt::Status::Running {
                 self.#field = #element;
             }
         }
@@ -494,6 +499,8 @@ impl Generator<'_> {
     }
 
     fn parallel(&self, id: usize, threshold: usize) -> TokenStream {
+        let rt = runtime();
+        let count = primitive("usize");
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let mut body = TokenStream::new();
@@ -509,9 +516,9 @@ impl Generator<'_> {
             body.extend(quote! {
                 #code
                 match __bt_s {
-                    ::bt_runtime::Status::Success => __bt_ok += 1,
-                    ::bt_runtime::Status::Failure => __bt_ko += 1,
-                    ::bt_runtime::Status::Running => {}
+                    #rt::Status::Success => __bt_ok += 1,
+                    #rt::Status::Failure => __bt_ko += 1,
+                    #rt::Status::Running => {}
                 }
             });
         }
@@ -527,24 +534,25 @@ impl Generator<'_> {
         // A block, so that a nested parallel's counts do not shadow these.
         quote! {
             let __bt_s = {
-                let mut __bt_ok: usize = 0;
-                let mut __bt_ko: usize = 0;
+                let mut __bt_ok: #count = 0;
+                let mut __bt_ko: #count = 0;
                 #body
                 if __bt_ok >= #needed {
                     #halt
-                    ::bt_runtime::Status::Success
+                    #rt::Status::Success
                 } else if __bt_ko > #tolerated {
                     #halt
-                    ::bt_runtime::Status::Failure
+                    #rt::Status::Failure
                 } else {
                     self.#store = #element;
-                    ::bt_runtime::Status::Running
+                    #rt::Status::Running
                 }
             };
         }
     }
 
     fn decorator(&self, id: usize, kind: Decorator) -> TokenStream {
+        let rt = runtime();
         let slot = &self.layout.nodes[id];
         let child = self.node(slot.children[0]);
         let (counted, again, n) = match kind {
@@ -552,9 +560,9 @@ impl Generator<'_> {
                 return quote! {
                     #child
                     let __bt_s = match __bt_s {
-                        ::bt_runtime::Status::Success => ::bt_runtime::Status::Failure,
-                        ::bt_runtime::Status::Failure => ::bt_runtime::Status::Success,
-                        ::bt_runtime::Status::Running => ::bt_runtime::Status::Running,
+                        #rt::Status::Success => #rt::Status::Failure,
+                        #rt::Status::Failure => #rt::Status::Success,
+                        #rt::Status::Running => #rt::Status::Running,
                     };
                 };
             }
@@ -567,7 +575,7 @@ impl Generator<'_> {
                 return quote! {
                     #child
                     let __bt_s = match __bt_s {
-                        ::bt_runtime::Status::Running => ::bt_runtime::Status::Running,
+                        #rt::Status::Running => #rt::Status::Running,
                         _ => #to,
                     };
                 };
@@ -591,7 +599,7 @@ impl Generator<'_> {
                 self.#counter += 1;
                 if self.#counter < #n {
                     self.#store = #element;
-                    ::bt_runtime::Status::Running
+                    #rt::Status::Running
                 } else {
                     #again
                 }
@@ -605,9 +613,10 @@ impl Generator<'_> {
     fn halt_fn(
         &self,
         bound: &TokenStream,
-        id_ty: &proc_macro2::Ident,
+        id_ty: &TokenStream,
         (gl, go): (&proc_macro2::Ident, &proc_macro2::Ident),
     ) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         let arms: Vec<TokenStream> = self
             .layout
@@ -670,7 +679,7 @@ impl Generator<'_> {
         };
         quote! {
             /// Halts element `__bt_id`, the Running one of its region.
-            fn __bt_halt<#gl: #bound, #go: ::bt_runtime::Observer>(
+            fn __bt_halt<#gl: #bound, #go: #rt::Observer>(
                 &mut self,
                 #vl: &mut #gl,
                 #vo: &mut #go,
