@@ -12,6 +12,7 @@ pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+pub mod explore;
 pub mod format;
 pub mod graph;
 pub mod interpret;

@@ -15,6 +15,7 @@ mod check;
 mod emit;
 mod export;
 mod fmt;
+mod fsm;
 mod graph;
 mod import;
 mod input;
@@ -44,6 +45,8 @@ enum Command {
     Export(export::ExportArgs),
     /// Reads BehaviorTree.CPP 4 XML into the language.
     Import(import::ImportArgs),
+    /// Prints the finite-state machine equivalent to a tree, or its counts.
+    Fsm(fsm::FsmArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,5 +58,6 @@ fn main() -> ExitCode {
         Command::Graph(args) => graph::main(args),
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
+        Command::Fsm(args) => fsm::main(args),
     }
 }

@@ -76,7 +76,7 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
         ));
     }
     let input::Compiled { source, program } = input::compile(&args.file, args.color.style())?;
-    let tree = pick_tree(&program, args.tree.as_deref(), &source.name)?;
+    let tree = pick_tree(&program, args.tree.as_deref(), &source.name).map_err(Failure::Usage)?;
 
     let script_file = input::open(&args.script)?;
     let script_errors = |errors: Vec<ScriptError>| {
@@ -132,8 +132,9 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The tree called `wanted`, or the only tree of the program.
-fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, Failure> {
+/// The tree called `wanted`, or the only tree of the program; the error says why
+/// neither can be had.
+pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, String> {
     let names: Vec<&str> = program
         .trees
         .iter()
@@ -149,16 +150,16 @@ fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usiz
                     Some(close) => message.push_str(&format!("; did you mean `{close}`?")),
                     None => message.push_str(&format!("; its trees: {}", names.join(", "))),
                 }
-                Failure::Usage(message)
+                message
             }),
         None => match names.as_slice() {
             [_] => Ok(0),
-            [] => Err(Failure::Usage(format!("{file} has no tree to run"))),
-            _ => Err(Failure::Usage(format!(
+            [] => Err(format!("{file} has no tree to run")),
+            _ => Err(format!(
                 "{file} has {} trees ({}): pick one with --tree NAME",
                 names.len(),
                 names.join(", ")
-            ))),
+            )),
         },
     }
 }

@@ -1,0 +1,368 @@
+//! The state space of a tree: every state reachable from the initial one, by every path,
+//! as LANGUAGE.md §6 defines them, for `btc fsm`, `btc verify` and the proofs of `bt!`.
+//!
+//! Between ticks a tree's behaviour depends only on its state: which action uses are
+//! Running and the count of each Running `retry`/`repeat` (the index of a Running memory
+//! node is the position of its Running child, so it needs no entry of its own). One tick
+//! from a state is a path: the results its leaf uses returned. The explorer never walks
+//! paths one by one: [`transfer`] computes, node by node, what a node can return from a
+//! state, with which next state, guarded by which [`Guard`] (an and/or graph of results
+//! that shares its parts), and counts paths by dynamic programming over those guards.
+//!
+//! Exploration is bounded by [`Limits`]: past them it stops with an [`ExploreError`],
+//! never hangs or exhausts memory.
+
+mod count;
+mod flatten;
+mod guard;
+mod transfer;
+
+pub mod fsm;
+
+use std::collections::HashMap;
+use std::fmt;
+
+pub use count::Count;
+pub use flatten::{Flat, FlatKind, FlatNode, Use};
+pub use guard::{Guard, GuardNode, Lit, conjunction};
+
+use crate::ast::LeafKind;
+use crate::interpret::Status;
+use crate::ir::Program;
+
+/// How many tree states an exploration may reach before it stops.
+pub const MAX_STATES: usize = 100_000;
+
+/// How many distinct outcomes (result and next state) one node may have from one state
+/// before the exploration stops: wide `parallel` nodes multiply their children's.
+pub const MAX_OUTCOMES: usize = 100_000;
+
+/// The bounds of an exploration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// At most this many reachable states.
+    pub states: usize,
+    /// At most this many outcomes of one node from one state.
+    pub outcomes: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            states: MAX_STATES,
+            outcomes: MAX_OUTCOMES,
+        }
+    }
+}
+
+/// Why an exploration stopped before it was complete.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ExploreError {
+    /// More reachable states than [`Limits::states`].
+    TooManyStates {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: usize,
+    },
+    /// More outcomes of one node than [`Limits::outcomes`].
+    TooManyOutcomes {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: usize,
+    },
+}
+
+impl fmt::Display for ExploreError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExploreError::TooManyStates { tree, limit } => write!(
+                f,
+                "tree `{tree}` has more than {limit} reachable states: the exploration stopped there"
+            ),
+            ExploreError::TooManyOutcomes { tree, limit } => write!(
+                f,
+                "a node of tree `{tree}` has more than {limit} distinct outcomes from one state: \
+                 the exploration stopped there"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ExploreError {}
+
+/// A tree state between ticks: `(node, value)` for every flat node that holds state,
+/// sorted by node. An action use holds 1 while Running; a `retry`/`repeat` holds its
+/// count while Running and the count is not zero.
+pub type StateEntries = Vec<(usize, u32)>;
+
+/// One reachable tree state.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct State {
+    /// What the tree holds.
+    pub entries: StateEntries,
+    /// The FSM state's name: its Running actions, `idle` for the initial state.
+    pub name: String,
+}
+
+/// Where a transition goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Target {
+    /// The root returned Running, and the tree is in this state.
+    State(usize),
+    /// The root returned Success.
+    Success,
+    /// The root returned Failure.
+    Failure,
+}
+
+/// One FSM transition: every path from `from` that leads to `to`.
+#[derive(Debug, Clone)]
+pub struct Transition {
+    /// The index of the state it leaves.
+    pub from: usize,
+    /// Where it goes.
+    pub to: Target,
+    /// The paths that lead there.
+    pub guard: Guard,
+}
+
+/// The canonical counts of §6, and the tree's size.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Stats {
+    /// The tree's nodes, each subtree use counted with the nodes of the tree it uses.
+    pub nodes: usize,
+    /// Reachable tree states, the initial one included.
+    pub states: usize,
+    /// Distinct (state, target) pairs.
+    pub transitions: usize,
+    /// Distinct paths, summed over all reachable states.
+    pub paths: Count,
+    /// The results on those paths: the literals of every guard written as a disjunction
+    /// of conjunctions.
+    pub literals: Count,
+}
+
+/// Everything reachable in one tree.
+#[derive(Debug, Clone)]
+pub struct Exploration<'p> {
+    /// The program explored.
+    pub program: &'p Program,
+    /// The index of the tree explored.
+    pub tree: usize,
+    /// The tree with its subtree uses in place.
+    pub flat: Flat<'p>,
+    /// The reachable states, the initial one first, in breadth-first order.
+    pub states: Vec<State>,
+    /// The transitions, by state, in the order the paths first reach their targets.
+    pub transitions: Vec<Transition>,
+    /// For each state but the initial one, the transition by which breadth-first search
+    /// first reached it: the last step of a shortest way there.
+    pub reached_by: Vec<Option<usize>>,
+    /// For each use of [`Flat::uses`], whether some path ticks it.
+    pub ticked: Vec<bool>,
+}
+
+impl<'p> Exploration<'p> {
+    /// The counts of §6.
+    pub fn stats(&self) -> Stats {
+        let mut paths = Count::zero();
+        let mut literals = Count::zero();
+        for transition in &self.transitions {
+            paths = &paths + transition.guard.paths();
+            literals = &literals + transition.guard.literals();
+        }
+        Stats {
+            nodes: self.flat.nodes.len(),
+            states: self.states.len(),
+            transitions: self.transitions.len(),
+            paths,
+            literals,
+        }
+    }
+
+    /// The tree's name.
+    pub fn tree_name(&self) -> &'p str {
+        &self.program.trees[self.tree].name.name
+    }
+
+    /// One result as a literal: `c` / `¬c` for a condition, `a=S` / `a=F` / `a=R` for an action.
+    pub fn lit_text(&self, lit: Lit) -> String {
+        let use_ = &self.flat.uses[lit.use_];
+        match (use_.kind, lit.status) {
+            (LeafKind::Condition, Status::Success) => use_.text.clone(),
+            (LeafKind::Condition, _) => format!("¬{}", use_.text),
+            (LeafKind::Action, status) => format!("{}={}", use_.text, status.letter()),
+        }
+    }
+
+    /// The root results some path reaches from some reachable state, in the order
+    /// Success, Failure, Running.
+    pub fn root_results(&self) -> Vec<Status> {
+        let mut out = Vec::new();
+        for (status, target) in [
+            (Status::Success, Some(Target::Success)),
+            (Status::Failure, Some(Target::Failure)),
+            (Status::Running, None),
+        ] {
+            let reached = self.transitions.iter().any(|t| match target {
+                Some(target) => t.to == target,
+                None => matches!(t.to, Target::State(_)),
+            });
+            if reached {
+                out.push(status);
+            }
+        }
+        out
+    }
+
+    /// The transitions from the initial state to `state`, along a shortest way there.
+    pub fn way_to(&self, state: usize) -> Vec<usize> {
+        let mut way = Vec::new();
+        let mut at = state;
+        while let Some(transition) = self.reached_by[at] {
+            way.push(transition);
+            at = self.transitions[transition].from;
+        }
+        way.reverse();
+        way
+    }
+}
+
+/// Explores tree `tree` of `program` within `limits`.
+///
+/// # Panics
+/// When `tree` is not an index into `program.trees`.
+pub fn explore(
+    program: &Program,
+    tree: usize,
+    limits: Limits,
+) -> Result<Exploration<'_>, ExploreError> {
+    let flat = Flat::new(program, tree);
+    let tree_name = program.trees[tree].name.name.clone();
+    let mut transfer = transfer::Transfer::new(&flat, limits.outcomes, &tree_name);
+    let mut states: Vec<StateEntries> = vec![Vec::new()];
+    let mut index: HashMap<StateEntries, usize> = HashMap::from([(Vec::new(), 0)]);
+    let mut reached_by = vec![None];
+    let mut transitions = Vec::new();
+    let mut at = 0;
+    while at < states.len() {
+        let outcomes = transfer.tick(flat.root, &states[at])?;
+        let mut targets: Vec<(Target, Vec<Guard>)> = Vec::new();
+        for outcome in outcomes {
+            let target = match outcome.status {
+                Status::Success => Target::Success,
+                Status::Failure => Target::Failure,
+                Status::Running => match index.get(&outcome.next) {
+                    Some(&known) => Target::State(known),
+                    None => {
+                        if states.len() >= limits.states {
+                            return Err(ExploreError::TooManyStates {
+                                tree: tree_name,
+                                limit: limits.states,
+                            });
+                        }
+                        let new = states.len();
+                        index.insert(outcome.next.clone(), new);
+                        states.push(outcome.next);
+                        // The transition that reaches it is the one about to be pushed
+                        // for this target, numbered below.
+                        reached_by.push(Some(usize::MAX));
+                        Target::State(new)
+                    }
+                },
+            };
+            match targets.iter_mut().find(|(known, _)| *known == target) {
+                Some((_, guards)) => guards.push(outcome.guard),
+                None => targets.push((target, vec![outcome.guard])),
+            }
+        }
+        for (target, guards) in targets {
+            if let Target::State(to) = target
+                && reached_by[to] == Some(usize::MAX)
+            {
+                reached_by[to] = Some(transitions.len());
+            }
+            transitions.push(Transition {
+                from: at,
+                to: target,
+                guard: Guard::any(guards),
+            });
+        }
+        at += 1;
+    }
+    let ticked = transfer.into_ticked();
+    let states = name_states(&flat, states);
+    Ok(Exploration {
+        program,
+        tree,
+        flat,
+        states,
+        transitions,
+        reached_by,
+        ticked,
+    })
+}
+
+/// Names each state by its Running actions (`idle` when none), adding the counts of
+/// Running `retry`/`repeat` nodes where two states would share a name, and a number
+/// where they still would.
+fn name_states(flat: &Flat<'_>, states: Vec<StateEntries>) -> Vec<State> {
+    let base: Vec<String> = states
+        .iter()
+        .map(|entries| {
+            let actions: Vec<&str> = entries
+                .iter()
+                .filter_map(|&(node, _)| match flat.nodes[node].kind {
+                    FlatKind::Leaf { use_ } => Some(flat.uses[use_].text.as_str()),
+                    _ => None,
+                })
+                .collect();
+            if actions.is_empty() {
+                "idle".to_owned()
+            } else {
+                actions.join(", ")
+            }
+        })
+        .collect();
+    let shared = |names: &[String], i: usize| names.iter().filter(|n| **n == names[i]).count() > 1;
+    let counted: Vec<String> = (0..states.len())
+        .map(|i| {
+            if !shared(&base, i) {
+                return base[i].clone();
+            }
+            let counts: Vec<String> = states[i]
+                .iter()
+                .filter(|&&(node, _)| !matches!(flat.nodes[node].kind, FlatKind::Leaf { .. }))
+                .map(|&(node, value)| format!("{}:{value}", flat.label(node)))
+                .collect();
+            if counts.is_empty() {
+                base[i].clone()
+            } else {
+                format!("{} [{}]", base[i], counts.join(", "))
+            }
+        })
+        .collect();
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    let names: Vec<String> = counted
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            if !shared(&counted, i) {
+                return name.clone();
+            }
+            let n = seen.entry(name.as_str()).or_insert(0);
+            *n += 1;
+            format!("{name} #{n}")
+        })
+        .collect();
+    states
+        .into_iter()
+        .zip(names)
+        .map(|(entries, name)| State { entries, name })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,375 @@
+//! The explorer against known counts and against an independent brute force: the
+//! interpreter run over every path, tick after tick, up to a depth, on random trees.
+
+use super::*;
+use crate::interpret::{Interpreter, LeafCall, Leaves, Status};
+
+const PICK_AND_PLACE: &str = "leaves M {
+    condition object_close condition object_picked condition object_placed
+    action approach_object action pick_object action place_object
+}
+tree PickAndPlace { sequence {
+    fallback { object_close approach_object }
+    fallback { object_picked pick_object }
+    fallback { object_placed place_object }
+} }";
+
+fn program(source: &str) -> Program {
+    let compilation = crate::compile(source);
+    compilation
+        .program
+        .unwrap_or_else(|| panic!("{source}\n{:?}", compilation.diagnostics))
+}
+
+fn pairs(n: usize) -> String {
+    let mut source = String::from("leaves L {");
+    for i in 1..=n {
+        source.push_str(&format!(" condition c{i} action a{i}"));
+    }
+    source.push_str(" } tree Pairs { sequence {");
+    for i in 1..=n {
+        source.push_str(&format!(" fallback {{ c{i} a{i} }}"));
+    }
+    source.push_str(" } }");
+    source
+}
+
+#[test]
+fn the_paper_tree_has_four_states_and_22_paths_per_state() {
+    let program = program(PICK_AND_PLACE);
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let stats = exploration.stats();
+    assert_eq!(stats.nodes, 10);
+    assert_eq!(stats.states, 4);
+    // From every state: Success, Failure, and Running at each of the three actions.
+    assert_eq!(stats.transitions, 20);
+    assert_eq!(stats.paths.to_u128(), Some(4 * 22));
+    let names: Vec<&str> = exploration.states.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["idle", "approach_object", "pick_object", "place_object"]
+    );
+    assert_eq!(
+        exploration.root_results(),
+        [Status::Success, Status::Failure, Status::Running]
+    );
+    assert!(exploration.ticked.iter().all(|&t| t));
+}
+
+#[test]
+fn guards_name_the_results_on_each_path() {
+    let program = program(PICK_AND_PLACE);
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let to_pick = exploration
+        .transitions
+        .iter()
+        .find(|t| t.from == 0 && t.to == Target::State(2))
+        .unwrap();
+    let lit = |l| exploration.lit_text(l);
+    assert_eq!(
+        to_pick.guard.formula(16, &lit),
+        "object_close ∧ ¬object_picked ∧ pick_object=R ∨ \
+         ¬object_close ∧ approach_object=S ∧ ¬object_picked ∧ pick_object=R"
+    );
+}
+
+#[test]
+fn fifty_pairs_have_three_times_two_to_the_fifty_minus_two_paths_per_state() {
+    let program = program(&pairs(50));
+    let start = std::time::Instant::now();
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let stats = exploration.stats();
+    assert!(start.elapsed().as_secs() < 5, "{:?}", start.elapsed());
+    assert_eq!(stats.nodes, 151);
+    assert_eq!(stats.states, 51);
+    let per_state = 3 * (1u128 << 50) - 2;
+    assert_eq!(stats.paths.to_u128(), Some(51 * per_state));
+}
+
+#[test]
+fn retry_counts_and_memory_indices_are_state() {
+    let program = program(
+        "leaves L { condition c action a action b }
+         tree T { sequence* { retry(3) c a b } }",
+    );
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let names: Vec<&str> = exploration.states.iter().map(|s| s.name.as_str()).collect();
+    // idle, retry waiting after one and after two failures, a Running, b Running.
+    assert_eq!(
+        names,
+        [
+            "idle [none]",
+            "idle [retry(3):1]",
+            "a",
+            "b",
+            "idle [retry(3):2]"
+        ]
+        .map(|n| n.replace(" [none]", ""))
+    );
+}
+
+#[test]
+fn the_state_limit_stops_the_exploration() {
+    let program = program(&pairs(5));
+    let limits = Limits {
+        states: 3,
+        ..Limits::default()
+    };
+    let error = explore(&program, 0, limits).unwrap_err();
+    assert!(matches!(
+        error,
+        ExploreError::TooManyStates { limit: 3, .. }
+    ));
+    assert!(error.to_string().contains("more than 3 reachable states"));
+}
+
+#[test]
+fn the_outcome_limit_stops_a_wide_parallel() {
+    let mut source = String::from("leaves L {");
+    for i in 0..12 {
+        source.push_str(&format!(" action a{i}"));
+    }
+    source.push_str(" } tree T { parallel(12) {");
+    for i in 0..12 {
+        source.push_str(&format!(" a{i}"));
+    }
+    source.push_str(" } }");
+    let program = program(&source);
+    let limits = Limits {
+        outcomes: 1000,
+        ..Limits::default()
+    };
+    let error = explore(&program, 0, limits).unwrap_err();
+    assert!(matches!(
+        error,
+        ExploreError::TooManyOutcomes { limit: 1000, .. }
+    ));
+}
+
+// ---- the brute force ----
+
+/// Leaves that follow a list of choices (an index into the results a leaf can return)
+/// and extend it with the first choice when it runs out, noting how many there were.
+struct Chooser {
+    choices: Vec<usize>,
+    arities: Vec<usize>,
+    at: usize,
+    ticked: Vec<String>,
+}
+
+impl Chooser {
+    fn choose(&mut self, arity: usize) -> usize {
+        if self.at == self.choices.len() {
+            self.choices.push(0);
+            self.arities.push(arity);
+        }
+        self.at += 1;
+        self.choices[self.at - 1]
+    }
+
+    /// Moves to the next list of choices in counting order; false after the last.
+    fn advance(&mut self) -> bool {
+        while let (Some(choice), Some(&arity)) = (self.choices.last_mut(), self.arities.last()) {
+            if *choice + 1 < arity {
+                *choice += 1;
+                self.at = 0;
+                return true;
+            }
+            self.choices.pop();
+            self.arities.pop();
+        }
+        false
+    }
+}
+
+impl Leaves for Chooser {
+    fn condition(&mut self, leaf: LeafCall<'_>) -> bool {
+        self.ticked.push(leaf.text());
+        self.choose(2) == 0
+    }
+
+    fn action(&mut self, leaf: LeafCall<'_>) -> Status {
+        self.ticked.push(leaf.text());
+        [Status::Success, Status::Failure, Status::Running][self.choose(3)]
+    }
+}
+
+/// What the interpreter does over every run of `ticks` ticks: how many runs there are,
+/// the root results seen in the last tick, and the leaves ticked.
+fn brute_force(program: &Program, ticks: usize) -> (u128, Vec<Status>, Vec<String>) {
+    let mut chooser = Chooser {
+        choices: Vec::new(),
+        arities: Vec::new(),
+        at: 0,
+        ticked: Vec::new(),
+    };
+    let mut runs = 0u128;
+    let mut results = Vec::new();
+    loop {
+        chooser.at = 0;
+        let mut interpreter = Interpreter::new(program, 0);
+        let mut last = Status::Running;
+        for _ in 0..ticks {
+            last = interpreter.tick(&mut chooser);
+        }
+        // Choices past the ones this run used belong to no run: drop them.
+        chooser.choices.truncate(chooser.at);
+        chooser.arities.truncate(chooser.at);
+        runs += 1;
+        if !results.contains(&last) {
+            results.push(last);
+        }
+        if !chooser.advance() {
+            break;
+        }
+    }
+    let mut ticked = std::mem::take(&mut chooser.ticked);
+    ticked.sort();
+    ticked.dedup();
+    results.sort_by_key(|s| s.letter());
+    (runs, results, ticked)
+}
+
+/// What the FSM predicts: the runs of `ticks` ticks (walks weighted by paths, a finished
+/// root starting again from the initial state) and the root results of the last tick.
+fn predicted(exploration: &Exploration<'_>, ticks: usize) -> (u128, Vec<Status>) {
+    let n = exploration.states.len();
+    let mut ways = vec![0u128; n];
+    ways[0] = 1;
+    let mut results = Vec::new();
+    let mut runs = 0;
+    for tick in 1..=ticks {
+        let mut next = vec![0u128; n];
+        runs = 0;
+        for t in &exploration.transitions {
+            let weight = ways[t.from] * t.guard.paths().to_u128().unwrap();
+            if weight == 0 {
+                continue;
+            }
+            runs += weight;
+            let (to, status) = match t.to {
+                Target::State(s) => (s, Status::Running),
+                Target::Success => (0, Status::Success),
+                Target::Failure => (0, Status::Failure),
+            };
+            next[to] += weight;
+            if tick == ticks && !results.contains(&status) {
+                results.push(status);
+            }
+        }
+        ways = next;
+    }
+    results.sort_by_key(|s| s.letter());
+    (runs, results)
+}
+
+/// SplitMix64.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+fn random_node(rng: &mut Rng, depth: usize, out: &mut String) {
+    let leaf = depth >= 3 || rng.below(3) == 0;
+    if leaf {
+        let names = ["c0", "c1", "a0", "a1", "a2", "set(1)", "set(2)"];
+        out.push_str(names[rng.below(names.len())]);
+        return;
+    }
+    match rng.below(7) {
+        0..=3 => {
+            let keyword = ["sequence", "fallback", "sequence*", "fallback*"][rng.below(4)];
+            let children = 1 + rng.below(3);
+            out.push_str(keyword);
+            out.push_str(" {");
+            for _ in 0..children {
+                out.push(' ');
+                random_node(rng, depth + 1, out);
+            }
+            out.push_str(" }");
+        }
+        4 => {
+            let children = 1 + rng.below(3);
+            out.push_str(&format!("parallel({}) {{", 1 + rng.below(children)));
+            for _ in 0..children {
+                out.push(' ');
+                random_node(rng, depth + 1, out);
+            }
+            out.push_str(" }");
+        }
+        5 => {
+            let decorator = ["invert", "force_success", "force_failure"][rng.below(3)];
+            out.push_str(decorator);
+            out.push(' ');
+            random_node(rng, depth + 1, out);
+        }
+        _ => {
+            let decorator = ["retry", "repeat"][rng.below(2)];
+            out.push_str(&format!("{decorator}({}) ", 1 + rng.below(3)));
+            random_node(rng, depth + 1, out);
+        }
+    }
+}
+
+#[test]
+fn the_explorer_agrees_with_the_interpreter_over_every_path() {
+    let mut rng = Rng(0x00B7_E7A1_0000_0012);
+    let mut compared = 0;
+    for case in 0..300 {
+        let mut body = String::new();
+        random_node(&mut rng, 0, &mut body);
+        let source = format!(
+            "leaves L {{ condition c0 condition c1 action a0 action a1 action a2 action set(x: u8) }}
+             tree T {{ {body} }}
+             tree Unused {{ sequence {{ c0 c1 a0 a1 a2 set(1) set(2) }} }}"
+        );
+        let program = program(&source);
+        let exploration = explore(&program, 0, Limits::default()).unwrap();
+        let used: Vec<String> = exploration
+            .flat
+            .uses
+            .iter()
+            .zip(&exploration.ticked)
+            .filter(|(_, ticked)| **ticked)
+            .map(|(u, _)| u.text.clone())
+            .collect();
+        let mut used: Vec<String> = used;
+        used.sort();
+        used.dedup();
+        // k ticks reach every state that a shortest way of k - 1 transitions reaches.
+        let deepest = (0..exploration.states.len())
+            .map(|s| exploration.way_to(s).len())
+            .max()
+            .unwrap_or(0);
+        for ticks in 1..=4 {
+            let (runs, results) = predicted(&exploration, ticks);
+            if runs > 20_000 {
+                break;
+            }
+            let (brute_runs, brute_results, brute_ticked) = brute_force(&program, ticks);
+            assert_eq!(runs, brute_runs, "case {case}, {ticks} ticks: {body}");
+            assert_eq!(results, brute_results, "case {case}, {ticks} ticks: {body}");
+            if ticks > deepest {
+                assert_eq!(brute_ticked, used, "case {case}: {body}");
+            } else {
+                assert!(
+                    brute_ticked.iter().all(|t| used.contains(t)),
+                    "case {case}: {body}"
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared > 500, "only {compared} comparisons");
+}
