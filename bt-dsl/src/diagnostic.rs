@@ -84,8 +84,8 @@ codes! {
     InvalidType = "E0116", Error, "invalid parameter type";
     /// Two parameters of one leaf with one name.
     DuplicateParam = "E0117", Error, "duplicate parameter";
-    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`).
-    RustKeyword = "E0118", Error, "name is a Rust keyword";
+    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`) or `_`.
+    RustKeyword = "E0118", Error, "name is a Rust keyword or `_`";
     /// A visibility that is not Rust visibility syntax.
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.

@@ -41,6 +41,16 @@ pub const RUST_KEYWORDS: &[&str] = &[
     "override", "priv", "try", "typeof", "unsized", "virtual", "yield",
 ];
 
+/// Whether the generated code can use `name` as it is for a Rust item, method or
+/// parameter: an identifier that is not a keyword (raw identifiers would hide the
+/// mistake, and `self`, `Self`, `super`, `crate` cannot even be raw) and not `_`.
+///
+/// Resolution reports every name for which this is false, and the code generator builds
+/// identifiers only from names for which it is true: the one test both sides share.
+pub fn is_rust_identifier(name: &str) -> bool {
+    !RUST_KEYWORDS.contains(&name) && syn::parse_str::<syn::Ident>(name).is_ok()
+}
+
 /// What other behavior-tree libraries call our nodes, in lower case without `_`, and our word.
 const FOREIGN: &[(&str, &str)] = &[
     ("selector", "fallback"),
@@ -197,6 +207,18 @@ mod tests {
         assert_eq!(foreign_keyword("ForceSuccess"), Some("force_success"));
         assert_eq!(foreign_keyword("sequence"), None);
         assert_eq!(foreign_keyword("approach"), None);
+    }
+
+    #[test]
+    fn rust_identifiers() {
+        for name in ["a", "_a", "__", "Robot", "grüßen", "halt_x"] {
+            assert!(is_rust_identifier(name), "{name}");
+        }
+        for name in [
+            "_", "self", "Self", "super", "crate", "move", "gen", "", "a b", "1a",
+        ] {
+            assert!(!is_rust_identifier(name), "{name}");
+        }
     }
 
     #[test]

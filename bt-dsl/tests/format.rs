@@ -161,6 +161,14 @@ fn snapshots_of_the_formatted_examples() {
 }
 
 #[test]
+fn a_byte_order_mark_is_accepted_and_kept() {
+    let source = "\u{FEFF}leaves M { action a }\ntree T { a }\n";
+    assert!(!bt_dsl::compile(source).has_errors());
+    let formatted = check(source);
+    assert!(formatted.starts_with("\u{FEFF}leaves M {"), "{formatted}");
+}
+
+#[test]
 fn the_paper_example_is_already_canonical() {
     let source = std::fs::read_to_string(manifest().join("tests/format/paper.bt")).unwrap();
     assert_eq!(check(&source), source);

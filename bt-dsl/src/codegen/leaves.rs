@@ -15,18 +15,18 @@ pub(crate) struct LeafSig<'a> {
     pub params: Vec<(&'a ast::Ident, &'a ast::TypeText)>,
 }
 
-/// The trait `name` with the methods of `leaves`. Leaves whose parameter types are not
-/// Rust tokens are left out: that was reported, and leaving them out keeps one mistake
-/// to one error.
+/// The trait `name` with the methods of `leaves`. Leaves whose names or parameter types
+/// are not Rust tokens are left out, and so is the trait when its own name is not: that
+/// was reported, and leaving them out keeps one mistake to one error.
 pub(crate) fn leaves_trait(
     vis: Option<&ast::Visibility>,
     name: &ast::Ident,
     leaves: &[LeafSig<'_>],
     trees: &[&str],
     spans: &dyn SpanMap,
-) -> TokenStream {
+) -> Option<TokenStream> {
     let vis = visibility(vis, spans);
-    let trait_name = ident(&name.name, spans.span(&name.span));
+    let trait_name = ident(&name.name, spans.span(&name.span))?;
     let methods = leaves.iter().filter_map(|leaf| method(leaf, spans));
     let used_by = match trees {
         [] => String::new(),
@@ -40,21 +40,21 @@ pub(crate) fn leaves_trait(
         ),
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
-    quote! {
+    Some(quote! {
         #[doc = #doc]
         #vis trait #trait_name {
             #(#methods)*
         }
-    }
+    })
 }
 
 fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
     let rt = runtime();
     let bool = primitive("bool");
-    let name = ident(&leaf.name.name, spans.span(&leaf.name.span));
+    let name = ident(&leaf.name.name, spans.span(&leaf.name.span))?;
     let mut params = Vec::new();
     for (param, ty) in &leaf.params {
-        let param = ident(&param.name, spans.span(&param.span));
+        let param = ident(&param.name, spans.span(&param.span))?;
         let ty = user_text(&ty.text, &ty.span, spans)?;
         params.push(quote! { #param: #ty });
     }

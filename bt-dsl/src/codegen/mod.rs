@@ -107,7 +107,7 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         .iter()
         .map(|tree| tree.name.name.as_str())
         .collect();
-    let leaves = program.leaves.as_ref().map(|block| {
+    let leaves = program.leaves.as_ref().and_then(|block| {
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls
             .iter()

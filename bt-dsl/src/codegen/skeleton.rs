@@ -2,7 +2,10 @@
 //! signatures users call and bodies that never run.
 //!
 //! The macro emits this next to its `compile_error!`s, so a mistake in a tree gives
-//! that one error instead of one more for every use of the tree's struct.
+//! that one error instead of one more for every use of the tree's struct. For the same
+//! reason it leaves out whatever the errors make impossible to write (a name that is
+//! not a Rust identifier, a tree with the trait's name, a leaf named like a halt hook, a
+//! leaf with two parameters of one name): each of those was reported once already.
 
 use std::collections::HashSet;
 
@@ -11,33 +14,55 @@ use quote::quote;
 
 use super::SpanMap;
 use super::leaves::{LeafSig, leaves_trait};
-use super::tokens::{ident, runtime, visibility};
-use crate::ast::{File, Item};
+use super::tokens::{checked_ident, ident, runtime, visibility};
+use crate::ast::{File, Item, LeafKind};
+use crate::names::is_rust_identifier;
 
 /// The trait (when a leaves block parsed) and one struct per tree name in `file`, with
 /// the generated API and bodies that are never reached.
 pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
     let rt = runtime();
+    let block = file.items.iter().find_map(|item| match item {
+        Item::Leaves(block) => Some(block),
+        Item::Tree(_) => None,
+    });
+    let trait_name = block.map(|block| block.name.name.as_str());
     let mut seen = HashSet::new();
     let trees: Vec<_> = file
         .items
         .iter()
         .filter_map(|item| match item {
-            Item::Tree(tree) if seen.insert(tree.name.name.as_str()) => Some(tree),
+            Item::Tree(tree)
+                if Some(tree.name.name.as_str()) != trait_name
+                    && is_rust_identifier(&tree.name.name)
+                    && seen.insert(tree.name.name.as_str()) =>
+            {
+                Some(tree)
+            }
             _ => None,
         })
         .collect();
-    let block = file.items.iter().find_map(|item| match item {
-        Item::Leaves(block) => Some(block),
-        Item::Tree(_) => None,
-    });
 
-    let leaves = block.map(|block| {
+    let leaves = block.and_then(|block| {
+        let hooks: HashSet<String> = block
+            .decls
+            .iter()
+            .filter(|decl| decl.kind == LeafKind::Action)
+            .map(|decl| format!("halt_{}", decl.name.name))
+            .collect();
         let mut seen = HashSet::new();
         let sigs: Vec<LeafSig<'_>> = block
             .decls
             .iter()
-            .filter(|decl| seen.insert(decl.name.name.as_str()))
+            .filter(|decl| {
+                let mut params = HashSet::new();
+                !hooks.contains(&decl.name.name)
+                    && decl
+                        .params
+                        .iter()
+                        .all(|p| params.insert(p.name.name.as_str()))
+                    && seen.insert(decl.name.name.as_str())
+            })
             .map(|decl| LeafSig {
                 kind: decl.kind,
                 name: &decl.name,
@@ -47,17 +72,15 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
         let names: Vec<&str> = trees.iter().map(|tree| tree.name.name.as_str()).collect();
         leaves_trait(block.vis.as_ref(), &block.name, &sigs, &names, spans)
     });
-    let bound = match block {
-        Some(block) => {
-            let name = ident(&block.name.name, spans.span(&block.name.span));
-            quote! { #name + ?::core::marker::Sized }
-        }
+    let bound = match block.and_then(|block| ident(&block.name.name, spans.span(&block.name.span)))
+    {
+        Some(name) => quote! { #name + ?::core::marker::Sized },
         None => quote! { ?::core::marker::Sized },
     };
 
     let trees = trees.iter().map(|tree| {
         let vis = visibility(tree.vis.as_ref(), spans);
-        let name = ident(&tree.name.name, spans.span(&tree.name.span));
+        let name = checked_ident(&tree.name.name, spans.span(&tree.name.span));
         let label = &tree.name.name;
         quote! {
             /// A behavior tree that did not compile.

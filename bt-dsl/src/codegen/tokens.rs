@@ -50,15 +50,17 @@ pub(crate) fn primitive(name: &str) -> TokenStream {
     quote! { ::core::primitive::#name }
 }
 
-/// An identifier for a name the parser accepted; a raw identifier for Rust keywords.
-pub(crate) fn ident(name: &str, span: Span) -> Ident {
-    match syn::parse_str::<Ident>(name) {
-        Ok(mut ident) => {
-            ident.set_span(span);
-            ident
-        }
-        Err(_) => Ident::new_raw(name, span),
-    }
+/// The identifier `name`, when it is one the generated code can use
+/// ([`crate::names::is_rust_identifier`]); `None` otherwise, as for a name in a source
+/// with errors that resolution reported.
+pub(crate) fn ident(name: &str, span: Span) -> Option<Ident> {
+    crate::names::is_rust_identifier(name).then(|| Ident::new(name, span))
+}
+
+/// The identifier of a name in a checked program: resolution reported every name that
+/// is not a Rust identifier, and a program with errors is never generated.
+pub(crate) fn checked_ident(name: &str, span: Span) -> Ident {
+    ident(name, span).expect("resolution rejects names that are not Rust identifiers")
 }
 
 /// An internal identifier such as `__bt_r0`.

@@ -13,7 +13,7 @@ use quote::quote;
 use super::SpanMap;
 use super::info::tree_info;
 use super::layout::{Layout, Range, UInt};
-use super::tokens::{ident, int, internal, primitive, runtime, user_text, visibility};
+use super::tokens::{checked_ident, int, internal, primitive, runtime, user_text, visibility};
 use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program, Tree};
 
@@ -27,7 +27,7 @@ pub(crate) fn tree(
     let rt = runtime();
     let tree = &program.trees[index];
     let layout = Layout::new(program, &tree.root);
-    let name = ident(&tree.name.name, spans.span(&tree.name.span));
+    let name = checked_ident(&tree.name.name, spans.span(&tree.name.span));
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
     let Names { gl, go, vl, vo } = names(program);
@@ -56,7 +56,7 @@ pub(crate) fn tree(
     }
     for (element, subtree) in layout.subtrees() {
         let field = internal("__bt_s", element);
-        let ty = ident(
+        let ty = checked_ident(
             &program.trees[subtree].name.name,
             proc_macro2::Span::call_site(),
         );
@@ -209,7 +209,7 @@ fn struct_doc(tree: &Tree, source: &str, spans: &dyn SpanMap) -> String {
 pub(crate) fn leaves_bound(program: &Program, spans: &dyn SpanMap) -> TokenStream {
     match &program.leaves {
         Some(leaves) => {
-            let name = ident(&leaves.name.name, spans.span(&leaves.name.span));
+            let name = checked_ident(&leaves.name.name, spans.span(&leaves.name.span));
             quote! { #name + ?::core::marker::Sized }
         }
         None => quote! { ?::core::marker::Sized },
@@ -359,7 +359,7 @@ impl Generator<'_> {
         let body = match slot.node {
             Node::Leaf { decl, args, span } => {
                 let decl_info = self.program.leaf(*decl);
-                let method = ident(&decl_info.name.name, self.spans.span(span));
+                let method = checked_ident(&decl_info.name.name, self.spans.span(span));
                 let args = self.args(args);
                 match decl_info.kind {
                     LeafKind::Condition => quote! {
@@ -631,8 +631,10 @@ impl Generator<'_> {
                         if decl.kind == LeafKind::Condition {
                             return None;
                         }
-                        let halt =
-                            ident(&format!("halt_{}", decl.name.name), self.spans.span(span));
+                        let halt = checked_ident(
+                            &format!("halt_{}", decl.name.name),
+                            self.spans.span(span),
+                        );
                         let args = self.args(args);
                         let node = int(node as u64);
                         quote! {

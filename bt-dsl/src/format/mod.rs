@@ -45,5 +45,11 @@ pub fn format(source: &str) -> Result<String, Vec<Diagnostic>> {
     if !errors.is_empty() {
         return Err(errors);
     }
-    Ok(printer::print(source, &file))
+    // A byte-order mark is kept: whoever wrote it may have a tool that needs it.
+    let bom = if source.starts_with(crate::parse::split::BOM) {
+        crate::parse::split::BOM
+    } else {
+        ""
+    };
+    Ok(format!("{bom}{}", printer::print(source, &file)))
 }

@@ -36,10 +36,26 @@ pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let mut file = File::default();
     for chunk in split::split(source, max_depth) {
+        let mut span = chunk.span.clone();
+        if let Some(at) = chunk.unclosed_comment {
+            // The item before the comment, if any, is still parsed and checked.
+            span.end = at;
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::Syntax,
+                    "this comment is never closed",
+                    at..at + 2,
+                    "the comment opened here runs to the end of the source",
+                )
+                .with_help(
+                    "close it with `*/` (block comments nest: each `/*` needs its own `*/`)",
+                ),
+            );
+        }
         if !chunk.has_tokens {
             continue;
         }
-        let text = &source[chunk.span.clone()];
+        let text = &source[span];
         if let Some(at) = chunk.too_deep_at {
             diagnostics.push(too_deep(source, at, max_depth));
             file.unparsed_names.extend(declared_names(text));

@@ -7,6 +7,8 @@ pub(crate) struct CommentLevels {
     pub deepest: usize,
     /// Where nesting first went deeper than allowed.
     pub too_deep_at: Option<usize>,
+    /// Whether the comment ends before the source does.
+    pub closed: bool,
 }
 
 /// The end of the (nested) block comment that starts at `i`, and how deeply it nests;
@@ -21,6 +23,7 @@ pub(crate) fn block_comment_end(
     let mut levels = CommentLevels {
         deepest: 0,
         too_deep_at: None,
+        closed: false,
     };
     while i < bytes.len() {
         if bytes[i..].starts_with(b"/*") {
@@ -34,6 +37,7 @@ pub(crate) fn block_comment_end(
             level -= 1;
             i += 2;
             if level == 0 {
+                levels.closed = true;
                 return (i, levels);
             }
         } else {

@@ -9,6 +9,9 @@
 use super::scan;
 use crate::ast::Span;
 
+/// The UTF-8 byte-order mark, which some editors put at the start of a file.
+pub const BOM: &str = "\u{FEFF}";
+
 /// A run of the source that should hold exactly one item.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Chunk {
@@ -20,6 +23,9 @@ pub struct Chunk {
     pub too_deep_at: Option<usize>,
     /// Whether the chunk holds any token at all (a chunk of only comments does not).
     pub has_tokens: bool,
+    /// Where a block comment begins that is never closed: it runs to the end of the
+    /// source, so this is the last chunk, and the grammar would see no item at all.
+    pub unclosed_comment: Option<usize>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -41,6 +47,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
         depth: 0,
         too_deep_at: None,
         has_tokens: false,
+        unclosed_comment: None,
     };
     let mut depth = 0usize;
     let mut vis = Vis::No;
@@ -59,6 +66,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
             && !b.is_ascii_whitespace()
             && !bytes[i..].starts_with(b"//")
             && !bytes[i..].starts_with(b"/*")
+            && !bytes[i..].starts_with(BOM.as_bytes())
         {
             item_closed = false;
             current.span.end = start;
@@ -68,6 +76,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 depth: 0,
                 too_deep_at: None,
                 has_tokens: false,
+                unclosed_comment: None,
             };
             depth = 0;
             braces = 0;
@@ -75,6 +84,11 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
         match b {
             b' ' | b'\t' | b'\r' | b'\n' => {
                 i += 1;
+                continue;
+            }
+            // A byte-order mark is whitespace to the grammar, wherever it stands.
+            0xEF if bytes[i..].starts_with(BOM.as_bytes()) => {
+                i += BOM.len();
                 continue;
             }
             b'/' if bytes.get(i + 1) == Some(&b'/') => {
@@ -90,6 +104,9 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                     current.too_deep_at.get_or_insert(at);
                 }
                 current.depth = current.depth.max(depth + levels.deepest);
+                if !levels.closed {
+                    current.unclosed_comment = Some(i);
+                }
                 i = end;
                 continue;
             }
@@ -148,6 +165,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                         depth: 0,
                         too_deep_at: None,
                         has_tokens: false,
+                        unclosed_comment: None,
                     };
                     depth = 0;
                     braces = 0;
@@ -174,7 +192,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
         };
     }
     current.span.end = source.len();
-    if current.has_tokens || chunks.is_empty() {
+    if current.has_tokens || current.unclosed_comment.is_some() || chunks.is_empty() {
         chunks.push(current);
     }
     chunks
@@ -232,6 +250,25 @@ mod tests {
             texts("tree A { say(\"tree\") /* tree */ }"),
             ["tree A { say(\"tree\") /* tree */ }"]
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_whitespace() {
+        assert_eq!(texts("\u{FEFF}tree A { a }"), ["tree A { a }"]);
+        assert!(split("\u{FEFF}", 64).iter().all(|chunk| !chunk.has_tokens));
+    }
+
+    #[test]
+    fn an_unclosed_comment_is_flagged_wherever_it_stands() {
+        for (source, at) in [("/* x\ntree A { a }", 0), ("tree A { a } /* /* */", 13)] {
+            let chunks = split(source, 64);
+            assert_eq!(
+                chunks.last().unwrap().unclosed_comment,
+                Some(at),
+                "{source}"
+            );
+        }
+        assert_eq!(split("/* */ tree A { a }", 64)[0].unclosed_comment, None);
     }
 
     #[test]

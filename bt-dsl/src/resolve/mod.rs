@@ -295,8 +295,21 @@ fn check_visibility(vis: Option<&ast::Visibility>, diagnostics: &mut Vec<Diagnos
     }
 }
 
+/// Every name the generated code turns into a Rust identifier passes through here, so
+/// that code generation never meets a name it cannot write (see
+/// [`names::is_rust_identifier`]).
 fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
-    if names::RUST_KEYWORDS.contains(&name.name.as_str()) {
+    if name.name == "_" {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::RustKeyword,
+                format!("`_` cannot name {what}"),
+                name.span.clone(),
+                "not a name in Rust",
+            )
+            .with_help("the generated code uses this name as a Rust identifier: give it a word"),
+        );
+    } else if !names::is_rust_identifier(&name.name) {
         diagnostics.push(
             Diagnostic::new(
                 Code::RustKeyword,
