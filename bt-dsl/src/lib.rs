@@ -6,20 +6,29 @@
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
 //! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//!
+//! The default feature `cli` carries what only the `btc` tool needs: the interpreter,
+//! the formatter, graphs, XML exchange, JSON and formatted `emit` output. The `bt!`
+//! macro uses the crate without it, so a crate using the macro compiles only the
+//! parser, the checker, the code generator and plain-text reports.
 #![warn(missing_docs)]
 
 pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+#[cfg(feature = "cli")]
 pub mod format;
+#[cfg(feature = "cli")]
 pub mod graph;
+#[cfg(feature = "cli")]
 pub mod interpret;
 pub mod ir;
 pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+#[cfg(feature = "cli")]
 pub mod xml;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};

@@ -1,10 +1,20 @@
-//! Rendering diagnostics for people (miette's graphical reports) and for tools (JSON).
+//! Rendering diagnostics for people (miette's graphical reports, or [`render_plain`]'s
+//! compact text) and for tools (JSON).
+//!
+//! The graphical and JSON renderers come with the `cli` feature; [`render_plain`] is
+//! always there, for the macro, whose messages rustc shows inside its own report.
 
+use std::fmt::Write as _;
+
+#[cfg(feature = "cli")]
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource};
 
-use crate::diagnostic::{Diagnostic, Severity};
+use crate::diagnostic::Diagnostic;
+#[cfg(feature = "cli")]
+use crate::diagnostic::Severity;
 
 /// How to draw graphical reports.
+#[cfg(feature = "cli")]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
     /// Unicode box drawing and ANSI colours, for a terminal.
@@ -13,6 +23,7 @@ pub enum Style {
     Plain,
 }
 
+#[cfg(feature = "cli")]
 fn to_miette(diagnostic: &Diagnostic) -> MietteDiagnostic {
     let labels = diagnostic.labels.iter().enumerate().map(|(i, label)| {
         let span = (
@@ -39,12 +50,14 @@ fn to_miette(diagnostic: &Diagnostic) -> MietteDiagnostic {
     out
 }
 
+#[cfg(feature = "cli")]
 fn report(diagnostic: &Diagnostic, name: &str, source: &str) -> miette::Report {
     miette::Report::new(to_miette(diagnostic))
         .with_source_code(NamedSource::new(name, source.to_owned()))
 }
 
 /// Renders one diagnostic as a graphical report with a snippet of `source`.
+#[cfg(feature = "cli")]
 pub fn render(diagnostic: &Diagnostic, name: &str, source: &str, style: Style) -> String {
     let theme = match style {
         Style::Color => GraphicalTheme::unicode(),
@@ -80,6 +93,7 @@ pub fn render(diagnostic: &Diagnostic, name: &str, source: &str, style: Style) -
 ///
 /// It is built with `serde_json` rather than miette's JSON handler, which does not
 /// escape control characters, and a syntax error can quote any character of the source.
+#[cfg(feature = "cli")]
 pub fn render_json(diagnostic: &Diagnostic, name: &str, source: &str) -> String {
     let labels: Vec<serde_json::Value> = diagnostic
         .labels
@@ -112,6 +126,68 @@ pub fn render_json(diagnostic: &Diagnostic, name: &str, source: &str) -> String 
     .to_string()
 }
 
+/// Renders one diagnostic as plain text in the shape rustc uses, for a compiler to show
+/// after its own `error: `: the message and code, the place, each labelled line of
+/// `source` with its span underlined (`^` for the primary label, `-` for the others),
+/// and the help line.
+///
+/// ```text
+/// `selector` is not a control node [E0102]
+///  --> trees/t.bt:4:5
+///   |
+/// 4 |     selector { a b }
+///   |     ^^^^^^^^ unknown keyword
+///   |
+///   = help: did you mean `fallback`?
+/// ```
+pub fn render_plain(diagnostic: &Diagnostic, name: &str, source: &str) -> String {
+    let rows: Vec<(usize, usize, usize, &str)> = diagnostic
+        .labels
+        .iter()
+        .map(|label| {
+            let (line, column) = line_col(source, label.span.start);
+            let (end_line, end_column) = line_col(source, label.span.end);
+            let width = if end_line == line {
+                end_column.saturating_sub(column).max(1)
+            } else {
+                1
+            };
+            (line, column, width, label.message.as_str())
+        })
+        .collect();
+    let gutter = rows
+        .iter()
+        .map(|&(line, ..)| line.to_string().len())
+        .max()
+        .unwrap_or(1);
+    let pad = " ".repeat(gutter);
+    let mut out = format!("{} [{}]", diagnostic.message, diagnostic.code);
+    if let Some(&(line, column, ..)) = rows.first() {
+        let _ = write!(out, "\n{pad}--> {name}:{line}:{column}\n{pad} |");
+    }
+    for (i, &(line, column, width, message)) in rows.iter().enumerate() {
+        let text = source.lines().nth(line - 1).unwrap_or("");
+        let mark = if i == 0 { "^" } else { "-" };
+        // Tabs stay tabs, so the marks line up under the text however tabs are shown.
+        let indent: String = text
+            .chars()
+            .take(column - 1)
+            .map(|c| if c == '\t' { '\t' } else { ' ' })
+            .collect();
+        let _ = write!(
+            out,
+            "\n{line:>gutter$} | {text}\n{pad} | {indent}{}{}{message}",
+            mark.repeat(width),
+            if message.is_empty() { "" } else { " " },
+        );
+    }
+    if let Some(help) = &diagnostic.help {
+        let _ = write!(out, "\n{pad} |\n{pad} = help: {help}");
+    }
+    out
+}
+
+#[cfg(feature = "cli")]
 fn severity_word(diagnostic: &Diagnostic) -> &'static str {
     match diagnostic.severity() {
         Severity::Error => "error",
@@ -127,4 +203,37 @@ pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     let column = before[line_start..].chars().count() + 1;
     (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Code;
+
+    #[test]
+    fn plain_rendering_underlines_each_label_and_keeps_tabs() {
+        let source = "tree T {\n\tselector { a b }\n}\n";
+        let start = source.find("selector").unwrap();
+        let other = source.find('a').unwrap();
+        let diagnostic = Diagnostic::new(
+            Code::UnknownKeyword,
+            "`selector` is not a control node",
+            start..start + 8,
+            "unknown keyword",
+        )
+        .with_label(other..other + 1, "a leaf")
+        .with_help("did you mean `fallback`?");
+        assert_eq!(
+            render_plain(&diagnostic, "t.bt", source),
+            "`selector` is not a control node [E0102]\n \
+             --> t.bt:2:2\n  \
+             |\n\
+             2 | \tselector { a b }\n  \
+             | \t^^^^^^^^ unknown keyword\n\
+             2 | \tselector { a b }\n  \
+             | \t           - a leaf\n  \
+             |\n  \
+             = help: did you mean `fallback`?"
+        );
+    }
 }

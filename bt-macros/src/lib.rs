@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use bt_dsl::Diagnostic;
 use bt_dsl::codegen::{self, CallSite, SpanMap};
-use bt_dsl::report::{Style, render};
+use bt_dsl::report::render_plain;
 use proc_macro2::{Span, TokenStream};
 use quote::{quote, quote_spanned};
 
@@ -71,7 +71,7 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
         diagnostics
             .iter()
             .filter(|d| d.is_error())
-            .map(|d| compile_error(&render(d, &relative, &source, Style::Plain), span, span))
+            .map(|d| compile_error(&render_plain(d, &relative, &source), span, span))
             .collect::<TokenStream>()
     };
     let code = expand(&source, &CallSite, errors);

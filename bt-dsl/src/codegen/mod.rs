@@ -146,6 +146,7 @@ pub(crate) fn allowed_lints() -> TokenStream {
 }
 
 /// The generated code for `program`, formatted as Rust source (what `btc emit` prints).
+#[cfg(feature = "cli")]
 pub fn emit(program: &Program, source: &str) -> String {
     let tokens = generate(program, source, &CallSite);
     match syn::parse2::<syn::File>(tokens.clone()) {
