@@ -45,17 +45,19 @@ fn same(a: &'static TreeInfo, b: &'static TreeInfo) -> bool {
 }
 
 /// Writes one JSON object per tick, one per line:
-/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]}`.
 ///
 /// `ticked` lists the leaves in the order they returned, by their [`NodeInfo::name`]
-/// (arguments included); `halted` the leaves whose halt hook was called. This is the
+/// (arguments included); `statuses` what each of them returned (`S`, `F`, `R`), at the
+/// same index; `halted` the leaves whose halt hook was called. This is the
 /// format of `btc run --json`. Halts observed between ticks (by `halt_with`) are
 /// written with the next tick.
 #[derive(Debug)]
 pub struct JsonLinesTrace<W: Write> {
     out: W,
     tick: u64,
-    ticked: Vec<&'static str>,
+    /// The leaves ticked this tick and what each returned.
+    ticked: Vec<(&'static str, Status)>,
     halted: Vec<&'static str>,
 }
 
@@ -77,9 +79,9 @@ impl<W: Write> JsonLinesTrace<W> {
 }
 
 impl<W: Write> Observer for JsonLinesTrace<W> {
-    fn on_tick(&mut self, tree: &'static TreeInfo, id: u16, _status: Status) {
+    fn on_tick(&mut self, tree: &'static TreeInfo, id: u16, status: Status) {
         if let Some(info) = node(tree, id).filter(|info| is_leaf(info)) {
-            self.ticked.push(info.name);
+            self.ticked.push((info.name, status));
         }
     }
 
@@ -101,7 +103,18 @@ impl<W: Write> TickTrace for JsonLinesTrace<W> {
             self.tick,
             status.letter()
         );
-        json_list(&mut line, &self.ticked);
+        let names: Vec<&str> = self.ticked.iter().map(|&(name, _)| name).collect();
+        json_list(&mut line, &names);
+        line.push_str(",\"statuses\":[");
+        for (i, &(_, status)) in self.ticked.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            line.push('"');
+            line.push(status.letter());
+            line.push('"');
+        }
+        line.push(']');
         line.push_str(",\"halted\":");
         json_list(&mut line, &self.halted);
         line.push_str("}\n");
@@ -362,11 +375,11 @@ mod tests {
         assert_eq!(
             text,
             concat!(
-                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"halted":[]}"#,
+                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[]}"#,
                 "\n",
-                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"]}"#,
+                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"]}"#,
                 "\n",
-                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"halted":[]}"#,
+                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"statuses":["S"],"halted":[]}"#,
                 "\n",
             )
         );

@@ -25,18 +25,26 @@ pub struct TickRecord {
 
 impl TickRecord {
     /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]}`:
+    /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
         let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
+        let letters: Vec<String> = self
+            .ticked
+            .iter()
+            .map(|(_, s)| s.letter().to_string())
+            .collect();
+        let statuses: Vec<&str> = letters.iter().map(String::as_str).collect();
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
+            list(&statuses),
             list(&halted)
         )
     }
