@@ -7,8 +7,8 @@
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
 //! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
 //!
-//! The default feature `cli` carries what only the `btc` tool needs: the interpreter,
-//! the formatter, graphs, XML exchange, JSON and formatted `emit` output. The `bt!`
+//! The default feature `cli` carries what only the `btc` tool needs: the formatter,
+//! graphs, XML exchange, scripts and reports in JSON, and formatted `emit` output. The `bt!`
 //! macro uses the crate without it, so a crate using the macro compiles only the
 //! parser, the checker, the code generator and plain-text reports.
 #![warn(missing_docs)]
@@ -17,11 +17,11 @@ pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+pub mod explore;
 #[cfg(feature = "cli")]
 pub mod format;
 #[cfg(feature = "cli")]
 pub mod graph;
-#[cfg(feature = "cli")]
 pub mod interpret;
 pub mod ir;
 pub mod names;
