@@ -90,6 +90,8 @@ codes! {
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
+    /// A tree with more nodes of its own than the runtime's `u16` node ids can number.
+    TooManyNodes = "E0130", Error, "tree has more nodes than node ids";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).

@@ -249,6 +249,8 @@ struct TreeGen<'r> {
     subtrees: Vec<String>,
     /// How many more leaves (and subtree uses) the tree may get.
     budget: usize,
+    /// Whether the root gets more children than the code generator inlines.
+    wide: bool,
     uses: Uses,
 }
 
@@ -270,12 +272,19 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
     }
     // Every sixteenth tree is large, so that the code generator splits some of its nodes
     // into methods of their own (see `SPLIT_NODES` in bt-dsl's codegen).
+    // Every sixteenth tree, another one, has a wide root, so that its children are
+    // ticked in chunks of methods (see `CHUNK_CHILDREN` there).
     let (depth, budget) = if index % 16 == 15 {
         (MAX_DEPTH + 3, 150 + rng.below(50))
     } else {
         (MAX_DEPTH, 6 + rng.below(12))
     };
-    let (body, used) = tree_body(rng, &names, depth, budget);
+    let (body, used) = if index % 16 == 7 {
+        let budget = 60 + rng.below(60);
+        wide_tree_body(rng, &names, budget)
+    } else {
+        tree_body(rng, &names, depth, budget)
+    };
     let _ = writeln!(text, "pub tree {tree} {{ {body} }}");
 
     // The keys of every leaf use the tree reaches, through its subtrees.
@@ -308,9 +317,23 @@ fn tree_body(rng: &mut Rng, subtrees: &[String], depth: usize, budget: usize) ->
         rng,
         subtrees: subtrees.to_vec(),
         budget,
+        wide: false,
         uses: Uses::default(),
     };
     let body = generator.control(1, depth);
+    (body, generator.uses)
+}
+
+/// A root node of between 33 and 80 children, of at most 3 levels.
+fn wide_tree_body(rng: &mut Rng, subtrees: &[String], budget: usize) -> (String, Uses) {
+    let mut generator = TreeGen {
+        rng,
+        subtrees: subtrees.to_vec(),
+        budget,
+        wide: true,
+        uses: Uses::default(),
+    };
+    let body = generator.control(1, 3);
     (body, generator.uses)
 }
 
@@ -330,7 +353,9 @@ impl TreeGen<'_> {
 
     fn control(&mut self, level: usize, depth: usize) -> String {
         // The root has two children or more.
-        let n = if level == 1 {
+        let n = if level == 1 && self.wide {
+            33 + self.rng.below(48)
+        } else if level == 1 {
             2 + self.rng.weighted(&[4, 4, 2])
         } else {
             1 + self.rng.weighted(&[1, 4, 4, 2])

@@ -62,6 +62,19 @@ fn node(out: &mut String, leaves: usize, depth: usize, next: &mut usize) {
     let _ = writeln!(out, "{indent}}}");
 }
 
+/// A program whose tree `Main` is one root `sequence` of `pairs` `fallback { c(i) a(i) }`
+/// children: as wide as a tree gets, where [`source`] nests.
+pub fn flat_source(pairs: usize) -> String {
+    let mut out = String::from(
+        "pub leaves Scale {\n    condition c(i: u32)\n    action a(i: u32)\n}\n\npub tree Main {\n    sequence {\n",
+    );
+    for i in 0..pairs {
+        let _ = writeln!(out, "        fallback {{ c({i}) a({i}) }}");
+    }
+    out.push_str("    }\n}\n");
+    out
+}
+
 /// How many leaf uses `source` has: `c(` and `a(` inside the trees.
 pub fn leaf_uses(source: &str) -> usize {
     source.matches(" c(").count() + source.matches(" a(").count() - 2

@@ -118,14 +118,15 @@ fn the_cases_cover_every_node_kind() {
     let mut cov = Coverage::default();
     let mut deep = 0;
     let mut split = 0;
+    let mut chunked = 0;
     for case in CASES {
         let program = bt_dsl::compile(case.source)
             .program
             .expect("every case compiles");
         // Large nodes become methods of their own: those must be compared too.
-        split += bt_dsl::codegen::emit(&program, case.source)
-            .matches("fn __bt_node")
-            .count();
+        let code = bt_dsl::codegen::emit(&program, case.source);
+        split += code.matches("fn __bt_node").count();
+        chunked += code.matches("fn __bt_chunk").count();
         let tree = program
             .tree(case.tree)
             .expect("the case's tree is in its source");
@@ -174,6 +175,11 @@ fn the_cases_cover_every_node_kind() {
     assert!(cov.deepest >= 6, "{cov:?}");
     assert!(cov.shared_subtrees >= 30, "{cov:?}");
     assert!(split >= 10, "only {split} nodes split into methods");
+    // Wide nodes tick their children in chunks: those must be compared too.
+    assert!(
+        chunked >= 20,
+        "only {chunked} chunks of children in methods"
+    );
 }
 
 /// The embedded cases are what the generator makes now (build.rs ran on this source).

@@ -4,6 +4,9 @@
 //! tree of a trillion nodes, which neither the interpreter nor rustc could hold. The same
 //! goes for depth: a tick calls into each used tree, so a long chain of uses nests as
 //! deep as the whole chain.
+//!
+//! A tree's own nodes (a subtree use is one node) are numbered for observers by the
+//! runtime's `u16` node ids, so a tree may have at most [`MAX_OWN_NODES`] of them.
 
 use crate::diagnostic::{Code, Diagnostic};
 use crate::ir::{Node, Program};
@@ -35,9 +38,39 @@ fn expanded(node: &Node, trees: &[Option<Expanded>]) -> Expanded {
     out
 }
 
+/// How many nodes a tree may have of its own: one per id of the runtime's `u16` node
+/// index (`Observer::on_tick`, `NodeInfo::parent`).
+pub const MAX_OWN_NODES: u64 = u16::MAX as u64 + 1;
+
+fn own_nodes(node: &Node) -> u64 {
+    1 + node.children().iter().map(own_nodes).sum::<u64>()
+}
+
+/// Reports the trees whose own nodes outnumber the node ids.
+fn check_own_nodes(program: &Program, diagnostics: &mut Vec<Diagnostic>) {
+    for tree in &program.trees {
+        let nodes = own_nodes(&tree.root);
+        if nodes > MAX_OWN_NODES {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::TooManyNodes,
+                    format!("the tree `{}` has {nodes} nodes", tree.name.name),
+                    tree.name.span.clone(),
+                    format!("at most {MAX_OWN_NODES} are allowed, one per node id"),
+                )
+                .with_help(
+                    "move parts of it into trees of their own and use them by name: a use is \
+                     one node, and the used tree numbers its nodes itself",
+                ),
+            );
+        }
+    }
+}
+
 /// Reports the trees that grow past the limits through their subtree uses; a tree whose
 /// callee is already too large is not reported again.
 pub fn check(program: &Program, recursive: &[bool], diagnostics: &mut Vec<Diagnostic>) {
+    check_own_nodes(program, diagnostics);
     let mut trees: Vec<Option<Expanded>> = vec![None; program.trees.len()];
     let mut too_large = vec![false; program.trees.len()];
     for index in super::cycles::callees_first(program, recursive) {

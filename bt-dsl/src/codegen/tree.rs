@@ -3,7 +3,8 @@
 //! Every node compiles to statements that leave its status in a local `__bt_s` and then
 //! report it to the observer. A sequence or fallback is a labeled block that breaks out
 //! at its deciding child; nothing loops and nothing recurses at tick time. Nodes with more
-//! than [`SPLIT_NODES`] nodes below them get methods of their own.
+//! than [`SPLIT_NODES`] nodes below them get methods of their own, and so do the children
+//! of a node with more than [`CHUNK_CHILDREN`] of them, in chunks (see there).
 
 use std::cell::RefCell;
 
@@ -292,6 +293,15 @@ struct Generator<'a> {
 /// linear in the tree. Smaller trees, the common case, stay one straight-line function.
 const SPLIT_NODES: usize = 64;
 
+/// A node with more children than this ticks them in methods, each holding at most this
+/// many children (or, for very wide nodes, this many such methods). A sequence of 5,000
+/// leaves as one block made rustc's debug build overflow its stack and the release
+/// build's time and memory grow faster than the number of children; in bounded methods
+/// both grow linearly. A chunk of a sequence or fallback is the same node on fewer
+/// children: it returns the deciding child's status, having halted what that child
+/// preempts, or the passing status when every child in it passed.
+const CHUNK_CHILDREN: usize = 32;
+
 /// The size of every node's subtree, children before parents (ids are pre-order).
 fn subtree_sizes(layout: &Layout<'_>) -> Vec<usize> {
     let mut sizes = vec![1; layout.nodes.len()];
@@ -319,36 +329,73 @@ impl Generator<'_> {
     /// A large node below the root is moved into a method of its own and called.
     fn node(&self, id: usize) -> TokenStream {
         let rt = runtime();
-        let (vl, vo) = &self.locals;
         if id == 0 || self.sizes[id] <= SPLIT_NODES {
             return self.node_inline(id);
         }
         let body = self.node_inline(id);
-        let (bound, id_ty, gl, go) = &self.signature;
-        let method = internal("__bt_node", id);
-        // The node reads the saved Running element of its region, if the region has one.
-        let (param, arg) = match self.layout.regions[self.layout.nodes[id].region] {
-            true => {
-                let prev = self.prev(id);
-                (quote! { , #prev: #id_ty }, quote! { , #prev })
-            }
-            false => (TokenStream::new(), TokenStream::new()),
-        };
         let doc = format!(" Ticks node {id}, which is too large to inline into its parent.");
+        let call = self.split_out(
+            internal("__bt_node", id),
+            &doc,
+            quote! { #body __bt_s },
+            quote! { #rt::Status },
+            self.reads_prev(id).then(|| self.prev(id)),
+        );
+        quote! { let __bt_s = #call; }
+    }
+
+    /// Whether code in the region of node `id` may read the region's saved Running
+    /// element: only when the region has elements.
+    fn reads_prev(&self, id: usize) -> bool {
+        self.layout.regions[self.layout.nodes[id].region]
+    }
+
+    /// Moves `body`, an expression of type `ret`, into a method `name` of its own and
+    /// returns the call. The method gets the leaves and the observer, and `prev` (the
+    /// saved Running element of the caller's region) when the body may read it.
+    fn split_out(
+        &self,
+        name: proc_macro2::Ident,
+        doc: &str,
+        body: TokenStream,
+        ret: TokenStream,
+        prev: Option<proc_macro2::Ident>,
+    ) -> TokenStream {
+        let rt = runtime();
+        let (vl, vo) = &self.locals;
+        let (bound, id_ty, gl, go) = &self.signature;
+        let (param, arg) = match &prev {
+            Some(prev) => (quote! { , #prev: #id_ty }, quote! { , #prev }),
+            None => (TokenStream::new(), TokenStream::new()),
+        };
         self.methods.borrow_mut().push(quote! {
             #[doc = #doc]
             #[inline(never)]
-            fn #method<#gl: #bound, #go: #rt::Observer>(
+            fn #name<#gl: #bound, #go: #rt::Observer>(
                 &mut self,
                 #vl: &mut #gl,
                 #vo: &mut #go
                 #param
-            ) -> #rt::Status {
+            ) -> #ret {
                 #body
-                __bt_s
             }
         });
-        quote! { let __bt_s = self.#method(#vl, #vo #arg); }
+        quote! { self.#name(#vl, #vo #arg) }
+    }
+
+    /// The children of node `id` at `range` cut into at most [`CHUNK_CHILDREN`] runs of
+    /// consecutive children; each run is `CHUNK_CHILDREN` long, but the last.
+    fn chunks(range: std::ops::Range<usize>) -> Vec<std::ops::Range<usize>> {
+        // Runs of a size that makes at most CHUNK_CHILDREN of them: one level of
+        // methods per factor of CHUNK_CHILDREN in the number of children.
+        let mut size = CHUNK_CHILDREN;
+        while range.len().div_ceil(size) > CHUNK_CHILDREN {
+            size *= CHUNK_CHILDREN;
+        }
+        (range.start..range.end)
+            .step_by(size)
+            .map(|start| start..(start + size).min(range.end))
+            .collect()
     }
 
     /// The statements of node `id`, written out in place.
@@ -439,13 +486,87 @@ impl Generator<'_> {
     /// A sequence (`pass` = Success) or a fallback (`pass` = Failure): the first child
     /// that does not return `pass` decides.
     fn sequence(&self, id: usize, memory: bool, pass: &str) -> TokenStream {
+        let children = &self.layout.nodes[id].children;
+        let body = self.sequence_children(id, memory, pass, 0..children.len());
+        if children.len() == 1 {
+            return body;
+        }
+        let label = Self::label(id);
+        quote! {
+            let __bt_s = #label: {
+                #body
+                __bt_s
+            };
+        }
+    }
+
+    fn label(id: usize) -> syn::Lifetime {
+        syn::Lifetime::new(&format!("'__bt_n{id}"), proc_macro2::Span::call_site())
+    }
+
+    /// The statements that tick the children at `range` of the sequence or fallback
+    /// `id`: written out, or, for more than [`CHUNK_CHILDREN`], as calls of chunks.
+    fn sequence_children(
+        &self,
+        id: usize,
+        memory: bool,
+        pass_name: &str,
+        range: std::ops::Range<usize>,
+    ) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         let children = &self.layout.nodes[id].children;
-        let pass = status(pass);
-        let label = syn::Lifetime::new(&format!("'__bt_n{id}"), proc_macro2::Span::call_site());
+        let pass = status(pass_name);
+        let label = Self::label(id);
         let last = children.len() - 1;
+        if range.len() > CHUNK_CHILDREN {
+            let mut body = TokenStream::new();
+            for chunk in Self::chunks(range) {
+                let (start, holds_last) = (chunk.start, chunk.end == children.len());
+                let inner = self.sequence_children(id, memory, pass_name, chunk.clone());
+                // Only the node's last child is not followed by a check that may break.
+                // A chunk without it that does not break passed: each of its children
+                // passed, or was skipped by a memory node as having passed before.
+                let inner = if chunk.len() == 1 && holds_last {
+                    quote! { #inner __bt_s }
+                } else if holds_last {
+                    quote! { #label: { #inner __bt_s } }
+                } else {
+                    quote! { #label: { #inner #pass } }
+                };
+                let prev = self.reads_prev(id).then(|| self.prev(id));
+                let keep = prev.as_ref().map(|prev| quote! { let _ = #prev; });
+                let doc = format!(
+                    " Ticks children {start} to {} of node {id}, too many to inline.",
+                    chunk.end - 1
+                );
+                let call = self.split_out(
+                    internal("__bt_chunk", format!("{id}_{start}_{}", chunk.end)),
+                    &doc,
+                    quote! { #keep #inner },
+                    quote! { #rt::Status },
+                    prev,
+                );
+                body.extend(if holds_last {
+                    quote! { let __bt_s = #call; }
+                } else {
+                    quote! {
+                        let __bt_s = #call;
+                        if __bt_s != #pass {
+                            break #label __bt_s;
+                        }
+                    }
+                });
+            }
+            return body;
+        }
         let mut body = TokenStream::new();
-        for (i, &child) in children.iter().enumerate() {
+        for (i, &child) in children
+            .iter()
+            .enumerate()
+            .take(range.end)
+            .skip(range.start)
+        {
             let code = self.node(child);
             if i == last {
                 body.extend(code);
@@ -487,15 +608,7 @@ impl Generator<'_> {
                 _ => body.extend(step),
             }
         }
-        if children.len() == 1 {
-            return body;
-        }
-        quote! {
-            let __bt_s = #label: {
-                #body
-                __bt_s
-            };
-        }
+        body
     }
 
     fn parallel(&self, id: usize, threshold: usize) -> TokenStream {
@@ -503,25 +616,7 @@ impl Generator<'_> {
         let count = primitive("usize");
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
-        let mut body = TokenStream::new();
-        for (&child, &region) in slot.children.iter().zip(&slot.child_regions) {
-            if self.layout.regions[region] {
-                let (prev, field) = (internal("__bt_p", region), internal("__bt_r", region));
-                body.extend(quote! {
-                    let #prev = self.#field;
-                    self.#field = 0;
-                });
-            }
-            let code = self.node(child);
-            body.extend(quote! {
-                #code
-                match __bt_s {
-                    #rt::Status::Success => __bt_ok += 1,
-                    #rt::Status::Failure => __bt_ko += 1,
-                    #rt::Status::Running => {}
-                }
-            });
-        }
+        let body = self.parallel_children(id, 0..slot.children.len());
         let element = int(slot.element.expect("parallel nodes are elements"));
         let halt = slot
             .child_regions
@@ -549,6 +644,65 @@ impl Generator<'_> {
                 }
             };
         }
+    }
+
+    /// The statements that tick the children at `range` of the parallel `id` and count
+    /// their results into `__bt_ok` and `__bt_ko`: written out, or, for more than
+    /// [`CHUNK_CHILDREN`], as calls of chunks that return their counts.
+    fn parallel_children(&self, id: usize, range: std::ops::Range<usize>) -> TokenStream {
+        let rt = runtime();
+        let slot = &self.layout.nodes[id];
+        let mut body = TokenStream::new();
+        if range.len() > CHUNK_CHILDREN {
+            let count = primitive("usize");
+            for chunk in Self::chunks(range) {
+                let start = chunk.start;
+                let inner = self.parallel_children(id, chunk.clone());
+                let doc = format!(
+                    " Ticks children {start} to {} of node {id}, too many to inline.",
+                    chunk.end - 1
+                );
+                // Each child of a parallel has a region of its own: no `prev` to pass.
+                let call = self.split_out(
+                    internal("__bt_chunk", format!("{id}_{start}_{}", chunk.end)),
+                    &doc,
+                    quote! {
+                        let mut __bt_ok: #count = 0;
+                        let mut __bt_ko: #count = 0;
+                        #inner
+                        (__bt_ok, __bt_ko)
+                    },
+                    quote! { (#count, #count) },
+                    None,
+                );
+                body.extend(quote! {
+                    let (__bt_a, __bt_b) = #call;
+                    __bt_ok += __bt_a;
+                    __bt_ko += __bt_b;
+                });
+            }
+            return body;
+        }
+        let children = slot.children.iter().zip(&slot.child_regions);
+        for (&child, &region) in children.take(range.end).skip(range.start) {
+            if self.layout.regions[region] {
+                let (prev, field) = (internal("__bt_p", region), internal("__bt_r", region));
+                body.extend(quote! {
+                    let #prev = self.#field;
+                    self.#field = 0;
+                });
+            }
+            let code = self.node(child);
+            body.extend(quote! {
+                #code
+                match __bt_s {
+                    #rt::Status::Success => __bt_ok += 1,
+                    #rt::Status::Failure => __bt_ko += 1,
+                    #rt::Status::Running => {}
+                }
+            });
+        }
+        body
     }
 
     fn decorator(&self, id: usize, kind: Decorator) -> TokenStream {
@@ -690,5 +844,27 @@ impl Generator<'_> {
                 #body
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CHUNK_CHILDREN, Generator};
+
+    #[test]
+    fn chunks_cover_the_children_in_at_most_chunk_children_runs() {
+        for n in [CHUNK_CHILDREN + 1, 100, 1024, 1025, 5000, 40_000] {
+            let chunks = Generator::chunks(3..3 + n);
+            assert!(
+                chunks.len() <= CHUNK_CHILDREN,
+                "{n}: {} chunks",
+                chunks.len()
+            );
+            assert_eq!(chunks.first().unwrap().start, 3);
+            assert_eq!(chunks.last().unwrap().end, 3 + n);
+            assert!(chunks.windows(2).all(|w| w[0].end == w[1].start), "{n}");
+        }
+        assert_eq!(Generator::chunks(0..100).len(), 4);
+        assert_eq!(Generator::chunks(0..5000).len(), 5);
     }
 }

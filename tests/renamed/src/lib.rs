@@ -53,7 +53,7 @@ pub mod hostile {
 
 #[cfg(test)]
 mod tests {
-    use super::hostile::{Both, Door, Enter, Long, Wide};
+    use super::hostile::{Both, Door, Enter, Long, Wide, Wider};
     use bt::Status;
 
     struct Robot {
@@ -112,5 +112,16 @@ mod tests {
         assert_eq!(Long::new().tick(&mut robot), Status::Failure);
         assert_eq!(robot.steps, 0);
         assert!(Long::INFO.nodes.len() > 64);
+    }
+
+    #[test]
+    fn a_fallback_of_1100_failing_children_reaches_the_last() {
+        let mut robot = Robot {
+            pushes: 0,
+            steps: 0,
+        };
+        assert_eq!(Wider::new().tick(&mut robot), Status::Success);
+        assert_eq!(robot.steps, 1);
+        assert_eq!(Wider::INFO.nodes.len(), 1 + 1101);
     }
 }

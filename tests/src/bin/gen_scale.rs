@@ -5,7 +5,10 @@
 //! writes one throwaway crate per size under `/tmp/bt-scale` (depending on `bt-runtime`
 //! by path, all sharing one target directory so the dependencies build once) and times
 //! `cargo build` and `cargo build --release` of each, after `cargo clean -p` of it.
-//! Sizes can be given after the flags: `gen_scale --build 100 1000`.
+//! Sizes can be given after the flags: `gen_scale --build 100 1000`. With `--flat`, the
+//! tree is one root `sequence` of `fallback { c(i) a(i) }` pairs (`scale::flat_source`)
+//! instead of nested groups; run it under `/usr/bin/time -v` for the peak memory of the
+//! builds.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -15,10 +18,12 @@ use bt_tests::scale;
 
 fn main() {
     let mut build = false;
+    let mut flat = false;
     let mut sizes = Vec::new();
     for arg in std::env::args().skip(1) {
         match arg.as_str() {
             "--build" => build = true,
+            "--flat" => flat = true,
             n => sizes.push(n.parse::<usize>().expect("sizes are numbers of leaves")),
         }
     }
@@ -27,14 +32,22 @@ fn main() {
     }
     let runtime = Path::new(env!("CARGO_MANIFEST_DIR")).join("../bt-runtime");
     let runtime = runtime.canonicalize().expect("bt-runtime is beside tests/");
-    let root = PathBuf::from("/tmp/bt-scale");
+    let root = PathBuf::from(if flat {
+        "/tmp/bt-scale-flat"
+    } else {
+        "/tmp/bt-scale"
+    });
 
     println!(
         "| leaves | compile + generate | emit lines | lines per leaf | cargo build (debug) | cargo build --release |"
     );
     println!("|---:|---:|---:|---:|---:|---:|");
     for &n in &sizes {
-        let source = scale::source(n);
+        let source = if flat {
+            scale::flat_source(n / 2)
+        } else {
+            scale::source(n)
+        };
         let leaves = scale::leaf_uses(&source);
         let (expand, lines) = expansion(&source);
         let (debug, release) = if build {
