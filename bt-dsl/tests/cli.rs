@@ -76,6 +76,18 @@ fn graph_draws_or_explains() {
     let out = btc()
         .arg("graph")
         .arg(&file)
+        .args(["--format", "svg"])
+        .assert()
+        .code(0);
+    let drawn = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    assert!(
+        drawn.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""),
+        "{drawn}"
+    );
+    assert_eq!(drawn.matches("class=\"bt-node ").count(), 3, "{drawn}");
+    let out = btc()
+        .arg("graph")
+        .arg(&file)
         .args(["--tree", "Mainn"])
         .assert()
         .code(2);

@@ -13,8 +13,16 @@
 //! Children are drawn left to right in order, below their parent. With no tree named,
 //! a program with one tree draws it; with several, each is drawn as a cluster titled
 //! with its name.
+//!
+//! [`dot`] and [`mermaid`] leave the layout to Graphviz or Mermaid; [`svg`] lays the
+//! tree out itself ([`layout`]) and needs nothing installed.
 
 use std::fmt;
+
+pub mod layout;
+mod svg;
+
+pub use svg::{svg, xml_escape};
 
 use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program, Tree};

@@ -1,4 +1,4 @@
-//! `btc graph`: draws a tree as a Graphviz or Mermaid diagram.
+//! `btc graph`: draws a tree as a Graphviz or Mermaid diagram, or as SVG.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,6 +12,8 @@ pub enum GraphFormat {
     Dot,
     /// A Mermaid flowchart.
     Mermaid,
+    /// SVG, laid out by btc itself (no Graphviz needed).
+    Svg,
 }
 
 /// The arguments of `btc graph`.
@@ -39,5 +41,6 @@ pub fn main(args: GraphArgs) -> ExitCode {
     input::finish(match args.format {
         GraphFormat::Dot => bt_dsl::graph::dot(&program, args.tree.as_deref()),
         GraphFormat::Mermaid => bt_dsl::graph::mermaid(&program, args.tree.as_deref()),
+        GraphFormat::Svg => bt_dsl::graph::svg(&program, args.tree.as_deref()),
     })
 }
