@@ -5,7 +5,8 @@
 //! structure implies (cycles, unreachable children, unused leaves, naming). The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
-//! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4; [`graph`] draws
+//! them and [`view`] makes a page that steps through a trace of one.
 #![warn(missing_docs)]
 
 pub mod ast;
@@ -20,6 +21,7 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+pub mod view;
 pub mod xml;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};

@@ -45,18 +45,23 @@ fn same(a: &'static TreeInfo, b: &'static TreeInfo) -> bool {
 }
 
 /// Writes one JSON object per tick, one per line:
-/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[],"nodes":"RRFR------"}`.
 ///
 /// `ticked` lists the leaves in the order they returned, by their [`NodeInfo::name`]
-/// (arguments included); `halted` the leaves whose halt hook was called. This is the
-/// format of `btc run --json`. Halts observed between ticks (by `halt_with`) are
-/// written with the next tick.
+/// (arguments included); `halted` the leaves whose halt hook was called. `nodes` has one
+/// character per node of the root tree's [`TreeInfo`], by id: what the node returned in
+/// the tick (`S`, `F`, `R`; the last time, if it was ticked more than once), `H` for a
+/// leaf halted after it last returned, `-` for a node not ticked. This is the format of
+/// `btc run --json`. Halts observed between ticks (by `halt_with`) are written with the
+/// next tick.
 #[derive(Debug)]
 pub struct JsonLinesTrace<W: Write> {
     out: W,
     tick: u64,
     ticked: Vec<&'static str>,
     halted: Vec<&'static str>,
+    /// Every node ticked (with its status letter) or halted (`H`) since the last record.
+    events: Vec<(&'static TreeInfo, u16, u8)>,
 }
 
 impl<W: Write> JsonLinesTrace<W> {
@@ -67,6 +72,7 @@ impl<W: Write> JsonLinesTrace<W> {
             tick: 0,
             ticked: Vec::new(),
             halted: Vec::new(),
+            events: Vec::new(),
         }
     }
 
@@ -74,18 +80,42 @@ impl<W: Write> JsonLinesTrace<W> {
     pub fn into_inner(self) -> W {
         self.out
     }
+
+    /// The `nodes` field: the root tree is the one whose node 0 returned last (a
+    /// subtree's root returns before the use that ticked it).
+    fn nodes(&self) -> std::string::String {
+        let Some(&(root, _, _)) = self
+            .events
+            .iter()
+            .rev()
+            .find(|(_, id, c)| *id == 0 && *c != b'H')
+        else {
+            return std::string::String::new();
+        };
+        let mut marks = std::vec![b'-'; root.nodes.len()];
+        for &(tree, id, mark) in &self.events {
+            if same(tree, root)
+                && let Some(slot) = marks.get_mut(usize::from(id))
+            {
+                *slot = mark;
+            }
+        }
+        marks.into_iter().map(char::from).collect()
+    }
 }
 
 impl<W: Write> Observer for JsonLinesTrace<W> {
-    fn on_tick(&mut self, tree: &'static TreeInfo, id: u16, _status: Status) {
+    fn on_tick(&mut self, tree: &'static TreeInfo, id: u16, status: Status) {
         if let Some(info) = node(tree, id).filter(|info| is_leaf(info)) {
             self.ticked.push(info.name);
         }
+        self.events.push((tree, id, status.letter() as u8));
     }
 
     fn on_halt(&mut self, tree: &'static TreeInfo, id: u16) {
         self.halted
             .push(node(tree, id).map_or("?", |info| info.name));
+        self.events.push((tree, id, b'H'));
     }
 }
 
@@ -104,9 +134,12 @@ impl<W: Write> TickTrace for JsonLinesTrace<W> {
         json_list(&mut line, &self.ticked);
         line.push_str(",\"halted\":");
         json_list(&mut line, &self.halted);
-        line.push_str("}\n");
+        line.push_str(",\"nodes\":\"");
+        line.push_str(&self.nodes());
+        line.push_str("\"}\n");
         self.ticked.clear();
         self.halted.clear();
+        self.events.clear();
         self.out.write_all(line.as_bytes())
     }
 }
@@ -362,11 +395,11 @@ mod tests {
         assert_eq!(
             text,
             concat!(
-                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"halted":[]}"#,
+                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"halted":[],"nodes":"RSS-RFR"}"#,
                 "\n",
-                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"]}"#,
+                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"],"nodes":"RRFR--H"}"#,
                 "\n",
-                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"halted":[]}"#,
+                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"halted":[],"nodes":"SS"}"#,
                 "\n",
             )
         );

@@ -10,6 +10,7 @@
 //! and [`run_script`] runs one for a number of ticks, for dry runs (`btc run`) and for
 //! unit tests of trees written in the language.
 
+mod nodes;
 mod script;
 mod scripted;
 mod trace;
@@ -17,7 +18,9 @@ mod trace;
 #[cfg(test)]
 mod tests;
 
+pub use nodes::NodeStatuses;
 pub use script::{Script, ScriptError, ScriptErrorKind};
+pub(crate) use scripted::leaf_uses;
 pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
 
@@ -172,6 +175,24 @@ pub trait Observer {
     /// leaf right after its halt hook was called.
     fn halted(&mut self, node: &Node, depth: usize) {
         let _ = (node, depth);
+    }
+}
+
+/// Two observers watching one run, the first told first.
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn enter(&mut self, node: &Node, depth: usize) {
+        self.0.enter(node, depth);
+        self.1.enter(node, depth);
+    }
+
+    fn exit(&mut self, node: &Node, depth: usize, status: Status) {
+        self.0.exit(node, depth, status);
+        self.1.exit(node, depth, status);
+    }
+
+    fn halted(&mut self, node: &Node, depth: usize) {
+        self.0.halted(node, depth);
+        self.1.halted(node, depth);
     }
 }
 

@@ -4,7 +4,8 @@ use std::collections::HashMap;
 
 use super::script::canonical;
 use super::{
-    Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text,
+    Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
+    call_text,
 };
 use crate::ast::LeafKind;
 use crate::ir::{Node, Program};
@@ -21,19 +22,27 @@ pub struct TickRecord {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
+    /// Every node's status in the tick, by node id, as [`NodeStatuses`] records it;
+    /// `None` when the run did not observe the nodes.
+    pub nodes: Option<String>,
 }
 
 impl TickRecord {
-    /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+    /// The record as one line of JSON, `"nodes"` last and only when recorded:
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[],"nodes":"RRFR------"}`.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
         let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
+        let nodes = match &self.nodes {
+            // Only `S`, `F`, `R`, `H` and `-`: nothing to escape.
+            Some(nodes) => format!(r#","nodes":"{nodes}""#),
+            None => String::new(),
+        };
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}{nodes}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
@@ -216,6 +225,7 @@ impl ScriptedLeaves {
             status,
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
+            nodes: None,
         }
     }
 
@@ -289,10 +299,13 @@ pub fn run_script(
     };
     let mut leaves = ScriptedLeaves::new(program, index, script)?;
     let mut interpreter = Interpreter::new(program, index);
+    let mut nodes = NodeStatuses::new(program, index);
     let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        let status = interpreter.tick(&mut leaves);
-        records.push(leaves.take_record(tick, status));
+        let status = interpreter.tick_with(&mut leaves, &mut nodes);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(nodes.take());
+        records.push(record);
         if ticks.stops_after(status) {
             break;
         }
@@ -302,7 +315,7 @@ pub fn run_script(
 
 /// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
 /// the order of first use: the declaration and the call text.
-pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
+pub(crate) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
     fn walk(
         program: &Program,
         node: &Node,

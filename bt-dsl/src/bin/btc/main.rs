@@ -19,6 +19,7 @@ mod graph;
 mod import;
 mod input;
 mod run;
+mod view;
 
 /// The behavior-tree compiler.
 #[derive(Debug, Parser)]
@@ -44,6 +45,8 @@ enum Command {
     Export(export::ExportArgs),
     /// Reads BehaviorTree.CPP 4 XML into the language.
     Import(import::ImportArgs),
+    /// Writes an HTML page that steps through a trace of a tree.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,5 +58,6 @@ fn main() -> ExitCode {
         Command::Graph(args) => graph::main(args),
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
+        Command::View(args) => view::main(args),
     }
 }

@@ -8,7 +8,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bt_dsl::interpret::{Interpreter, Script, ScriptError, ScriptedLeaves, Ticks, Trace};
+use bt_dsl::interpret::{
+    Interpreter, NodeStatuses, Script, ScriptError, ScriptedLeaves, Ticks, Trace,
+};
 use bt_dsl::ir::Program;
 use bt_dsl::names::did_you_mean;
 
@@ -39,6 +41,9 @@ pub struct RunArgs {
     /// Print one JSON object per tick instead of the tree-shaped trace.
     #[arg(long)]
     pub json: bool,
+    /// Also write the run as a trace-viewer page (as `btc view` does).
+    #[arg(long, value_name = "VIEW.html")]
+    pub html: Option<PathBuf>,
     #[command(flatten)]
     pub color: input::Color,
 }
@@ -46,7 +51,7 @@ pub struct RunArgs {
 /// Runs `btc run`.
 pub fn main(args: RunArgs) -> ExitCode {
     match run(&args) {
-        Ok(()) => input::exit(input::OK),
+        Ok(code) => code,
         Err(Failure::Reported(failure)) => failure.into(),
         Err(Failure::Usage(message)) => {
             eprintln!("error: {message}");
@@ -69,14 +74,14 @@ impl From<input::Failure> for Failure {
     }
 }
 
-fn run(args: &RunArgs) -> Result<(), Failure> {
+fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     if input::is_stdin(&args.file) && input::is_stdin(&args.script) {
         return Err(Failure::Usage(
             "FILE and --script cannot both be `-` (standard input)".to_owned(),
         ));
     }
     let input::Compiled { source, program } = input::compile(&args.file, args.color.style())?;
-    let tree = pick_tree(&program, args.tree.as_deref(), &source.name)?;
+    let tree = pick_tree(&program, args.tree.as_deref(), &source.name).map_err(Failure::Usage)?;
 
     let script_file = input::open(&args.script)?;
     let script_errors = |errors: Vec<ScriptError>| {
@@ -98,13 +103,16 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     };
     let tree_name = &program.trees[tree].name.name;
     let mut interpreter = Interpreter::new(&program, tree);
-    let mut trace = Trace::new(&program);
+    let mut observers = (Trace::new(&program), NodeStatuses::new(&program, tree));
     let mut out = std::io::stdout().lock();
     let mut last = None;
+    let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        trace.clear();
-        let status = interpreter.tick_with(&mut leaves, &mut trace);
-        let record = leaves.take_record(tick, status);
+        observers.0.clear();
+        let status = interpreter.tick_with(&mut leaves, &mut observers);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(observers.1.take());
+        let trace = &observers.0;
         let written = if args.json {
             writeln!(out, "{}", record.to_json())
         } else {
@@ -115,9 +123,12 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
                 trace.render(2)
             )
         };
-        if written.is_err() {
+        if args.html.is_some() {
+            records.push(serde_json::from_str(&record.to_json()).expect("records are JSON"));
+        }
+        if written.is_err() && args.html.is_none() {
             // The reader went away (`btc run ... | head`): nothing more to say.
-            return Ok(());
+            return Ok(input::exit(input::OK));
         }
         last = Some(status);
         if ticks.stops_after(status) {
@@ -129,11 +140,14 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     {
         eprintln!("note: `{tree_name}` was still Running after {max} ticks");
     }
-    Ok(())
+    Ok(match &args.html {
+        Some(path) => crate::view::write(&program, tree, &source, &records, path),
+        None => input::exit(input::OK),
+    })
 }
 
-/// The tree called `wanted`, or the only tree of the program.
-fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, Failure> {
+/// The tree called `wanted`, or the only tree of the program; the error is the message.
+pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, String> {
     let names: Vec<&str> = program
         .trees
         .iter()
@@ -149,16 +163,16 @@ fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usiz
                     Some(close) => message.push_str(&format!("; did you mean `{close}`?")),
                     None => message.push_str(&format!("; its trees: {}", names.join(", "))),
                 }
-                Failure::Usage(message)
+                message
             }),
         None => match names.as_slice() {
             [_] => Ok(0),
-            [] => Err(Failure::Usage(format!("{file} has no tree to run"))),
-            _ => Err(Failure::Usage(format!(
+            [] => Err(format!("{file} has no tree")),
+            _ => Err(format!(
                 "{file} has {} trees ({}): pick one with --tree NAME",
                 names.len(),
                 names.join(", ")
-            ))),
+            )),
         },
     }
 }

@@ -1,0 +1,300 @@
+//! The trace viewer: one self-contained HTML page (`btc view`, `btc run --html`) that
+//! shows a tree, drawn by [`graph::svg`](crate::graph::svg), and steps through a
+//! JSON-lines trace of it, colouring every node by what it did in each tick.
+//!
+//! The page is [`TEMPLATE`] (HTML, CSS and JS, no network) with three things put in:
+//! the SVG, and one `<script type="application/json">` block holding the tree's nodes
+//! (by id, with kind, name, arguments and source position) and the trace's records as
+//! they were read. Whether the trace belongs to the tree is decided here, by
+//! [`mismatch`], and the page shows the answer.
+
+use serde_json::{Value, json};
+
+use crate::codegen::LineIndex;
+use crate::interpret::leaf_uses;
+use crate::ir::{Decorator, Node, Program};
+
+/// The page, with `{{TITLE}}`, `{{SVG}}` and `{{DATA}}` to fill in.
+pub const TEMPLATE: &str = include_str!("viewer.html");
+
+/// A line of a trace that is not a record.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TraceError {
+    /// The 1-based line.
+    pub line: usize,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl std::fmt::Display for TraceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
+}
+
+impl std::error::Error for TraceError {}
+
+/// The records of a JSON-lines trace (`btc run --json`, `JsonLinesTrace`), one per
+/// non-blank line. Each must be an object with a numeric `tick`; the other fields are
+/// kept as they are, so records of older and newer writers are all readable.
+pub fn read_trace(text: &str) -> Result<Vec<Value>, Vec<TraceError>> {
+    let mut records = Vec::new();
+    let mut errors = Vec::new();
+    for (index, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let error = |message: String| TraceError {
+            line: index + 1,
+            message,
+        };
+        match serde_json::from_str::<Value>(line) {
+            Ok(record) if record.get("tick").is_some_and(Value::is_u64) => records.push(record),
+            Ok(_) => errors.push(error(
+                "not a trace record: an object with a \"tick\" number".to_owned(),
+            )),
+            Err(e) => errors.push(error(format!("not JSON: {e}"))),
+        }
+    }
+    if errors.is_empty() {
+        Ok(records)
+    } else {
+        Err(errors)
+    }
+}
+
+/// The nodes of tree number `tree`, by id (depth-first pre-order, a subtree use being
+/// one node): what the page shows for each.
+fn nodes(program: &Program, tree: usize, source: &str) -> Vec<Value> {
+    fn walk(
+        program: &Program,
+        node: &Node,
+        parent: Option<usize>,
+        lines: &LineIndex<'_>,
+        out: &mut Vec<Value>,
+    ) {
+        let id = out.len();
+        let (kind, args): (&str, Vec<String>) = match node {
+            Node::Sequence { memory: false, .. } => ("sequence", vec![]),
+            Node::Sequence { memory: true, .. } => ("sequence*", vec![]),
+            Node::Fallback { memory: false, .. } => ("fallback", vec![]),
+            Node::Fallback { memory: true, .. } => ("fallback*", vec![]),
+            Node::Parallel { threshold, .. } => ("parallel", vec![threshold.to_string()]),
+            Node::Decorator { kind, .. } => match kind {
+                Decorator::Retry(n) | Decorator::Repeat(n) => ("decorator", vec![n.to_string()]),
+                _ => ("decorator", vec![]),
+            },
+            Node::Leaf { decl, args, .. } => (
+                match program.leaf(*decl).kind {
+                    crate::ast::LeafKind::Action => "action",
+                    crate::ast::LeafKind::Condition => "condition",
+                },
+                args.iter().map(|arg| arg.text.clone()).collect(),
+            ),
+            Node::Subtree { .. } => ("subtree", vec![]),
+        };
+        let (line, column) = lines.line_col(node.span().start);
+        out.push(json!({
+            "id": id,
+            "parent": parent,
+            "kind": kind,
+            "name": crate::interpret::node_label(program, node),
+            "args": args,
+            "line": line,
+            "column": column,
+        }));
+        for child in node.children() {
+            walk(program, child, Some(id), lines, out);
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        program,
+        &program.trees[tree].root,
+        None,
+        &LineIndex::new(source),
+        &mut out,
+    );
+    out
+}
+
+/// Why `records` cannot be a trace of tree number `tree`, or `None` when they can: a
+/// leaf ticked, halted or started that the tree (through its subtrees) does not use, or
+/// a `"nodes"` field of another length than the tree's node count.
+pub fn mismatch(program: &Program, tree: usize, records: &[Value]) -> Option<String> {
+    let name = &program.trees[tree].name.name;
+    if records.is_empty() {
+        return Some("the trace has no records".to_owned());
+    }
+    let uses: Vec<String> = leaf_uses(program, tree)
+        .into_iter()
+        .map(|(_, text)| text)
+        .collect();
+    let count = nodes_count(&program.trees[tree].root);
+    for record in records {
+        let tick = record.get("tick").and_then(Value::as_u64).unwrap_or(0);
+        for field in ["ticked", "halted", "started"] {
+            let names = record.get(field).and_then(Value::as_array);
+            for leaf in names.into_iter().flatten() {
+                let leaf = leaf.as_str().unwrap_or("?");
+                if !uses.iter().any(|used| used == leaf) {
+                    return Some(format!(
+                        "this trace is not of tree `{name}`: in tick {tick}, `{leaf}` is {}, and `{name}` has no such leaf",
+                        match field {
+                            "ticked" => "ticked",
+                            "halted" => "halted",
+                            _ => "started",
+                        }
+                    ));
+                }
+            }
+        }
+        if let Some(nodes) = record.get("nodes").and_then(Value::as_str)
+            && nodes.chars().count() != count
+        {
+            return Some(format!(
+                "this trace is not of tree `{name}`: tick {tick} has the statuses of {} nodes, and `{name}` has {count}",
+                nodes.chars().count()
+            ));
+        }
+    }
+    None
+}
+
+fn nodes_count(node: &Node) -> usize {
+    1 + node.children().iter().map(nodes_count).sum::<usize>()
+}
+
+/// The page for tree number `tree` of `program` (from `source`, read from `file`) and
+/// the trace `records`.
+///
+/// # Panics
+/// When `tree` is not an index into `program.trees`.
+pub fn page(program: &Program, tree: usize, source: &str, file: &str, records: &[Value]) -> String {
+    let name = &program.trees[tree].name.name;
+    let svg = crate::graph::svg(program, Some(name)).expect("the tree exists");
+    let leaves: Vec<String> = leaf_uses(program, tree)
+        .into_iter()
+        .map(|(_, text)| text)
+        .collect();
+    let data = json!({
+        "tree": name,
+        "file": file,
+        "nodes": nodes(program, tree, source),
+        "leaves": leaves,
+        "records": records,
+        "mismatch": mismatch(program, tree, records),
+    });
+    // Inside <script>, `</script>` or `<!--` in a string would end the block: `<` is
+    // written as its JSON escape, which is the same string.
+    let data = data.to_string().replace('<', "\\u003c");
+    TEMPLATE
+        .replace(
+            "{{TITLE}}",
+            &crate::graph::xml_escape(&format!("{name} — {file}")),
+        )
+        .replace("{{SVG}}", &svg)
+        .replace("{{DATA}}", &data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn program(source: &str) -> Program {
+        crate::compile(source).program.expect("compiles")
+    }
+
+    const PAPER: &str = "leaves M { condition close action approach action pick(speed: f32) }
+tree T { sequence { fallback { close approach } pick(0.5) Sub } }
+tree Sub { approach }";
+
+    #[test]
+    fn records_are_read_line_by_line_with_errors_located() {
+        let records =
+            read_trace("{\"tick\":1,\"status\":\"R\",\"ticked\":[]}\n\n{\"tick\":2}\n").unwrap();
+        assert_eq!(records.len(), 2);
+        let errors = read_trace("{\"tick\":1}\nnope\n[1]\n").unwrap_err();
+        assert_eq!(errors.len(), 2);
+        assert_eq!(errors[0].line, 2);
+        assert!(
+            errors[0].to_string().starts_with("line 2: not JSON"),
+            "{}",
+            errors[0]
+        );
+        assert_eq!(
+            errors[1].to_string(),
+            "line 3: not a trace record: an object with a \"tick\" number"
+        );
+    }
+
+    #[test]
+    fn a_trace_of_another_tree_is_told_apart() {
+        let program = program(PAPER);
+        let ok = read_trace(
+            r#"{"tick":1,"status":"R","ticked":["close","approach"],"halted":[],"nodes":"RRFR--"}
+{"tick":2,"status":"R","ticked":["close","pick(0.5)","approach"],"halted":["approach"],"nodes":"RSSHR-"}"#,
+        )
+        .unwrap();
+        assert_eq!(mismatch(&program, 0, &ok), None);
+        let other =
+            read_trace(r#"{"tick":1,"status":"R","ticked":["object_close"],"halted":[]}"#).unwrap();
+        assert_eq!(
+            mismatch(&program, 0, &other).unwrap(),
+            "this trace is not of tree `T`: in tick 1, `object_close` is ticked, and `T` has no such leaf"
+        );
+        let short =
+            read_trace(r#"{"tick":3,"status":"R","ticked":[],"halted":[],"nodes":"RR"}"#).unwrap();
+        assert_eq!(
+            mismatch(&program, 0, &short).unwrap(),
+            "this trace is not of tree `T`: tick 3 has the statuses of 2 nodes, and `T` has 6"
+        );
+        assert_eq!(
+            mismatch(&program, 0, &[]).unwrap(),
+            "the trace has no records"
+        );
+    }
+
+    #[test]
+    fn the_page_holds_the_svg_and_the_data_and_nothing_from_the_network() {
+        let program = program(PAPER);
+        let records =
+            read_trace(r#"{"tick":1,"status":"R","ticked":["close</script>"],"halted":[]}"#)
+                .unwrap();
+        let page = page(&program, 0, PAPER, "paper.bt", &records);
+        assert!(page.contains("<svg xmlns=\"http://www.w3.org/2000/svg\""));
+        assert!(!page.contains("{{"), "every slot is filled");
+        assert!(
+            !page.contains("close</script>"),
+            "the data cannot end its block"
+        );
+        assert!(!page.contains("src=\"http") && !page.contains("href=\"http"));
+        let start = page
+            .find("<script type=\"application/json\" id=\"bt-data\">")
+            .unwrap();
+        let json = &page[start..];
+        let json = &json[json.find('>').unwrap() + 1..json.find("</script>").unwrap()];
+        let data: Value = serde_json::from_str(json).unwrap();
+        assert_eq!(data["tree"], "T");
+        assert_eq!(data["nodes"].as_array().unwrap().len(), 6);
+        assert_eq!(data["nodes"][4]["name"], "pick(0.5)");
+        assert_eq!(data["nodes"][4]["args"], json!(["0.5"]));
+        assert_eq!(data["nodes"][4]["parent"], 0);
+        assert_eq!(
+            (
+                data["nodes"][4]["line"].clone(),
+                data["nodes"][4]["column"].clone()
+            ),
+            (json!(2), json!(49))
+        );
+        assert_eq!(data["records"][0]["ticked"][0], "close</script>");
+        assert!(
+            data["mismatch"]
+                .as_str()
+                .unwrap()
+                .contains("`close</script>` is ticked")
+        );
+        assert_eq!(data["leaves"], json!(["close", "approach", "pick(0.5)"]));
+    }
+}
