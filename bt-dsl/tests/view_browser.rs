@@ -1,0 +1,333 @@
+//! The trace viewer in a real browser: headless Chromium opens pages that `btc view`
+//! wrote, the page's own controls are pressed (through the URL fragment that drives
+//! them), and what the page then shows is read back from the DOM Chromium dumps.
+//!
+//! Needs `chromium` (Debian's package; `.ci/run` installs it when missing), or the
+//! browser named by `BT_CHROMIUM`. The screenshots stay under `target/tmp/`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn out_dir() -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("view_browser");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn chromium() -> PathBuf {
+    if let Some(path) = std::env::var_os("BT_CHROMIUM") {
+        return path.into();
+    }
+    for name in ["chromium", "chromium-browser", "google-chrome"] {
+        let found = std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+            .map(|dir| dir.join(name))
+            .find(|path| path.is_file());
+        if let Some(path) = found {
+            return path;
+        }
+    }
+    panic!(
+        "no headless browser: install Debian's `chromium` (`apt-get install -y chromium`, as .ci/run does) or set BT_CHROMIUM"
+    );
+}
+
+/// What Chromium made of a page: the DOM after its scripts ran, and its console lines.
+struct Opened {
+    dom: String,
+    console: Vec<String>,
+}
+
+/// Opens `url` in headless Chromium: the DOM once loaded, or a screenshot when asked.
+fn open(url: &str, name: &str, screenshot: Option<&Path>) -> Opened {
+    let profile = out_dir().join(format!("profile-{name}"));
+    let mut command = Command::new(chromium());
+    command.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--no-first-run",
+        "--enable-logging=stderr",
+        "--v=0",
+        "--window-size=1200,560",
+        "--hide-scrollbars",
+    ]);
+    command.arg(format!("--user-data-dir={}", profile.display()));
+    match screenshot {
+        Some(path) => command.arg(format!("--screenshot={}", path.display())),
+        None => command.arg("--dump-dom"),
+    };
+    let output = command.arg(url).output().expect("chromium runs");
+    assert!(
+        output.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    Opened {
+        dom: String::from_utf8_lossy(&output.stdout).into_owned(),
+        console: String::from_utf8_lossy(&output.stderr)
+            .lines()
+            .filter(|line| line.contains(":CONSOLE"))
+            .map(str::to_owned)
+            .collect(),
+    }
+}
+
+fn url(page: &Path, fragment: &str) -> String {
+    format!(
+        "file://{}#{fragment}",
+        page.canonicalize().unwrap().display()
+    )
+}
+
+/// Writes the page for `tree` and `trace` with `btc view`, run from the workspace root
+/// so that relative paths are shown as given.
+fn view(tree: &Path, trace: &Path, page: &Path) {
+    let output = Command::new(env!("CARGO_BIN_EXE_btc"))
+        .current_dir(root())
+        .arg("view")
+        .arg(tree)
+        .arg("--trace")
+        .arg(trace)
+        .arg("-o")
+        .arg(page)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// The opening tag of the element whose attributes include `marker`.
+fn tag<'d>(dom: &'d str, marker: &str) -> &'d str {
+    let at = dom
+        .find(marker)
+        .unwrap_or_else(|| panic!("no {marker} in the page"));
+    let start = dom[..at].rfind('<').unwrap();
+    let end = at + dom[at..].find('>').unwrap();
+    &dom[start..=end]
+}
+
+/// The text of the element whose opening tag includes `marker`, up to the next tag.
+fn text<'d>(dom: &'d str, marker: &str) -> &'d str {
+    let at = dom
+        .find(marker)
+        .unwrap_or_else(|| panic!("no {marker} in the page"));
+    let start = at + dom[at..].find('>').unwrap() + 1;
+    let end = start + dom[start..].find('<').unwrap();
+    &dom[start..end]
+}
+
+/// The node with `data-node="id"`: its opening tag, to read its status from.
+fn node(dom: &str, id: usize) -> &str {
+    tag(dom, &format!("data-node=\"{id}\""))
+}
+
+fn no_errors(opened: &Opened) {
+    assert!(opened.console.is_empty(), "console: {:#?}", opened.console);
+    assert_eq!(
+        text(&opened.dom, "id=\"bt-errors\""),
+        "",
+        "errors shown in the page"
+    );
+}
+
+#[test]
+fn tick_4_of_the_worked_example_shows_the_halt_of_pick_object() {
+    let page = out_dir().join("pick_and_place.html");
+    view(
+        Path::new("examples/trees/pick_and_place.bt"),
+        Path::new("examples/trees/pick_and_place.jsonl"),
+        &page,
+    );
+    // Three presses of Next from tick 1, then the same with the arrow key.
+    for (name, fragment) in [
+        ("buttons", "press=next,next,next"),
+        (
+            "keys",
+            "press=ArrowRight,ArrowRight,last,first,ArrowRight,ArrowRight,ArrowRight",
+        ),
+    ] {
+        let opened = open(&url(&page, fragment), name, None);
+        let dom = &opened.dom;
+        no_errors(&opened);
+        assert_eq!(text(dom, "id=\"bt-tick\""), "4", "{name}");
+        assert_eq!(text(dom, "id=\"bt-root\""), "Running", "{name}");
+        assert!(tag(dom, "id=\"bt-root\"").contains("st-R"));
+        // Node ids in pre-order: 0 sequence, 1 fallback, 2 object_close, 3 approach_object,
+        // 4 fallback, 5 object_picked, 6 pick_object, ...
+        assert!(
+            node(dom, 6).contains("data-status=\"halted\""),
+            "{}",
+            node(dom, 6)
+        );
+        assert!(
+            node(dom, 3).contains("data-status=\"running\""),
+            "{}",
+            node(dom, 3)
+        );
+        assert!(
+            node(dom, 3).contains("data-started=\"true\""),
+            "{}",
+            node(dom, 3)
+        );
+        assert!(
+            node(dom, 2).contains("data-status=\"failure\""),
+            "{}",
+            node(dom, 2)
+        );
+        assert!(
+            node(dom, 0).contains("data-status=\"running\""),
+            "{}",
+            node(dom, 0)
+        );
+        assert!(
+            node(dom, 7).contains("data-status=\"not-ticked\""),
+            "{}",
+            node(dom, 7)
+        );
+        // The slider moved with the buttons, and the side lists say the same in words.
+        assert!(tag(dom, "id=\"bt-slider\"").contains("aria-valuetext=\"tick 4\""));
+        assert!(dom.contains("<li>pick_object</li>"), "halted list");
+        // Not colour alone: the marks carry the status as a symbol and a word.
+        assert!(dom.contains("■ halted"));
+    }
+    // Tick 5 is different: the page follows the trace, not a fixed picture.
+    let opened = open(&url(&page, "tick=5"), "tick5", None);
+    assert_eq!(text(&opened.dom, "id=\"bt-tick\""), "5");
+    assert!(node(&opened.dom, 6).contains("data-status=\"running\""));
+
+    let shot = out_dir().join("pick_and_place_tick4.png");
+    let _ = std::fs::remove_file(&shot);
+    open(&url(&page, "press=next,next,next"), "shot", Some(&shot));
+    let png = std::fs::read(&shot).expect("the screenshot was taken");
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 10_000,
+        "{} bytes",
+        png.len()
+    );
+}
+
+#[test]
+fn a_trace_of_another_tree_says_so_in_the_page() {
+    let page = out_dir().join("mismatch.html");
+    let output = Command::new(env!("CARGO_BIN_EXE_btc"))
+        .arg("view")
+        .arg(root().join("examples/trees/robust_grasp.bt"))
+        .arg("--trace")
+        .arg(root().join("examples/trees/pick_and_place.jsonl"))
+        .arg("-o")
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("warning: this trace is not of tree"));
+    let opened = open(&url(&page, "press=next"), "mismatch", None);
+    no_errors(&opened);
+    let message = text(&opened.dom, "id=\"bt-message\"");
+    assert!(
+        message.starts_with("this trace is not of tree `"),
+        "{message}"
+    );
+    assert!(message.contains("has no such leaf"), "{message}");
+    assert!(tag(&opened.dom, "id=\"bt-message\"").contains("shown"));
+    assert!(!opened.dom.contains("data-status=\"running\""));
+}
+
+/// A script for the fifty pairs: each leaf's statuses for 1,000 ticks, from a fixed
+/// pseudo-random sequence, so that the run keeps changing.
+fn pairs_script() -> String {
+    let mut state: u32 = 12345;
+    let mut next = move || {
+        state = state.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        (state >> 16) % 10
+    };
+    let mut keys = Vec::new();
+    for i in 0..50 {
+        let conditions: Vec<&str> = (0..1000)
+            .map(|_| if next() < 6 { "\"S\"" } else { "\"F\"" })
+            .collect();
+        let actions: Vec<&str> = (0..1000)
+            .map(|_| match next() {
+                0..=4 => "\"R\"",
+                5..=8 => "\"S\"",
+                _ => "\"F\"",
+            })
+            .collect();
+        keys.push(format!("\"c{i}\": [{}]", conditions.join(",")));
+        keys.push(format!("\"a{i}\": [{}]", actions.join(",")));
+    }
+    format!("{{{}}}", keys.join(",\n"))
+}
+
+#[test]
+fn a_thousand_ticks_of_fifty_pairs_open_and_step_without_errors() {
+    let dir = out_dir();
+    let script = dir.join("pairs50.json");
+    std::fs::write(&script, pairs_script()).unwrap();
+    let tree = root().join("tests/benches/trees/pairs50.bt");
+    let page = dir.join("pairs50.html");
+    let output = Command::new(env!("CARGO_BIN_EXE_btc"))
+        .arg("run")
+        .arg(&tree)
+        .arg("--script")
+        .arg(&script)
+        .args(["--ticks", "1000", "--json", "--html"])
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let trace = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(trace.lines().count(), 1000);
+    // `btc view` of the printed trace writes the same page as `btc run --html`.
+    let trace_file = dir.join("pairs50.jsonl");
+    std::fs::write(&trace_file, &trace).unwrap();
+    let viewed = dir.join("pairs50_view.html");
+    view(&tree, &trace_file, &viewed);
+    assert_eq!(
+        std::fs::read_to_string(&viewed).unwrap(),
+        std::fs::read_to_string(&page).unwrap()
+    );
+
+    let fragment = "tick=500&press=next,next,prev,last,prev,first,play,play,ArrowRight,End,Home,zoom-in,zoom-out,fit";
+    let opened = open(&url(&page, fragment), "pairs50", None);
+    no_errors(&opened);
+    assert_eq!(text(&opened.dom, "id=\"bt-ticks\""), "1000");
+    assert_eq!(text(&opened.dom, "id=\"bt-tick\""), "1");
+    let stepped = open(
+        &url(&page, "tick=500&press=next,next,prev"),
+        "pairs50-step",
+        None,
+    );
+    no_errors(&stepped);
+    assert_eq!(text(&stepped.dom, "id=\"bt-tick\""), "501");
+    let nodes = stepped.dom.matches("class=\"bt-node ").count();
+    assert_eq!(
+        nodes,
+        1 + 50 * 3,
+        "a sequence of fifty fallbacks of two leaves"
+    );
+}
+
+#[test]
+fn the_console_check_sees_errors() {
+    // The check above can fail: a page with an error in its script is caught.
+    let page = out_dir().join("broken.html");
+    std::fs::write(
+        &page,
+        "<html><body><script>notDefined();</script></body></html>",
+    )
+    .unwrap();
+    let opened = open(&url(&page, ""), "broken", None);
+    assert_eq!(opened.console.len(), 1, "{:?}", opened.console);
+    assert!(opened.console[0].contains("notDefined"));
+}
