@@ -45,10 +45,11 @@ fn same(a: &'static TreeInfo, b: &'static TreeInfo) -> bool {
 }
 
 /// Writes one JSON object per tick, one per line:
-/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[],"nodes":"RRFR------"}`.
+/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"nodes":"RRFR------"}`.
 ///
 /// `ticked` lists the leaves in the order they returned, by their [`NodeInfo::name`]
-/// (arguments included); `halted` the leaves whose halt hook was called. `nodes` has one
+/// (arguments included); `statuses` what each of them returned (`S`, `F`, `R`), at the
+/// same index; `halted` the leaves whose halt hook was called. `nodes` has one
 /// character per node of the root tree's [`TreeInfo`], by id: what the node returned in
 /// the tick (`S`, `F`, `R`; the last time, if it was ticked more than once), `H` for a
 /// leaf halted after it last returned, `-` for a node not ticked. This is the format of
@@ -58,7 +59,8 @@ fn same(a: &'static TreeInfo, b: &'static TreeInfo) -> bool {
 pub struct JsonLinesTrace<W: Write> {
     out: W,
     tick: u64,
-    ticked: Vec<&'static str>,
+    /// The leaves ticked this tick and what each returned.
+    ticked: Vec<(&'static str, Status)>,
     halted: Vec<&'static str>,
     /// Every node ticked (with its status letter) or halted (`H`) since the last record.
     events: Vec<(&'static TreeInfo, u16, u8)>,
@@ -107,7 +109,7 @@ impl<W: Write> JsonLinesTrace<W> {
 impl<W: Write> Observer for JsonLinesTrace<W> {
     fn on_tick(&mut self, tree: &'static TreeInfo, id: u16, status: Status) {
         if let Some(info) = node(tree, id).filter(|info| is_leaf(info)) {
-            self.ticked.push(info.name);
+            self.ticked.push((info.name, status));
         }
         self.events.push((tree, id, status.letter() as u8));
     }
@@ -131,7 +133,18 @@ impl<W: Write> TickTrace for JsonLinesTrace<W> {
             self.tick,
             status.letter()
         );
-        json_list(&mut line, &self.ticked);
+        let names: Vec<&str> = self.ticked.iter().map(|&(name, _)| name).collect();
+        json_list(&mut line, &names);
+        line.push_str(",\"statuses\":[");
+        for (i, &(_, status)) in self.ticked.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            line.push('"');
+            line.push(status.letter());
+            line.push('"');
+        }
+        line.push(']');
         line.push_str(",\"halted\":");
         json_list(&mut line, &self.halted);
         line.push_str(",\"nodes\":\"");
@@ -395,11 +408,11 @@ mod tests {
         assert_eq!(
             text,
             concat!(
-                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"halted":[],"nodes":"RSS-RFR"}"#,
+                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[],"nodes":"RSS-RFR"}"#,
                 "\n",
-                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"],"nodes":"RRFR--H"}"#,
+                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"nodes":"RRFR--H"}"#,
                 "\n",
-                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"halted":[],"nodes":"SS"}"#,
+                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"statuses":["S"],"halted":[],"nodes":"SS"}"#,
                 "\n",
             )
         );

@@ -11,16 +11,22 @@
 //! unit tests of trees written in the language.
 
 mod nodes;
+// Scripts are JSON: they come with the `cli` feature.
+#[cfg(feature = "cli")]
 mod script;
+#[cfg(feature = "cli")]
 mod scripted;
 mod trace;
 
-#[cfg(test)]
+#[cfg(all(test, feature = "cli"))]
 mod tests;
 
 pub use nodes::NodeStatuses;
+#[cfg(feature = "cli")]
 pub use script::{Script, ScriptError, ScriptErrorKind};
+#[cfg(feature = "cli")]
 pub(crate) use scripted::leaf_uses;
+#[cfg(feature = "cli")]
 pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
 

@@ -15,6 +15,7 @@ mod check;
 mod emit;
 mod export;
 mod fmt;
+mod fsm;
 mod graph;
 mod import;
 mod input;
@@ -45,6 +46,8 @@ enum Command {
     Export(export::ExportArgs),
     /// Reads BehaviorTree.CPP 4 XML into the language.
     Import(import::ImportArgs),
+    /// Prints the finite-state machine equivalent to a tree, or its counts.
+    Fsm(fsm::FsmArgs),
     /// Writes an HTML page that steps through a trace of a tree.
     View(view::ViewArgs),
 }
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
         Command::Graph(args) => graph::main(args),
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
+        Command::Fsm(args) => fsm::main(args),
         Command::View(args) => view::main(args),
     }
 }

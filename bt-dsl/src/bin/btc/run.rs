@@ -146,7 +146,8 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     })
 }
 
-/// The tree called `wanted`, or the only tree of the program; the error is the message.
+/// The tree called `wanted`, or the only tree of the program; the error says why
+/// neither can be had.
 pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, String> {
     let names: Vec<&str> = program
         .trees
@@ -167,7 +168,7 @@ pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<
             }),
         None => match names.as_slice() {
             [_] => Ok(0),
-            [] => Err(format!("{file} has no tree")),
+            [] => Err(format!("{file} has no tree to run")),
             _ => Err(format!(
                 "{file} has {} trees ({}): pick one with --tree NAME",
                 names.len(),
