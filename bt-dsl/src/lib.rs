@@ -5,7 +5,7 @@
 //! structure implies (cycles, unreachable children, unused leaves, naming). The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
-//! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//! over these; [`ide`] answers an editor's questions for `btc lsp`. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
 #![warn(missing_docs)]
 
 pub mod ast;
@@ -14,6 +14,7 @@ pub mod codegen;
 pub mod diagnostic;
 pub mod format;
 pub mod graph;
+pub mod ide;
 pub mod interpret;
 pub mod ir;
 pub mod names;

@@ -1,0 +1,292 @@
+//! Completion: the names and keywords that may be written at a position.
+//!
+//! What may stand at a position is read from the text before it, not from the AST: the
+//! item being typed usually does not parse yet. The item splitter finds where that item
+//! begins, and a scan from there to the position counts the open braces and
+//! parentheses, skipping comments and literals as the grammar does.
+
+use super::hover::signature;
+use super::index::Index;
+use super::keywords::{KEYWORDS, Place};
+use crate::ast::LeafKind;
+use crate::parse::{scan, split};
+
+/// What a completion inserts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CompletionKind {
+    /// A declared condition or action.
+    Leaf(LeafKind),
+    /// A tree.
+    Tree,
+    /// A keyword, with a snippet of its construct.
+    Keyword,
+}
+
+/// One completion.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Completion {
+    /// The word shown and filtered on.
+    pub label: String,
+    /// What it is.
+    pub kind: CompletionKind,
+    /// A leaf's signature, a keyword's summary.
+    pub detail: String,
+    /// What to insert: an LSP snippet (`$1`, `${1:name}`, `$0`).
+    pub snippet: String,
+}
+
+/// What may be written at a position.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Context {
+    /// Where an item begins.
+    Item,
+    /// Where a declaration begins inside a leaves block.
+    Declaration,
+    /// Where a node begins inside the tree of this name.
+    Node(Option<String>),
+    /// Inside a comment, a literal, an argument list, or where a new name is written.
+    Nothing,
+}
+
+/// The completions valid at byte `offset` of `source`: item keywords at the top level,
+/// `condition` and `action` in the leaves block, and in a tree the control nodes and
+/// decorators, the declared leaves (with their parameters as snippet stops) and the
+/// other trees. Nothing inside comments, literals and argument lists.
+pub fn completions(source: &str, offset: usize) -> Vec<Completion> {
+    let context = context(source, offset);
+    let place = match &context {
+        Context::Item => Place::Item,
+        Context::Declaration => Place::Declaration,
+        Context::Node(_) => Place::Node,
+        Context::Nothing => return Vec::new(),
+    };
+    let mut out: Vec<Completion> = Vec::new();
+    if let Context::Node(current) = &context {
+        let index = Index::new(source);
+        for decl in index.leaf_decls() {
+            let stops: Vec<String> = decl
+                .params
+                .iter()
+                .enumerate()
+                .map(|(i, p)| format!("${{{}:{}}}", i + 1, p.name.name))
+                .collect();
+            let snippet = if stops.is_empty() {
+                decl.name.name.clone()
+            } else {
+                format!("{}({})", decl.name.name, stops.join(", "))
+            };
+            out.push(Completion {
+                label: decl.name.name.clone(),
+                kind: CompletionKind::Leaf(decl.kind),
+                detail: signature(decl),
+                snippet,
+            });
+        }
+        // A tree cannot use itself (E0115), so it is not offered inside itself.
+        for tree in index.trees() {
+            if current.as_deref() != Some(tree.name.name.as_str()) {
+                out.push(Completion {
+                    label: tree.name.name.clone(),
+                    kind: CompletionKind::Tree,
+                    detail: format!("tree {}", tree.name.name),
+                    snippet: tree.name.name.clone(),
+                });
+            }
+        }
+    }
+    out.extend(
+        KEYWORDS
+            .iter()
+            .filter(|k| k.place == place)
+            .map(|k| Completion {
+                label: k.word.to_owned(),
+                kind: CompletionKind::Keyword,
+                detail: k.summary.to_owned(),
+                snippet: k.snippet.to_owned(),
+            }),
+    );
+    out
+}
+
+/// What may be written at `offset`, from the text of the item around it.
+fn context(source: &str, offset: usize) -> Context {
+    let mut offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    // The word being typed does not count: `seq|` completes where `seq` stands.
+    let typed = source[..offset]
+        .char_indices()
+        .rev()
+        .take_while(|&(_, c)| c == '_' || c.is_alphanumeric())
+        .last()
+        .map_or(offset, |(i, _)| i);
+    let chunks = split::split(source, crate::MAX_DEPTH);
+    let Some(chunk) = chunks
+        .iter()
+        .find(|c| c.has_tokens && c.span.start <= typed && typed <= c.span.end)
+    else {
+        return Context::Item;
+    };
+    scan_to(source, chunk.span.start, typed)
+}
+
+/// Scans the item that begins at `start` up to `end`.
+fn scan_to(source: &str, start: usize, end: usize) -> Context {
+    let bytes = source.as_bytes();
+    let mut words: Vec<&str> = Vec::new();
+    let (mut braces, mut parens) = (0usize, 0usize);
+    let mut closed = false;
+    let mut i = start;
+    while i < end {
+        let b = bytes[i];
+        let next = match b {
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                source[i..].find('\n').map_or(source.len(), |n| i + n + 1)
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                scan::block_comment_end(bytes, i, usize::MAX).0
+            }
+            b'"' => scan::quoted_end(bytes, i),
+            b'\'' => scan::char_or_lifetime_end(source, i),
+            _ => i + source[i..].chars().next().map_or(1, char::len_utf8),
+        };
+        if next > end && i + 1 < next {
+            // The position is inside a comment or a literal.
+            return Context::Nothing;
+        }
+        match b {
+            b'{' => braces += 1,
+            b'}' => {
+                braces = braces.saturating_sub(1);
+                closed |= braces == 0;
+            }
+            b'(' | b'[' | b'<' => parens += 1,
+            b')' | b']' | b'>' => parens = parens.saturating_sub(1),
+            _ if b == b'_' || b.is_ascii_alphabetic() || b >= 0x80 => {
+                let word_end = source[i..]
+                    .char_indices()
+                    .find(|&(_, c)| !(c == '_' || c.is_alphanumeric()))
+                    .map_or(source.len(), |(j, _)| i + j)
+                    .min(end);
+                if word_end > i {
+                    words.push(&source[i..word_end]);
+                    i = word_end;
+                    continue;
+                }
+            }
+            _ => {}
+        }
+        i = next;
+    }
+    let item = words.iter().position(|w| matches!(*w, "tree" | "leaves"));
+    let Some(item) = item else {
+        // Nothing but a visibility (or nothing) so far.
+        return if words
+            .iter()
+            .all(|w| *w == "pub" || *w == "crate" || *w == "in" || *w == "super")
+        {
+            Context::Item
+        } else {
+            Context::Nothing
+        };
+    };
+    if closed {
+        return Context::Item;
+    }
+    if braces == 0 || parens > 0 {
+        return Context::Nothing;
+    }
+    match words[item] {
+        "leaves" if matches!(words.last(), Some(&"condition" | &"action")) => Context::Nothing,
+        "leaves" => Context::Declaration,
+        _ => Context::Node(words.get(item + 1).map(|w| (*w).to_owned())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SOURCE: &str = "leaves L {\n    condition close\n    action grasp(hand: Hand, speed: f32)\n    \n}\ntree Pick { sequence { close  } }\ntree Main { fallback { Pick gr } }\n";
+
+    fn labels(source: &str, offset: usize) -> Vec<String> {
+        completions(source, offset)
+            .into_iter()
+            .map(|c| c.label)
+            .collect()
+    }
+
+    fn after(needle: &str) -> usize {
+        SOURCE.find(needle).unwrap() + needle.len()
+    }
+
+    #[test]
+    fn in_a_tree_leaves_other_trees_and_node_keywords() {
+        let here = labels(SOURCE, after("{ close "));
+        assert!(here.contains(&"close".to_owned()) && here.contains(&"grasp".to_owned()));
+        assert!(here.contains(&"Main".to_owned()));
+        assert!(
+            !here.contains(&"Pick".to_owned()),
+            "a tree does not use itself"
+        );
+        assert!(here.contains(&"retry".to_owned()) && here.contains(&"sequence*".to_owned()));
+        assert!(!here.contains(&"tree".to_owned()) && !here.contains(&"action".to_owned()));
+        // While a word is typed, what may stand where it begins.
+        let mut typing = labels(SOURCE, after("Pick gr"));
+        let mut expected = here;
+        expected.retain(|l| l != "Main");
+        expected.push("Pick".into());
+        typing.sort();
+        expected.sort();
+        assert_eq!(typing, expected);
+    }
+
+    #[test]
+    fn a_leaf_with_parameters_completes_to_a_snippet() {
+        let grasp = completions(SOURCE, after("{ close "))
+            .into_iter()
+            .find(|c| c.label == "grasp")
+            .unwrap();
+        assert_eq!(grasp.snippet, "grasp(${1:hand}, ${2:speed})");
+        assert_eq!(grasp.detail, "action grasp(hand: Hand, speed: f32)");
+        assert_eq!(grasp.kind, CompletionKind::Leaf(LeafKind::Action));
+    }
+
+    #[test]
+    fn in_the_leaves_block_declaration_keywords() {
+        let here = labels(SOURCE, after("speed: f32)\n    "));
+        assert_eq!(here, ["condition", "action"]);
+        assert!(labels(SOURCE, after("condition ")).is_empty(), "a new name");
+        assert!(labels(SOURCE, after("hand: ")).is_empty(), "a type");
+    }
+
+    #[test]
+    fn at_the_top_level_item_keywords() {
+        assert_eq!(labels(SOURCE, SOURCE.len()), ["pub", "leaves", "tree"]);
+        assert_eq!(labels(SOURCE, 0), ["pub", "leaves", "tree"]);
+        assert_eq!(labels("pub tr", 6), ["pub", "leaves", "tree"]);
+        assert_eq!(labels(SOURCE, after("}\n")), ["pub", "leaves", "tree"]);
+    }
+
+    #[test]
+    fn nothing_in_comments_literals_arguments_and_names() {
+        let source =
+            "leaves L { action say(s: &str) }\ntree T { sequence { /* a */ say(\"x y\") // c\n } }";
+        assert!(labels(source, source.find("a */").unwrap()).is_empty());
+        assert!(labels(source, source.find("x y").unwrap() + 2).is_empty());
+        assert!(labels(source, source.find("say(").unwrap() + 4).is_empty());
+        assert!(labels(source, source.find("// c").unwrap() + 4).is_empty());
+        assert!(labels(source, source.find("T {").unwrap()).is_empty());
+        assert!(!labels(source, source.find("\n }").unwrap() + 1).is_empty());
+    }
+
+    #[test]
+    fn an_unfinished_item_still_completes() {
+        let source = "leaves L { condition c }\ntree T { sequence { fallback { ";
+        let here = labels(source, source.len());
+        assert!(here.contains(&"c".to_owned()) && here.contains(&"invert".to_owned()));
+        assert!(labels("tree T { s\u{e9}q", 14).contains(&"sequence".to_owned()));
+        assert!(labels("tree T { \u{e9}", 10).contains(&"sequence".to_owned()));
+    }
+}

@@ -1,0 +1,290 @@
+//! Hover: what a name or keyword at a position is, as Markdown.
+
+use super::index::{Index, SymbolKind, leaf_word};
+use super::keywords;
+use crate::ast::{LeafDecl, LeafKind, NodeKind, Span, TreeDef};
+
+/// What to show for a position.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Hover {
+    /// Markdown: a code block with the declaration, then what it means.
+    pub markdown: String,
+    /// The word the text is about.
+    pub span: Span,
+}
+
+/// The hover text for byte `offset` of `source`: for a leaf (its kind, parameters and
+/// doc comment), a tree (its root and doc comment), the leaves trait, or a keyword (one
+/// line of the reference). `None` anywhere else.
+pub fn hover(source: &str, offset: usize) -> Option<Hover> {
+    let index = Index::new(source);
+    if let Some(occurrence) = index.occurrence_at(offset) {
+        let markdown = match occurrence.kind {
+            SymbolKind::Leaf => {
+                let decl = index
+                    .leaf_decls()
+                    .find(|d| d.name.name == occurrence.name)?;
+                leaf_text(source, &index, decl)
+            }
+            SymbolKind::Tree => {
+                let tree = index.trees().find(|t| t.name.name == occurrence.name)?;
+                tree_text(source, &index, tree)
+            }
+            SymbolKind::Leaves => leaves_text(source, &index, &occurrence.name),
+        };
+        return Some(Hover {
+            markdown,
+            span: occurrence.span.clone(),
+        });
+    }
+    let keyword = index.keyword_at(offset)?;
+    let summary = match keywords::keyword(&keyword.word) {
+        Some(known) => known.summary.to_owned(),
+        None => match crate::names::foreign_keyword(&keyword.word) {
+            Some(ours) => format!("Not a keyword of the language: did you mean `{ours}`?"),
+            None => "Not a keyword of the language.".to_owned(),
+        },
+    };
+    Some(Hover {
+        markdown: format!("```bt\n{}\n```\n{summary}", keyword.word),
+        span: keyword.span.clone(),
+    })
+}
+
+/// The declaration as written in the canonical layout: `action grasp(hand: Hand)`.
+pub(crate) fn signature(decl: &LeafDecl) -> String {
+    let mut out = format!("{} {}", leaf_word(decl.kind), decl.name.name);
+    if !decl.params.is_empty() {
+        let params: Vec<String> = decl
+            .params
+            .iter()
+            .map(|p| format!("{}: {}", p.name.name, p.ty.text))
+            .collect();
+        out.push_str(&format!("({})", params.join(", ")));
+    }
+    out
+}
+
+fn leaf_text(source: &str, index: &Index, decl: &LeafDecl) -> String {
+    let trait_name = index
+        .occurrences
+        .iter()
+        .find(|o| o.declaration && o.kind == SymbolKind::Leaves)
+        .map_or("", |o| o.name.as_str());
+    let meaning = match decl.kind {
+        LeafKind::Condition => format!(
+            "A condition of `{trait_name}`: the method `{}` returns `bool`, Success or Failure.",
+            decl.name.name
+        ),
+        LeafKind::Action => format!(
+            "An action of `{trait_name}`: the method `{0}` returns a `Status`; `halt_{0}` is called when it is halted while Running.",
+            decl.name.name
+        ),
+    };
+    let uses = index
+        .occurrences_of(SymbolKind::Leaf, &decl.name.name)
+        .len()
+        - 1;
+    with_doc(
+        format!("```bt\n{}\n```\n{meaning} {}", signature(decl), used(uses)),
+        doc_comment(source, decl.span.start),
+    )
+}
+
+fn tree_text(source: &str, index: &Index, tree: &TreeDef) -> String {
+    let vis = tree
+        .vis
+        .as_ref()
+        .map_or(String::new(), |v| format!("{} ", v.text));
+    let root = match tree.body.as_slice() {
+        [root] => format!("Its root is {}.", describe_root(&root.kind)),
+        [] => "It has no root node yet.".to_owned(),
+        more => format!("It has {} root nodes, where one is needed.", more.len()),
+    };
+    let uses = index
+        .occurrences_of(SymbolKind::Tree, &tree.name.name)
+        .len()
+        - 1;
+    with_doc(
+        format!(
+            "```bt\n{vis}tree {}\n```\nA tree: the struct `{}`. {root} {}",
+            tree.name.name,
+            tree.name.name,
+            used(uses)
+        ),
+        doc_comment(
+            source,
+            tree.vis.as_ref().map_or(tree.span.start, |v| v.span.start),
+        ),
+    )
+}
+
+fn leaves_text(source: &str, index: &Index, name: &str) -> String {
+    let (conditions, actions) = index.leaf_decls().fold((0, 0), |(c, a), d| match d.kind {
+        LeafKind::Condition => (c + 1, a),
+        LeafKind::Action => (c, a + 1),
+    });
+    let start = index
+        .file
+        .items
+        .iter()
+        .find_map(|item| match item {
+            crate::ast::Item::Leaves(block) if block.name.name == name => Some(
+                block
+                    .vis
+                    .as_ref()
+                    .map_or(block.span.start, |v| v.span.start),
+            ),
+            _ => None,
+        })
+        .unwrap_or(0);
+    with_doc(
+        format!(
+            "```bt\nleaves {name}\n```\nThe trait `{name}` that the trees are generic over: {conditions} {}, {actions} {}.",
+            plural(conditions, "condition"),
+            plural(actions, "action"),
+        ),
+        doc_comment(source, start),
+    )
+}
+
+fn describe_root(kind: &NodeKind) -> String {
+    match kind {
+        NodeKind::Control(control) => {
+            let star = if control.star.is_some() { "*" } else { "" };
+            let n = control.children.len();
+            format!(
+                "`{}{star}` with {n} {}",
+                control.keyword.name,
+                plural(n, "child")
+            )
+        }
+        NodeKind::Decorator(decorator) => format!("`{}`", decorator.kind.keyword()),
+        NodeKind::Use(use_) => format!("`{}`", use_.name.name),
+    }
+}
+
+fn used(uses: usize) -> String {
+    match uses {
+        0 => "Not used in this file.".to_owned(),
+        1 => "Used once in this file.".to_owned(),
+        n => format!("Used {n} times in this file."),
+    }
+}
+
+fn plural(n: usize, word: &str) -> String {
+    match (n, word) {
+        (1, _) => word.to_owned(),
+        (_, "child") => "children".to_owned(),
+        _ => format!("{word}s"),
+    }
+}
+
+fn with_doc(text: String, doc: Option<String>) -> String {
+    match doc {
+        Some(doc) => format!("{text}\n\n{doc}"),
+        None => text,
+    }
+}
+
+/// The comment lines (`//` or `///`) right above the line that `start` begins, when
+/// nothing but whitespace stands before `start` on its line: the item's documentation.
+pub(crate) fn doc_comment(source: &str, start: usize) -> Option<String> {
+    let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
+    if !source[line_start..start].trim().is_empty() {
+        return None;
+    }
+    let mut lines = Vec::new();
+    for line in source[..line_start].lines().rev() {
+        let trimmed = line.trim_start();
+        let Some(text) = trimmed.strip_prefix("//") else {
+            break;
+        };
+        let text = text.strip_prefix('/').unwrap_or(text);
+        lines.push(text.strip_prefix(' ').unwrap_or(text).trim_end());
+    }
+    if lines.is_empty() {
+        return None;
+    }
+    lines.reverse();
+    Some(lines.join("\n"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SOURCE: &str = "leaves Robot {\n    // Whether the object is within reach.\n    condition object_close\n    action grasp(hand: Hand, speed: f32)\n}\n\n/// Picks it up.\ntree Pick {\n    sequence { object_close grasp(Hand::Left, 1.0) }\n}\ntree Main { fallback { Pick Pick } }\n";
+
+    fn at(word: &str, nth: usize) -> usize {
+        SOURCE.match_indices(word).nth(nth).unwrap().0 + 1
+    }
+
+    #[test]
+    fn a_leaf_use_shows_its_declaration_and_doc_comment() {
+        let hover = hover(SOURCE, at("object_close", 1)).unwrap();
+        assert!(
+            hover
+                .markdown
+                .starts_with("```bt\ncondition object_close\n```\nA condition of `Robot`"),
+            "{}",
+            hover.markdown
+        );
+        assert!(
+            hover
+                .markdown
+                .ends_with("\n\nWhether the object is within reach.")
+        );
+        assert_eq!(&SOURCE[hover.span], "object_close");
+    }
+
+    #[test]
+    fn a_leaf_declaration_shows_its_parameters() {
+        let hover = hover(SOURCE, at("grasp", 0)).unwrap();
+        assert!(
+            hover
+                .markdown
+                .contains("action grasp(hand: Hand, speed: f32)"),
+            "{}",
+            hover.markdown
+        );
+        assert!(hover.markdown.contains("`halt_grasp`"));
+        assert!(hover.markdown.contains("Used once"));
+    }
+
+    #[test]
+    fn a_tree_use_shows_its_root() {
+        let hover = hover(SOURCE, at("Pick", 1)).unwrap();
+        assert!(
+            hover
+                .markdown
+                .contains("Its root is `sequence` with 2 children."),
+            "{}",
+            hover.markdown
+        );
+        assert!(hover.markdown.contains("Used 2 times"));
+        assert!(hover.markdown.ends_with("\n\nPicks it up."));
+    }
+
+    #[test]
+    fn a_keyword_shows_one_line_of_the_reference() {
+        let hover = hover(SOURCE, at("fallback", 0)).unwrap();
+        assert!(
+            hover.markdown.contains("Reactive fallback"),
+            "{}",
+            hover.markdown
+        );
+        let hover = super::hover("tree A { selector { a } }", 10).unwrap();
+        assert!(
+            hover.markdown.contains("did you mean `fallback`?"),
+            "{}",
+            hover.markdown
+        );
+    }
+
+    #[test]
+    fn nothing_between_words() {
+        assert_eq!(hover(SOURCE, SOURCE.find("{ object_close").unwrap()), None);
+        assert_eq!(hover(SOURCE, SOURCE.len() + 10), None);
+    }
+}

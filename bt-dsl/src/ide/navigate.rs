@@ -1,0 +1,263 @@
+//! Go to definition, find references and rename: the occurrences of the symbol at a
+//! position.
+
+use std::fmt;
+
+use super::Edit;
+use super::index::{Index, SymbolKind};
+use crate::ast::{LeafKind, Span};
+use crate::names;
+
+/// Where the leaf, tree or leaves trait named at byte `offset` is declared (its name
+/// in the declaration; the first one when it is declared twice).
+pub fn definition(source: &str, offset: usize) -> Option<Span> {
+    let index = Index::new(source);
+    let occurrence = index.occurrence_at(offset)?;
+    let first = index.occurrences_of(occurrence.kind, &occurrence.name)[0];
+    first.declaration.then(|| first.span.clone())
+}
+
+/// Every place the symbol named at byte `offset` is written, in source order; its
+/// declarations only when `include_declaration`. Empty when no name is there.
+pub fn references(source: &str, offset: usize, include_declaration: bool) -> Vec<Span> {
+    let index = Index::new(source);
+    let Some(occurrence) = index.occurrence_at(offset) else {
+        return Vec::new();
+    };
+    let mut spans: Vec<Span> = index
+        .occurrences_of(occurrence.kind, &occurrence.name)
+        .into_iter()
+        .filter(|o| include_declaration || !o.declaration)
+        .map(|o| o.span.clone())
+        .collect();
+    spans.sort_by_key(|s| s.start);
+    spans
+}
+
+/// The name at byte `offset` that [`rename`] would rename, if there is one.
+pub fn rename_target(source: &str, offset: usize) -> Option<Span> {
+    Index::new(source)
+        .occurrence_at(offset)
+        .map(|o| o.span.clone())
+}
+
+/// Why a rename was refused.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RenameError {
+    /// No leaf, tree or leaves trait is named at the position.
+    NothingToRename,
+    /// The new name is not a Rust identifier.
+    NotAnIdentifier(String),
+    /// The new name is a Rust keyword, which cannot name a method or a type.
+    RustKeyword(String),
+    /// The new name is a keyword of the language.
+    Reserved(String),
+    /// Another symbol already has the new name (or an action's halt hook would).
+    Clash {
+        /// The new name.
+        name: String,
+        /// What already has it.
+        existing: String,
+    },
+}
+
+impl fmt::Display for RenameError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RenameError::NothingToRename => {
+                f.write_str("there is no leaf, tree or leaves trait to rename here")
+            }
+            RenameError::NotAnIdentifier(name) => write!(f, "`{name}` is not an identifier"),
+            RenameError::RustKeyword(name) => {
+                write!(f, "`{name}` is a Rust keyword and cannot be a name")
+            }
+            RenameError::Reserved(name) => {
+                write!(
+                    f,
+                    "`{name}` is a keyword of the language and cannot be a name"
+                )
+            }
+            RenameError::Clash { name, existing } => {
+                write!(f, "`{name}` is already the name of {existing}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for RenameError {}
+
+/// The edits that rename the symbol named at byte `offset` to `new_name` everywhere in
+/// `source`, or why that would break the source: a name that is not an identifier, a
+/// Rust keyword, a keyword of the language, or one that another leaf, tree or the
+/// leaves trait already has (an action's `halt_` hook included).
+pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, RenameError> {
+    let index = Index::new(source);
+    let occurrence = index
+        .occurrence_at(offset)
+        .ok_or(RenameError::NothingToRename)?;
+    if names::RUST_KEYWORDS.contains(&new_name) {
+        return Err(RenameError::RustKeyword(new_name.to_owned()));
+    }
+    if names::RESERVED.contains(&new_name) {
+        return Err(RenameError::Reserved(new_name.to_owned()));
+    }
+    if syn::parse_str::<syn::Ident>(new_name).is_err() {
+        return Err(RenameError::NotAnIdentifier(new_name.to_owned()));
+    }
+    let existing = (new_name != occurrence.name)
+        .then(|| clash(&index, occurrence.kind, &occurrence.name, new_name))
+        .flatten();
+    if let Some(existing) = existing {
+        return Err(RenameError::Clash {
+            name: new_name.to_owned(),
+            existing,
+        });
+    }
+    Ok(index
+        .occurrences_of(occurrence.kind, &occurrence.name)
+        .into_iter()
+        .map(|o| Edit {
+            span: o.span.clone(),
+            text: new_name.to_owned(),
+        })
+        .collect())
+}
+
+/// What already has `new_name`, described, when renaming `kind` `old` to it would make
+/// two things of one name. Leaves, trees and the trait share one namespace (E0106),
+/// and an action `x` owns the method name `halt_x` (E0103).
+fn clash(index: &Index, kind: SymbolKind, old: &str, new_name: &str) -> Option<String> {
+    if let Some(o) = index
+        .occurrences
+        .iter()
+        .find(|o| o.declaration && o.name == new_name)
+    {
+        return Some(format!("a {} declared here", o.kind.word()));
+    }
+    let action = |name: &str| {
+        index
+            .leaf_decls()
+            .any(|d| d.kind == LeafKind::Action && d.name.name == name)
+    };
+    if kind == SymbolKind::Leaf {
+        if let Some(hooked) = new_name.strip_prefix("halt_").filter(|n| action(n)) {
+            return Some(format!("the halt hook of the action `{hooked}`"));
+        }
+        let renamed_is_action = action(old);
+        let hook = format!("halt_{new_name}");
+        if renamed_is_action && index.leaf_decls().any(|d| d.name.name == hook) {
+            return Some(format!("a leaf's halt hook: `{hook}` is declared"));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SOURCE: &str = "leaves Robot { condition close action reach action halt_grab }\ntree Pick { fallback { close reach } }\ntree Main { sequence { Pick close } }\n";
+
+    fn offset(word: &str, nth: usize) -> usize {
+        SOURCE.match_indices(word).nth(nth).unwrap().0
+    }
+
+    fn texts(spans: &[Span]) -> Vec<(&str, usize)> {
+        spans
+            .iter()
+            .map(|s| (&SOURCE[s.clone()], s.start))
+            .collect()
+    }
+
+    #[test]
+    fn definition_of_a_leaf_and_a_tree() {
+        let close = definition(SOURCE, offset("close", 2) + 2).unwrap();
+        assert_eq!(close.start, offset("close", 0));
+        let pick = definition(SOURCE, offset("Pick", 1)).unwrap();
+        assert_eq!(pick.start, offset("Pick", 0));
+        assert_eq!(definition(SOURCE, offset("fallback", 0)), None);
+    }
+
+    #[test]
+    fn an_unknown_name_has_no_definition_but_its_uses_are_found() {
+        let source = "tree A { sequence { nope nope } }";
+        assert_eq!(definition(source, 21), None);
+        assert_eq!(references(source, 21, true), [20..24, 25..29]);
+    }
+
+    #[test]
+    fn references_with_and_without_the_declaration() {
+        let all = references(SOURCE, offset("close", 0), true);
+        assert_eq!(
+            texts(&all),
+            [
+                ("close", offset("close", 0)),
+                ("close", offset("close", 1)),
+                ("close", offset("close", 2))
+            ]
+        );
+        let uses = references(SOURCE, offset("close", 0), false);
+        assert_eq!(uses.len(), 2);
+        assert!(references(SOURCE, offset("sequence", 0), true).is_empty());
+    }
+
+    #[test]
+    fn rename_edits_every_occurrence() {
+        let edits = rename(SOURCE, offset("Pick", 0), "Take").unwrap();
+        let mut renamed = SOURCE.to_owned();
+        for edit in edits.iter().rev() {
+            renamed.replace_range(edit.span.clone(), &edit.text);
+        }
+        let mut sorted = edits.clone();
+        sorted.sort_by_key(|e| e.span.start);
+        assert_eq!(sorted, edits, "declaration first, then uses in order");
+        assert!(renamed.contains("tree Take {") && renamed.contains("{ Take close }"));
+        let codes = |s: &str| -> Vec<_> {
+            crate::compile(s)
+                .diagnostics
+                .iter()
+                .map(|d| d.code)
+                .collect()
+        };
+        assert_eq!(codes(&renamed), codes(SOURCE));
+    }
+
+    #[test]
+    fn rename_refuses_what_would_break_the_source() {
+        let at = offset("reach", 0);
+        assert_eq!(
+            rename(SOURCE, at, "move"),
+            Err(RenameError::RustKeyword("move".into()))
+        );
+        assert_eq!(
+            rename(SOURCE, at, "retry"),
+            Err(RenameError::Reserved("retry".into()))
+        );
+        assert_eq!(
+            rename(SOURCE, at, "two words"),
+            Err(RenameError::NotAnIdentifier("two words".into()))
+        );
+        assert!(matches!(
+            rename(SOURCE, at, "close"),
+            Err(RenameError::Clash { .. })
+        ));
+        assert!(matches!(
+            rename(SOURCE, at, "Main"),
+            Err(RenameError::Clash { .. })
+        ));
+        // `grab` would own the method `halt_grab`, which is already a leaf.
+        assert!(matches!(
+            rename(SOURCE, at, "grab"),
+            Err(RenameError::Clash { .. })
+        ));
+        assert!(matches!(
+            rename(SOURCE, offset("close", 0), "halt_reach"),
+            Err(RenameError::Clash { .. })
+        ));
+        assert_eq!(
+            rename(SOURCE, offset("{", 0), "x"),
+            Err(RenameError::NothingToRename)
+        );
+        assert_eq!(rename(SOURCE, at, "reach").unwrap().len(), 2);
+    }
+}
