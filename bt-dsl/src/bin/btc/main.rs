@@ -18,6 +18,7 @@ mod fmt;
 mod graph;
 mod import;
 mod input;
+mod lsp;
 mod run;
 
 /// The behavior-tree compiler.
@@ -44,6 +45,8 @@ enum Command {
     Export(export::ExportArgs),
     /// Reads BehaviorTree.CPP 4 XML into the language.
     Import(import::ImportArgs),
+    /// Serves editors over stdio as a language server (LSP).
+    Lsp(lsp::LspArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,5 +58,6 @@ fn main() -> ExitCode {
         Command::Graph(args) => graph::main(args),
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
+        Command::Lsp(args) => lsp::main(args),
     }
 }
