@@ -5,15 +5,25 @@
 //! structure implies (cycles, unreachable children, unused leaves, naming). The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
-//! over these; [`ide`] answers an editor's questions for `btc lsp`. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//! over these; [`ide`] answers an editor's questions for `btc lsp`. The [`xml`] module
+//! exchanges trees with BehaviorTree.CPP 4.
+//!
+//! The default feature `cli` carries what only the `btc` tool needs: the formatter,
+//! graphs, XML exchange, the editor functions, scripts and reports in JSON, and
+//! formatted `emit` output. The `bt!` macro uses the crate without it, so a crate using the macro compiles only the
+//! parser, the checker, the code generator and plain-text reports.
 #![warn(missing_docs)]
 
 pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+pub mod explore;
+#[cfg(feature = "cli")]
 pub mod format;
+#[cfg(feature = "cli")]
 pub mod graph;
+#[cfg(feature = "cli")]
 pub mod ide;
 pub mod interpret;
 pub mod ir;
@@ -21,6 +31,7 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+#[cfg(feature = "cli")]
 pub mod xml;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};

@@ -20,6 +20,7 @@ use crate::ast;
 use crate::ir::Program;
 
 pub use skeleton::skeleton;
+pub use tokens::with_runtime;
 
 /// Where generated tokens get their spans: the macro maps byte ranges of its input back
 /// to the tokens they came from; elsewhere every token gets [`Span::call_site`].
@@ -106,7 +107,7 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         .iter()
         .map(|tree| tree.name.name.as_str())
         .collect();
-    let leaves = program.leaves.as_ref().map(|block| {
+    let leaves = program.leaves.as_ref().and_then(|block| {
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls
             .iter()
@@ -146,6 +147,7 @@ pub(crate) fn allowed_lints() -> TokenStream {
 }
 
 /// The generated code for `program`, formatted as Rust source (what `btc emit` prints).
+#[cfg(feature = "cli")]
 pub fn emit(program: &Program, source: &str) -> String {
     let tokens = generate(program, source, &CallSite);
     match syn::parse2::<syn::File>(tokens.clone()) {
