@@ -109,6 +109,8 @@ pub struct TreeDef {
     pub keyword: Span,
     /// The tree's name.
     pub name: Ident,
+    /// The parameters in parentheses after the name (`tree GoTo(place: Place)`), if any.
+    pub params: Vec<Param>,
     /// The nodes of the body: exactly one when the tree is well formed.
     pub body: Vec<Node>,
     /// The braces of the body and what they hold.

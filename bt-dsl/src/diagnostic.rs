@@ -90,6 +90,8 @@ codes! {
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
+    /// A lower-case name in the arguments of a tree with parameters that names none of them.
+    UnknownParam = "E0150", Error, "unknown tree parameter";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
@@ -112,6 +114,8 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// A tree parameter that the tree's body never uses.
+    UnusedParam = "W0225", Warning, "unused tree parameter";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

@@ -9,14 +9,26 @@ use crate::ast::{Arg, Ident, LeafKind, Span, TypeText, Visibility};
 pub struct Program {
     /// The leaves block; `None` when the source declares no leaves.
     pub leaves: Option<Leaves>,
-    /// The trees, in source order; [`Node::Subtree`] indexes into this.
+    /// The trees, in source order; [`Node::Subtree`] indexes into this. After the trees
+    /// of the source come the instances of trees with parameters (see [`Tree::instance_of`]),
+    /// once the program is lowered.
     pub trees: Vec<Tree>,
 }
 
 impl Program {
-    /// The tree called `name`.
+    /// The tree called `name`, as written in the source (never an instance).
     pub fn tree(&self, name: &str) -> Option<&Tree> {
-        self.trees.iter().find(|tree| tree.name.name == name)
+        self.trees
+            .iter()
+            .find(|tree| tree.instance_of.is_none() && tree.name.name == name)
+    }
+
+    /// The trees written in the source, with their indices: every tree but the instances.
+    pub fn source_trees(&self) -> impl Iterator<Item = (usize, &Tree)> {
+        self.trees
+            .iter()
+            .enumerate()
+            .filter(|(_, tree)| tree.instance_of.is_none())
     }
 
     /// The declaration of leaf number `index`.
@@ -64,10 +76,35 @@ pub struct Tree {
     pub vis: Option<Visibility>,
     /// The struct's name.
     pub name: Ident,
+    /// The parameters: names and Rust types. A tree with parameters is a template: it
+    /// has no struct of its own, and each distinct argument list it is used with is an
+    /// instance, a tree of its own with the arguments in place of the parameters.
+    pub params: Vec<(Ident, TypeText)>,
     /// The root node.
     pub root: Node,
     /// The whole definition.
     pub span: Span,
+    /// For an instance, the index of the tree with parameters it was made from; its
+    /// arguments are those of the [`Node::Subtree`] uses that index it.
+    pub instance_of: Option<usize>,
+}
+
+impl Tree {
+    /// The index of the parameter that `arg` names, when it is one: inside a tree with
+    /// parameters, a path of one segment that names a parameter is that parameter.
+    pub fn param(&self, arg: &Arg) -> Option<usize> {
+        if arg.kind != crate::ast::ArgKind::Path {
+            return None;
+        }
+        self.params
+            .iter()
+            .position(|(name, _)| name.name == arg.text)
+    }
+
+    /// Whether this tree has parameters, so that only its instances are generated and run.
+    pub fn is_template(&self) -> bool {
+        !self.params.is_empty()
+    }
 }
 
 /// A checked node. Every variant carries the span of the node as written.
@@ -120,8 +157,11 @@ pub enum Node {
     },
     /// A use of another tree, which runs with its own state.
     Subtree {
-        /// Index into [`Program::trees`].
+        /// Index into [`Program::trees`]: the tree that runs. In a lowered program a use
+        /// with arguments outside a template indexes the instance made for them.
         tree: usize,
+        /// The arguments, one per parameter of the tree used (none for most trees).
+        args: Vec<Arg>,
         /// The node as written.
         span: Span,
     },

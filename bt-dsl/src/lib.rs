@@ -1,8 +1,9 @@
 //! The behavior-tree language: parser, checker, code generator and interpreter.
 //!
 //! Everything reads through one pipeline, [`compile`]: [`parse`] the text into a
-//! spanned [`ast`], [`resolve`] names into the checked [`ir`], and [`check`] what the
-//! structure implies (cycles, unreachable children, unused leaves, naming). The
+//! spanned [`ast`], [`resolve`] names into the checked [`ir`], [`check`] what the
+//! structure implies (cycles, unreachable children, unused leaves, naming), and
+//! [`lower`] trees with parameters into instances. The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
 //! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
@@ -16,6 +17,7 @@ pub mod format;
 pub mod graph;
 pub mod interpret;
 pub mod ir;
+pub mod lower;
 pub mod names;
 pub mod parse;
 pub mod report;
@@ -64,7 +66,7 @@ pub fn compile(source: &str) -> Compilation {
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     Compilation {
-        program: ok.then_some(resolved.program),
+        program: ok.then(|| lower::instantiate(resolved.program)),
         diagnostics,
     }
 }

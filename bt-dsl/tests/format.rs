@@ -25,11 +25,10 @@ fn strip_node(node: &mut Node) {
             zero(span);
             strip_node(child);
         }
-        Node::Leaf { args, span, .. } => {
+        Node::Leaf { args, span, .. } | Node::Subtree { args, span, .. } => {
             zero(span);
             args.iter_mut().for_each(|arg| zero(&mut arg.span));
         }
-        Node::Subtree { span, .. } => zero(span),
     }
 }
 
@@ -50,6 +49,10 @@ fn strip(mut program: Program) -> Program {
         tree.vis.iter_mut().for_each(|vis| zero(&mut vis.span));
         zero(&mut tree.name.span);
         zero(&mut tree.span);
+        for (name, ty) in &mut tree.params {
+            zero(&mut name.span);
+            zero(&mut ty.span);
+        }
         strip_node(&mut tree.root);
     }
     program

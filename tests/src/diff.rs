@@ -251,9 +251,9 @@ pub fn run_interpreted(source: &str, tree: &str, script: &Script) -> Result<Vec<
         return Err(format!("does not compile: {:?}", compilation.diagnostics));
     };
     let index = program
-        .trees
-        .iter()
-        .position(|t| t.name.name == tree)
+        .source_trees()
+        .find(|(_, t)| t.name.name == tree)
+        .map(|(index, _)| index)
         .ok_or_else(|| format!("no tree `{tree}`"))?;
     let errors = |errors: Vec<bt_dsl::interpret::ScriptError>| {
         let lines: Vec<String> = errors.iter().map(ToString::to_string).collect();

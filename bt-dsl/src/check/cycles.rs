@@ -7,7 +7,7 @@ use crate::ir::{Node, Program};
 
 /// The subtree uses in `node`, with their spans, left to right.
 fn uses(node: &Node, out: &mut Vec<(usize, crate::ast::Span)>) {
-    if let Node::Subtree { tree, span } = node {
+    if let Node::Subtree { tree, span, .. } = node {
         out.push((*tree, span.clone()));
     }
     for child in node.children() {

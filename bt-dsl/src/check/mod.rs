@@ -1,7 +1,9 @@
 //! Checks of what the resolved structure implies: recursive trees, trees too large once
-//! their subtrees are in place, unreachable children, unused leaves and naming style.
+//! their subtrees are in place, unreachable children, unused leaves and tree parameters,
+//! and naming style.
 
 mod cycles;
+mod params;
 mod reachability;
 mod size;
 mod style;
@@ -25,4 +27,7 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
         reachability::check(program, &recursive, diagnostics);
     }
     style::check(program, complete, diagnostics);
+    if complete {
+        params::check(program, diagnostics);
+    }
 }

@@ -70,7 +70,10 @@ fn describe(program: &Program, node: &Node) -> (&'static str, String) {
             };
             (kind, leaf_call_text(&decl.name.name, args))
         }
-        Node::Subtree { tree, .. } => ("Subtree", program.trees[*tree].name.name.clone()),
+        Node::Subtree { tree, args, .. } => (
+            "Subtree",
+            leaf_call_text(&program.trees[*tree].name.name, args),
+        ),
     }
 }
 

@@ -102,9 +102,8 @@ impl SpanMap for CallSite {
 /// Generates the trait for the leaves and one struct per tree.
 pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenStream {
     let trees: Vec<&str> = program
-        .trees
-        .iter()
-        .map(|tree| tree.name.name.as_str())
+        .source_trees()
+        .map(|(_, tree)| tree.name.name.as_str())
         .collect();
     let leaves = program.leaves.as_ref().map(|block| {
         let sigs: Vec<leaves::LeafSig<'_>> = block
@@ -118,7 +117,10 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
             .collect();
         leaves::leaves_trait(block.vis.as_ref(), &block.name, &sigs, &trees, spans)
     });
-    let trees = (0..program.trees.len()).map(|index| tree::tree(program, index, source, spans));
+    // A tree with parameters has no struct of its own: its instances do.
+    let trees = (0..program.trees.len())
+        .filter(|&index| !program.trees[index].is_template())
+        .map(|index| tree::tree(program, index, source, spans));
     quote! {
         #leaves
         #(#trees)*

@@ -26,7 +26,7 @@ pub(crate) fn tree(
 ) -> TokenStream {
     let tree = &program.trees[index];
     let layout = Layout::new(program, &tree.root);
-    let name = ident(&tree.name.name, spans.span(&tree.name.span));
+    let name = struct_name(program, index, spans);
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
     let Names { gl, go, vl, vo } = names(program);
@@ -55,10 +55,7 @@ pub(crate) fn tree(
     }
     for (element, subtree) in layout.subtrees() {
         let field = internal("__bt_s", element);
-        let ty = ident(
-            &program.trees[subtree].name.name,
-            proc_macro2::Span::call_site(),
-        );
+        let ty = struct_name(program, subtree, &super::CallSite);
         fields.push(quote! { #field: #ty });
         inits.push(quote! { #field: #ty::new() });
     }
@@ -192,6 +189,20 @@ pub(crate) fn tree(
                 }
             }
         };
+    }
+}
+
+/// The name of the struct generated for `program.trees[index]`: the tree's own name, or
+/// for an instance of a tree with parameters an internal name that no source can write.
+pub(crate) fn struct_name(
+    program: &Program,
+    index: usize,
+    spans: &dyn SpanMap,
+) -> proc_macro2::Ident {
+    let tree = &program.trees[index];
+    match tree.instance_of {
+        None => ident(&tree.name.name, spans.span(&tree.name.span)),
+        Some(_) => internal(&format!("__Bt{index}"), &tree.name.name),
     }
 }
 

@@ -347,9 +347,15 @@ impl Printer<'_> {
         }
         let open = self.next_token(decl.name.span.end);
         let close = self.real_end(&decl.span) - 1;
+        self.params(&decl.params, open, close);
+    }
+
+    /// A parameter list, of a leaf or a tree, whose parentheses are at `open` and `close`:
+    /// on one line when it fits, else one parameter per line.
+    fn params(&mut self, params: &[Param], open: usize, close: usize) {
         let mark = self.mark();
         self.token(open, "(", false);
-        for (i, param) in decl.params.iter().enumerate() {
+        for (i, param) in params.iter().enumerate() {
             if i > 0 {
                 self.glue(",");
             }
@@ -363,7 +369,7 @@ impl Printer<'_> {
         self.token(open, "(", false);
         self.indent += 1;
         let mut blank = Blank::No;
-        for param in &decl.params {
+        for param in params {
             self.break_before(param.span.start, blank, true);
             self.param(param, false);
             self.glue(",");
@@ -383,6 +389,11 @@ impl Printer<'_> {
     fn tree(&mut self, tree: &TreeDef) {
         self.token(tree.keyword.start, "tree", true);
         self.token(tree.name.span.start, &tree.name.name, true);
+        if !tree.params.is_empty() {
+            let open = self.next_token(tree.name.span.end);
+            let close = self.real_end(&(tree.name.span.end..tree.body_span.start)) - 1;
+            self.params(&tree.params, open, close);
+        }
         let open = tree.body_span.start;
         let close = self.real_end(&tree.body_span) - 1;
         self.token(open, "{", true);

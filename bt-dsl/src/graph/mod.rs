@@ -83,15 +83,19 @@ struct Cluster<'p> {
 fn diagram<'p>(program: &'p Program, tree: Option<&str>) -> Result<Diagram<'p>, GraphError> {
     let trees: Vec<&Tree> = match tree {
         Some(name) => vec![program.tree(name).ok_or_else(|| {
-            let names = program.trees.iter().map(|t| t.name.name.as_str());
+            let names = program.source_trees().map(|(_, t)| t.name.name.as_str());
             GraphError::UnknownTree {
                 name: name.to_owned(),
                 suggestion: crate::names::did_you_mean(name, names).map(str::to_owned),
-                trees: program.trees.iter().map(|t| t.name.name.clone()).collect(),
+                trees: program
+                    .source_trees()
+                    .map(|(_, t)| t.name.name.clone())
+                    .collect(),
             }
         })?],
         None if program.trees.is_empty() => return Err(GraphError::NoTrees),
-        None => program.trees.iter().collect(),
+        // The trees as written: instances are their templates with the arguments in place.
+        None => program.source_trees().map(|(_, t)| t).collect(),
     };
     let mut next_id = 0;
     let clusters = trees
@@ -153,7 +157,10 @@ fn label(program: &Program, node: &Node) -> (String, Shape) {
             };
             (text, shape)
         }
-        Node::Subtree { tree, .. } => (program.trees[*tree].name.name.clone(), Shape::Subtree),
+        Node::Subtree { tree, args, .. } => (
+            crate::interpret::call_text(&program.trees[*tree].name.name, args),
+            Shape::Subtree,
+        ),
     }
 }
 

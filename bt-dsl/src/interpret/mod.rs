@@ -131,7 +131,7 @@ pub fn node_label(program: &Program, node: &Node) -> String {
             Decorator::Repeat(n) => format!("repeat({n})"),
         },
         Node::Leaf { decl, args, .. } => call_text(&program.leaf(*decl).name.name, args),
-        Node::Subtree { tree, .. } => program.trees[*tree].name.name.clone(),
+        Node::Subtree { tree, args, .. } => call_text(&program.trees[*tree].name.name, args),
     }
 }
 

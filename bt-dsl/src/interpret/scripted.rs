@@ -275,10 +275,17 @@ pub fn run_script(
     script: &Script,
     ticks: Ticks,
 ) -> Result<Vec<TickRecord>, Vec<ScriptError>> {
-    let Some(index) = program.trees.iter().position(|t| t.name.name == tree) else {
-        let mut message = format!("there is no tree `{tree}`");
-        if let Some(close) = did_you_mean(tree, program.trees.iter().map(|t| t.name.name.as_str()))
-        {
+    let Some(index) = program
+        .source_trees()
+        .find(|(_, t)| t.name.name == tree && !t.is_template())
+        .map(|(index, _)| index)
+    else {
+        let mut message = match program.tree(tree) {
+            Some(_) => format!("the tree `{tree}` has parameters: run a tree that uses it"),
+            None => format!("there is no tree `{tree}`"),
+        };
+        let names = program.source_trees().map(|(_, t)| t.name.name.as_str());
+        if let Some(close) = did_you_mean(tree, names).filter(|_| program.tree(tree).is_none()) {
             message.push_str(&format!("; did you mean `{close}`?"));
         }
         return Err(vec![ScriptError::new(

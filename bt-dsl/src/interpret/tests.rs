@@ -51,8 +51,10 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
             .map(|(name, root)| ir::Tree {
                 vis: None,
                 name: ident(name),
+                params: Vec::new(),
                 root,
                 span: 0..0,
+                instance_of: None,
             })
             .collect(),
     }
@@ -128,7 +130,11 @@ fn dec(kind: Decorator, child: Node) -> Node {
 }
 
 fn sub(tree: usize) -> Node {
-    Node::Subtree { tree, span: 0..0 }
+    Node::Subtree {
+        tree,
+        args: Vec::new(),
+        span: 0..0,
+    }
 }
 
 /// One line per tick: `leaf:S leaf:R halt:leaf => R`.

@@ -168,7 +168,16 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let keyword = self.span(&inner.next().expect("kw_tree"));
         let name = self.ident(inner.next().expect("ident"));
-        let body_pair = inner.next().expect("tree_body");
+        let mut body_pair = inner.next().expect("tree_body");
+        let mut params = Vec::new();
+        if body_pair.as_rule() == Rule::params {
+            params = body_pair
+                .into_inner()
+                .filter(|p| p.as_rule() == Rule::param)
+                .map(|p| self.param(p))
+                .collect();
+            body_pair = inner.next().expect("tree_body");
+        }
         let body_span = self.span(&body_pair);
         let mut body = Vec::new();
         for node in body_pair.into_inner().filter(|p| p.as_rule() == Rule::node) {
@@ -178,6 +187,7 @@ impl Builder<'_> {
             vis,
             keyword,
             name,
+            params,
             body,
             body_span,
             span,

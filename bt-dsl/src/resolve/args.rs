@@ -7,7 +7,6 @@
 
 use crate::ast::{Arg, ArgKind, Ident, TypeText};
 use crate::diagnostic::{Code, Diagnostic};
-use crate::ir::LeafDecl;
 
 /// The primitive types an argument literal can be checked against.
 enum Primitive {
@@ -175,8 +174,9 @@ pub fn check_literal(arg: &Arg) -> Option<Diagnostic> {
     )
 }
 
-/// A diagnostic when the literal `arg` cannot be a value of `param`'s type.
-pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, decl: &LeafDecl) -> Option<Diagnostic> {
+/// A diagnostic when the literal `arg` cannot be a value of `param`'s type, a parameter
+/// of the leaf or tree `owner`.
+pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, owner: &str) -> Option<Diagnostic> {
     let primitive = primitive(&ty.text)?;
     let reason = fits(arg, &ty.text, &primitive).err()?;
     Some(
@@ -184,7 +184,7 @@ pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, decl: &LeafDecl) -> Option
             Code::ArgumentType,
             format!(
                 "`{}` does not fit the parameter `{}: {}` of `{}`",
-                arg.text, param.name, ty.text, decl.name.name
+                arg.text, param.name, ty.text, owner
             ),
             arg.span.clone(),
             format!("{} here", describe(arg)),

@@ -26,21 +26,35 @@ pub struct Resolved {
 pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     let leaves = leaves(file, diagnostics);
     let (trees, kept) = tree_names(file, leaves.as_ref(), diagnostics);
-    let scope = nodes::Scope {
-        leaves: leaves.as_ref(),
-        trees: &trees,
-        unparsed: &file.unparsed_names,
-    };
+    // Every tree's parameters first: a use may come before the tree it uses.
+    let tree_params: Vec<_> = kept
+        .iter()
+        .map(|def| {
+            (
+                def.name.clone(),
+                params(&def.name, &def.params, diagnostics),
+            )
+        })
+        .collect();
     let mut program_trees = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
-    for def in kept {
+    for (def, (_, params)) in kept.iter().zip(&tree_params) {
         check_visibility(def.vis.as_ref(), diagnostics);
+        let scope = nodes::Scope {
+            leaves: leaves.as_ref(),
+            trees: &trees,
+            unparsed: &file.unparsed_names,
+            tree_params: &tree_params,
+            params,
+        };
         let root = root(def, &scope, diagnostics);
         program_trees.push(ir::Tree {
             vis: def.vis.clone(),
             name: def.name.clone(),
+            params: params.clone(),
             root,
             span: def.span.clone(),
+            instance_of: None,
         });
     }
     Resolved {
@@ -107,7 +121,7 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
                 continue;
             }
             check_not_keyword(&decl.name, "a leaf", diagnostics);
-            let params = params(decl, diagnostics);
+            let params = params(&decl.name, &decl.params, diagnostics);
             by_name.insert(&decl.name.name, decls.len());
             decls.push(ir::LeafDecl {
                 kind: decl.kind,
@@ -147,16 +161,21 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
     })
 }
 
-fn params(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Vec<(Ident, ast::TypeText)> {
+/// The parameters of the leaf or tree `owner`, each checked.
+fn params(
+    owner: &Ident,
+    params: &[ast::Param],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<(Ident, ast::TypeText)> {
     let mut out: Vec<(Ident, ast::TypeText)> = Vec::new();
-    for param in &decl.params {
+    for param in params {
         if let Some((first, _)) = out.iter().find(|(name, _)| name.name == param.name.name) {
             diagnostics.push(
                 Diagnostic::new(
                     Code::DuplicateParam,
                     format!(
                         "`{}` has two parameters named `{}`",
-                        decl.name.name, param.name.name
+                        owner.name, param.name.name
                     ),
                     param.name.span.clone(),
                     "used again here",

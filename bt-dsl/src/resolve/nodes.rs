@@ -15,6 +15,10 @@ pub struct Scope<'a> {
     pub trees: &'a HashMap<&'a str, usize>,
     /// Names declared by items that failed to parse.
     pub unparsed: &'a [String],
+    /// Each tree's name and parameters, by its index in the program.
+    pub tree_params: &'a [(ast::Ident, Vec<(ast::Ident, ast::TypeText)>)],
+    /// The parameters of the tree being resolved.
+    pub params: &'a [(ast::Ident, ast::TypeText)],
 }
 
 impl Scope<'_> {
@@ -24,6 +28,40 @@ impl Scope<'_> {
             .iter()
             .enumerate()
             .find(|(_, decl)| decl.name.name == name)
+    }
+
+    /// Inside a tree with parameters, a one-segment path in lower case that names no
+    /// parameter is a misspelt parameter: Rust constants and variants are capitalised,
+    /// and without this rustc would report a missing value deep in the generated code.
+    fn check_params(&self, args: &[ast::Arg], diagnostics: &mut Vec<Diagnostic>) {
+        if self.params.is_empty() {
+            return;
+        }
+        let names = || self.params.iter().map(|(name, _)| name.name.as_str());
+        for arg in args {
+            let lower = arg.text.starts_with(|c: char| c.is_lowercase() || c == '_');
+            if arg.kind != ArgKind::Path
+                || arg.text.contains("::")
+                || !lower
+                || names().any(|name| name == arg.text)
+            {
+                continue;
+            }
+            let diagnostic = Diagnostic::new(
+                Code::UnknownParam,
+                format!("this tree has no parameter `{}`", arg.text),
+                arg.span.clone(),
+                "not a parameter",
+            );
+            let list = names()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            diagnostics.push(match names::did_you_mean(&arg.text, names()) {
+                Some(close) => diagnostic.with_help(format!("did you mean `{close}`?")),
+                None => diagnostic.with_help(format!("the parameters are {list}")),
+            });
+        }
     }
 
     /// Resolves `node`; `None` when it cannot be (already reported).
@@ -283,37 +321,24 @@ impl Scope<'_> {
     ) -> Option<ir::Node> {
         let name = use_.name.name.as_str();
         if let Some((index, decl)) = self.leaf(name) {
-            let given = use_.args.as_ref().map_or(&[][..], |args| &args.items[..]);
-            if given.len() != decl.params.len() {
-                diagnostics.push(argument_count(use_, decl));
-                return None;
-            }
-            let mut ok = true;
-            for (arg, (param, ty)) in given.iter().zip(&decl.params) {
-                if let Some(diagnostic) = super::args::check_literal(arg)
-                    .or_else(|| super::args::check(arg, param, ty, decl))
-                {
-                    diagnostics.push(diagnostic);
-                    ok = false;
-                }
-            }
-            return ok.then(|| ir::Node::Leaf {
+            let args = Signature::leaf(decl).args(use_, diagnostics)?;
+            self.check_params(&args, diagnostics);
+            return Some(ir::Node::Leaf {
                 decl: index,
-                args: given.to_vec(),
+                args,
                 span,
             });
         }
         if let Some(&tree) = self.trees.get(name) {
-            if let Some(args) = &use_.args {
-                diagnostics.push(
-                    unexpected_arguments(args, &format!("the tree `{name}` takes no arguments"))
-                        .with_help(
-                            "trees have no parameters; declare a leaf with parameters instead",
-                        ),
-                );
-                return None;
-            }
-            return Some(ir::Node::Subtree { tree, span });
+            let (tree_name, params) = &self.tree_params[tree];
+            let signature = Signature {
+                kind: "tree",
+                name: tree_name,
+                params,
+            };
+            let args = signature.args(use_, diagnostics)?;
+            self.check_params(&args, diagnostics);
+            return Some(ir::Node::Subtree { tree, args, span });
         }
         // A name declared in an item with a syntax error is not unknown, only unchecked.
         if !self.unparsed.iter().any(|unparsed| unparsed == name) {
@@ -444,46 +469,78 @@ fn unexpected_arguments(args: &ast::Args, message: &str) -> Diagnostic {
     )
 }
 
-fn argument_count(use_: &ast::Use, decl: &ir::LeafDecl) -> Diagnostic {
-    let given = use_.args.as_ref().map_or(0, |args| args.items.len());
-    let expected = decl.params.len();
-    let plural = |n: usize| if n == 1 { "argument" } else { "arguments" };
-    let span = use_
-        .args
-        .as_ref()
-        .map_or(use_.name.span.clone(), |args| args.span.clone());
-    let signature = decl
-        .params
-        .iter()
-        .map(|(name, ty)| format!("{}: {}", name.name, ty.text))
-        .collect::<Vec<_>>()
-        .join(", ");
-    let kind = match decl.kind {
-        LeafKind::Condition => "condition",
-        LeafKind::Action => "action",
-    };
-    let help = if expected == 0 {
-        format!(
-            "`{}` takes no arguments: write `{}`",
-            decl.name.name, decl.name.name
+/// The declaration a use's arguments are checked against: a leaf's or a tree's.
+struct Signature<'a> {
+    /// `action`, `condition` or `tree`.
+    kind: &'static str,
+    name: &'a ast::Ident,
+    params: &'a [(ast::Ident, ast::TypeText)],
+}
+
+impl<'a> Signature<'a> {
+    fn leaf(decl: &'a ir::LeafDecl) -> Self {
+        let kind = match decl.kind {
+            LeafKind::Condition => "condition",
+            LeafKind::Action => "action",
+        };
+        Signature {
+            kind,
+            name: &decl.name,
+            params: &decl.params,
+        }
+    }
+
+    /// The arguments of `use_` checked against the parameters: their number, and each
+    /// literal against its parameter's type; `None` when any is wrong (reported).
+    fn args(&self, use_: &ast::Use, diagnostics: &mut Vec<Diagnostic>) -> Option<Vec<ast::Arg>> {
+        let given = use_.args.as_ref().map_or(&[][..], |args| &args.items[..]);
+        if given.len() != self.params.len() {
+            diagnostics.push(self.argument_count(use_));
+            return None;
+        }
+        let mut ok = true;
+        for (arg, (param, ty)) in given.iter().zip(self.params) {
+            if let Some(diagnostic) = super::args::check_literal(arg)
+                .or_else(|| super::args::check(arg, param, ty, &self.name.name))
+            {
+                diagnostics.push(diagnostic);
+                ok = false;
+            }
+        }
+        ok.then(|| given.to_vec())
+    }
+
+    fn argument_count(&self, use_: &ast::Use) -> Diagnostic {
+        let given = use_.args.as_ref().map_or(0, |args| args.items.len());
+        let expected = self.params.len();
+        let plural = |n: usize| if n == 1 { "argument" } else { "arguments" };
+        let span = use_
+            .args
+            .as_ref()
+            .map_or(use_.name.span.clone(), |args| args.span.clone());
+        let signature = self
+            .params
+            .iter()
+            .map(|(name, ty)| format!("{}: {}", name.name, ty.text))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let name = &self.name.name;
+        let help = if expected == 0 {
+            format!("`{name}` takes no arguments: write `{name}`")
+        } else {
+            format!("the declaration is `{} {name}({signature})`", self.kind)
+        };
+        Diagnostic::new(
+            Code::ArgumentCount,
+            format!(
+                "`{name}` takes {expected} {} but {given} {} given",
+                plural(expected),
+                if given == 1 { "was" } else { "were" }
+            ),
+            span,
+            format!("{given} {}", plural(given)),
         )
-    } else {
-        format!(
-            "the declaration is `{kind} {}({signature})`",
-            decl.name.name
-        )
-    };
-    Diagnostic::new(
-        Code::ArgumentCount,
-        format!(
-            "`{}` takes {expected} {} but {given} {} given",
-            decl.name.name,
-            plural(expected),
-            if given == 1 { "was" } else { "were" }
-        ),
-        span,
-        format!("{given} {}", plural(given)),
-    )
-    .with_label(decl.name.span.clone(), "declared here")
-    .with_help(help)
+        .with_label(self.name.span.clone(), "declared here")
+        .with_help(help)
+    }
 }

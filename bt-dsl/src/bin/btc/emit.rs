@@ -47,9 +47,8 @@ pub fn main(args: EmitArgs) -> ExitCode {
             Some(program) => program,
             None => {
                 let names: Vec<&str> = program
-                    .trees
-                    .iter()
-                    .map(|tree| tree.name.name.as_str())
+                    .source_trees()
+                    .map(|(_, tree)| tree.name.name.as_str())
                     .collect();
                 let known = if names.is_empty() {
                     "it has none".to_owned()
@@ -71,9 +70,9 @@ pub fn main(args: EmitArgs) -> ExitCode {
 /// `program` cut down to the tree `name` and the trees it uses, in source order.
 fn only(program: &Program, name: &str) -> Option<Program> {
     let root = program
-        .trees
-        .iter()
-        .position(|tree| tree.name.name == name)?;
+        .source_trees()
+        .find(|(_, tree)| tree.name.name == name)?
+        .0;
     let mut keep = BTreeSet::new();
     let mut pending = vec![root];
     while let Some(index) = pending.pop() {
@@ -81,6 +80,7 @@ fn only(program: &Program, name: &str) -> Option<Program> {
             let mut uses = Vec::new();
             subtrees(&program.trees[index].root, &mut uses);
             pending.extend(uses);
+            pending.extend(program.trees[index].instance_of);
         }
     }
     // Subtree nodes index into `trees`, so they are renumbered for the shorter list.
@@ -93,6 +93,7 @@ fn only(program: &Program, name: &str) -> Option<Program> {
         .map(|&i| {
             let mut tree = program.trees[i].clone();
             renumber_subtrees(&mut tree.root, &renumber);
+            tree.instance_of = tree.instance_of.and_then(|template| renumber[template]);
             tree
         })
         .collect();

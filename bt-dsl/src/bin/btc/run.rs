@@ -134,15 +134,26 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
 
 /// The tree called `wanted`, or the only tree of the program.
 fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, Failure> {
-    let names: Vec<&str> = program
-        .trees
-        .iter()
-        .map(|tree| tree.name.name.as_str())
-        .collect();
+    // A tree with parameters runs only as the uses that give it arguments.
+    let (indices, names): (Vec<usize>, Vec<&str>) = program
+        .source_trees()
+        .filter(|(_, tree)| !tree.is_template())
+        .map(|(index, tree)| (index, tree.name.name.as_str()))
+        .unzip();
+    if let Some(template) = wanted
+        .and_then(|wanted| program.tree(wanted))
+        .filter(|tree| tree.is_template())
+    {
+        return Err(Failure::Usage(format!(
+            "the tree `{}` has parameters: run a tree that uses it with arguments",
+            template.name.name
+        )));
+    }
     match wanted {
         Some(wanted) => names
             .iter()
             .position(|name| *name == wanted)
+            .map(|position| indices[position])
             .ok_or_else(|| {
                 let mut message = format!("{file} has no tree `{wanted}`");
                 match did_you_mean(wanted, names.iter().copied()) {
@@ -151,8 +162,8 @@ fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usiz
                 }
                 Failure::Usage(message)
             }),
-        None => match names.as_slice() {
-            [_] => Ok(0),
+        None => match indices.as_slice() {
+            [index] => Ok(*index),
             [] => Err(Failure::Usage(format!("{file} has no tree to run"))),
             _ => Err(Failure::Usage(format!(
                 "{file} has {} trees ({}): pick one with --tree NAME",
