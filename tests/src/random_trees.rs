@@ -239,14 +239,22 @@ pub fn cases() -> Vec<CaseSpec> {
 struct Uses {
     /// Script key and whether it is a condition, in order of first use.
     keys: Vec<(String, bool)>,
-    /// The subtrees used, by index among the case's subtrees.
-    subtrees: BTreeSet<usize>,
+    /// The subtrees used, by index among the case's subtrees, with the argument of each
+    /// use of a subtree with a parameter (`p` when it passes its own parameter on).
+    subtrees: BTreeSet<(usize, Option<String>)>,
 }
+
+/// The parameter a subtree may take, and what the uses pass it: the values of the
+/// leaves' `i32` parameters, which a tree with the parameter may pass `p` to instead.
+const TREE_PARAM: &str = "p: i32";
+const TREE_ARGS: &[&str] = &["-2", "0", "5"];
 
 struct TreeGen<'r> {
     rng: &'r mut Rng,
-    /// The subtrees this tree may use.
-    subtrees: Vec<String>,
+    /// The subtrees this tree may use, each with whether it takes the parameter.
+    subtrees: Vec<(String, bool)>,
+    /// Whether this tree takes the parameter `p`.
+    param: bool,
     /// How many more leaves (and subtree uses) the tree may get.
     budget: usize,
     uses: Uses,
@@ -263,9 +271,16 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
         let name = format!("{tree}Sub{k}");
         let depth = 2 + rng.below(2);
         let budget = 2 + rng.below(5);
-        let (body, used) = tree_body(rng, &names, depth, budget);
-        let _ = writeln!(text, "tree {name} {{ {body} }}");
-        names.push(name);
+        let param = rng.chance(1, 2);
+        let (body, used) = tree_body(rng, &names, param, depth, budget);
+        // A parameter the body happens not to use is declared all the same (W0225).
+        let params = if param {
+            format!("({TREE_PARAM})")
+        } else {
+            String::new()
+        };
+        let _ = writeln!(text, "tree {name}{params} {{ {body} }}");
+        names.push((name, param));
         uses.push(used);
     }
     // Every sixteenth tree is large, so that the code generator splits some of its nodes
@@ -275,22 +290,32 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
     } else {
         (MAX_DEPTH, 6 + rng.below(12))
     };
-    let (body, used) = tree_body(rng, &names, depth, budget);
+    let (body, used) = tree_body(rng, &names, false, depth, budget);
     let _ = writeln!(text, "pub tree {tree} {{ {body} }}");
 
-    // The keys of every leaf use the tree reaches, through its subtrees.
+    // The keys of every leaf use the tree reaches, through its subtrees, with each
+    // subtree's argument in place of `p`: the call texts the uses tick.
     let mut keys: Vec<(String, bool)> = Vec::new();
-    let mut pending: Vec<&Uses> = vec![&used];
+    let mut pending: Vec<(&Uses, Option<String>)> = vec![(&used, None)];
     let mut seen = BTreeSet::new();
-    while let Some(u) = pending.pop() {
-        for key in &u.keys {
-            if !keys.contains(key) {
-                keys.push(key.clone());
+    while let Some((u, arg)) = pending.pop() {
+        let bind = |text: &str| match &arg {
+            Some(arg) => text.replace("(p)", &format!("({arg})")),
+            None => text.to_owned(),
+        };
+        for (key, condition) in &u.keys {
+            let key = (bind(key), *condition);
+            if !keys.contains(&key) {
+                keys.push(key);
             }
         }
-        for &s in &u.subtrees {
-            if seen.insert(s) {
-                pending.push(&uses[s]);
+        for (s, sub_arg) in &u.subtrees {
+            let sub_arg = sub_arg.as_ref().map(|a| match (a.as_str(), &arg) {
+                ("p", Some(outer)) => outer.clone(),
+                _ => a.clone(),
+            });
+            if seen.insert((*s, sub_arg.clone())) {
+                pending.push((&uses[*s], sub_arg));
             }
         }
     }
@@ -303,10 +328,17 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
 }
 
 /// A root node (never a bare leaf) of at most `depth` levels and about `budget` leaves.
-fn tree_body(rng: &mut Rng, subtrees: &[String], depth: usize, budget: usize) -> (String, Uses) {
+fn tree_body(
+    rng: &mut Rng,
+    subtrees: &[(String, bool)],
+    param: bool,
+    depth: usize,
+    budget: usize,
+) -> (String, Uses) {
     let mut generator = TreeGen {
         rng,
         subtrees: subtrees.to_vec(),
+        param,
         budget,
         uses: Uses::default(),
     };
@@ -362,8 +394,14 @@ impl TreeGen<'_> {
         self.budget = self.budget.saturating_sub(1);
         if !self.subtrees.is_empty() && self.rng.chance(1, 4) {
             let k = self.rng.below(self.subtrees.len());
-            self.uses.subtrees.insert(k);
-            return self.subtrees[k].clone();
+            let (name, takes_param) = self.subtrees[k].clone();
+            if !takes_param {
+                self.uses.subtrees.insert((k, None));
+                return name;
+            }
+            let arg = self.int_arg(TREE_ARGS);
+            self.uses.subtrees.insert((k, Some(arg.to_owned())));
+            return format!("{name}({arg})");
         }
         let decl = LEAVES[self.rng.below(LEAVES.len())];
         let text = if decl.params.is_empty() {
@@ -372,7 +410,10 @@ impl TreeGen<'_> {
             let args: Vec<&str> = decl
                 .params
                 .iter()
-                .map(|(_, _, values)| values[self.rng.below(values.len())])
+                .map(|(_, ty, values)| match *ty {
+                    "i32" => self.int_arg(values),
+                    _ => values[self.rng.below(values.len())],
+                })
                 .collect();
             format!("{}({})", decl.name, args.join(", "))
         };
@@ -381,6 +422,17 @@ impl TreeGen<'_> {
             self.uses.keys.push(key);
         }
         text
+    }
+}
+
+impl TreeGen<'_> {
+    /// An argument for an `i32` parameter: one of `values`, or the tree's own parameter.
+    fn int_arg(&mut self, values: &[&'static str]) -> &'static str {
+        if self.param && self.rng.chance(1, 2) {
+            "p"
+        } else {
+            values[self.rng.below(values.len())]
+        }
     }
 }
 

@@ -100,10 +100,14 @@ fn cover(
                 (bt_dsl::ast::LeafKind::Action, false) => "action with arguments",
             }
         }
-        Node::Subtree { tree, .. } => {
+        Node::Subtree { tree, args, .. } => {
             *uses.entry(*tree).or_default() += 1;
             cover(program, &program.trees[*tree].root, depth + 1, cov, uses);
-            "subtree use"
+            if args.is_empty() {
+                "subtree use"
+            } else {
+                "subtree use with arguments"
+            }
         }
     };
     *cov.kinds.entry(kind).or_default() += 1;
@@ -163,6 +167,7 @@ fn the_cases_cover_every_node_kind() {
         "action",
         "action with arguments",
         "subtree use",
+        "subtree use with arguments",
     ] {
         let n = cov.kinds.get(kind).copied().unwrap_or(0);
         assert!(n >= 30, "only {n} uses of {kind}: {cov:?}");
