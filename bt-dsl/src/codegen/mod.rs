@@ -106,7 +106,7 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         .source_trees()
         .map(|(_, tree)| tree.name.name.as_str())
         .collect();
-    let leaves = program.leaves.as_ref().map(|block| {
+    let leaves = program.leaves.as_ref().and_then(|block| {
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls
             .iter()
@@ -149,6 +149,7 @@ pub(crate) fn allowed_lints() -> TokenStream {
 }
 
 /// The generated code for `program`, formatted as Rust source (what `btc emit` prints).
+#[cfg(feature = "cli")]
 pub fn emit(program: &Program, source: &str) -> String {
     let tokens = generate(program, source, &CallSite);
     match syn::parse2::<syn::File>(tokens.clone()) {

@@ -10,14 +10,19 @@
 //! and [`run_script`] runs one for a number of ticks, for dry runs (`btc run`) and for
 //! unit tests of trees written in the language.
 
+// Scripts are JSON: they come with the `cli` feature.
+#[cfg(feature = "cli")]
 mod script;
+#[cfg(feature = "cli")]
 mod scripted;
 mod trace;
 
-#[cfg(test)]
+#[cfg(all(test, feature = "cli"))]
 mod tests;
 
+#[cfg(feature = "cli")]
 pub use script::{Script, ScriptError, ScriptErrorKind};
+#[cfg(feature = "cli")]
 pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
 
