@@ -112,6 +112,12 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// An exported `parallel(M)` that can be Running with finished children, which
+    /// BehaviorTree.CPP's `Parallel` does not tick again.
+    ExportParallel = "W0204", Warning, "parallel means something else in BehaviorTree.CPP";
+    /// An exported `retry`/`repeat` around a child that can be Running, which
+    /// BehaviorTree.CPP starts again in the same tick when it finishes.
+    ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

@@ -90,3 +90,35 @@ fn export_then_import_on_the_command_line() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn export_warns_where_behaviortree_cpp_differs_and_writes_the_xml() {
+    let dir = format!("{}/tests/fixtures/diagnostics", env!("CARGO_MANIFEST_DIR"));
+    for (file, code, element) in [
+        ("W0204-export-parallel.bt", "W0204", "<Parallel"),
+        ("W0205-export-retry.bt", "W0205", "<RetryUntilSuccessful"),
+    ] {
+        let assert = btc()
+            .args(["export", "--xml"])
+            .arg(format!("{dir}/{file}"))
+            .assert()
+            .success();
+        let output = assert.get_output();
+        let stderr = String::from_utf8(output.stderr.clone()).unwrap();
+        let xml = String::from_utf8(output.stdout.clone()).unwrap();
+        assert_eq!(
+            stderr.matches(&format!("{code}\n")).count(),
+            1,
+            "{file}: {stderr}"
+        );
+        assert!(stderr.contains(&format!("{file}:")), "{file}: {stderr}");
+        assert!(xml.contains(element), "{file}: {xml}");
+    }
+    // A tree without such nodes exports silently.
+    let assert = btc()
+        .args(["export", "--xml"])
+        .arg(fixture("pick_and_place.bt"))
+        .assert()
+        .success();
+    assert!(assert.get_output().stderr.is_empty());
+}

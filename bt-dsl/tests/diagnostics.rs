@@ -2,7 +2,8 @@
 //! (colour-free), one snapshot per fixture; and every diagnostic code has a fixture.
 //!
 //! A fixture is a `.bt` source, compiled, or a BehaviorTree.CPP `.xml` document,
-//! imported. Its first line names the codes it must produce: `// expect: E0101`,
+//! imported; a `.bt` fixture whose name has `-export-` in it is exported too, and
+//! shows the warnings of `btc export`. Its first line names the codes it must produce: `// expect: E0101`,
 //! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
 //! (`cargo insta review`).
 
@@ -70,7 +71,15 @@ fn fixtures_render_as_in_their_snapshots() {
         let diagnostics = if is_xml(&path) {
             bt_dsl::xml::import(&source, "Leaves").diagnostics
         } else {
-            bt_dsl::compile(&source).diagnostics
+            let mut compilation = bt_dsl::compile(&source);
+            if name.contains("-export-")
+                && let Some(program) = &compilation.program
+            {
+                compilation
+                    .diagnostics
+                    .extend(bt_dsl::xml::differences(program));
+            }
+            compilation.diagnostics
         };
         let produced: BTreeSet<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();
         for code in expected(&path, &source) {

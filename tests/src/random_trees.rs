@@ -230,8 +230,34 @@ pub fn leaves_impl(recorder: &str) -> String {
 
 /// Every case, from [`SEED`].
 pub fn cases() -> Vec<CaseSpec> {
-    let mut rng = Rng::new(SEED);
-    (0..CASES).map(|index| case(&mut rng, index)).collect()
+    cases_from(SEED, CASES, Nodes::ALL)
+}
+
+/// Which nodes the generator may use besides sequences, fallbacks, their memory forms,
+/// `invert`, `force_success` and `force_failure`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Nodes {
+    /// `parallel(M)`.
+    pub parallel: bool,
+    /// `retry(n)` and `repeat(n)`.
+    pub loops: bool,
+}
+
+impl Nodes {
+    /// Every node of the language.
+    pub const ALL: Nodes = Nodes {
+        parallel: true,
+        loops: true,
+    };
+}
+
+/// `count` cases from `seed`, with the nodes `nodes` allows; [`cases`] is
+/// `cases_from(SEED, CASES, Nodes::ALL)`.
+pub fn cases_from(seed: u64, count: usize, nodes: Nodes) -> Vec<CaseSpec> {
+    let mut rng = Rng::new(seed);
+    (0..count)
+        .map(|index| case(&mut rng, index, nodes))
+        .collect()
 }
 
 /// The leaf uses and subtree uses of one tree's own nodes.
@@ -245,6 +271,8 @@ struct Uses {
 
 struct TreeGen<'r> {
     rng: &'r mut Rng,
+    /// The nodes it may use.
+    nodes: Nodes,
     /// The subtrees this tree may use.
     subtrees: Vec<String>,
     /// How many more leaves (and subtree uses) the tree may get.
@@ -252,7 +280,7 @@ struct TreeGen<'r> {
     uses: Uses,
 }
 
-fn case(rng: &mut Rng, index: usize) -> CaseSpec {
+fn case(rng: &mut Rng, index: usize, nodes: Nodes) -> CaseSpec {
     let tree = format!("Case{index}");
     // Most cases have subtrees; a subtree may use the ones before it.
     let subtree_count = [0, 1, 1, 2, 2, 3][rng.below(6)];
@@ -263,7 +291,7 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
         let name = format!("{tree}Sub{k}");
         let depth = 2 + rng.below(2);
         let budget = 2 + rng.below(5);
-        let (body, used) = tree_body(rng, &names, depth, budget);
+        let (body, used) = tree_body(rng, &names, depth, budget, nodes);
         let _ = writeln!(text, "tree {name} {{ {body} }}");
         names.push(name);
         uses.push(used);
@@ -275,7 +303,7 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
     } else {
         (MAX_DEPTH, 6 + rng.below(12))
     };
-    let (body, used) = tree_body(rng, &names, depth, budget);
+    let (body, used) = tree_body(rng, &names, depth, budget, nodes);
     let _ = writeln!(text, "pub tree {tree} {{ {body} }}");
 
     // The keys of every leaf use the tree reaches, through its subtrees.
@@ -303,8 +331,15 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
 }
 
 /// A root node (never a bare leaf) of at most `depth` levels and about `budget` leaves.
-fn tree_body(rng: &mut Rng, subtrees: &[String], depth: usize, budget: usize) -> (String, Uses) {
+fn tree_body(
+    rng: &mut Rng,
+    subtrees: &[String],
+    depth: usize,
+    budget: usize,
+    nodes: Nodes,
+) -> (String, Uses) {
     let mut generator = TreeGen {
+        nodes,
         rng,
         subtrees: subtrees.to_vec(),
         budget,
@@ -336,7 +371,8 @@ impl TreeGen<'_> {
             1 + self.rng.weighted(&[1, 4, 4, 2])
         };
         let children: Vec<String> = (0..n).map(|_| self.node(level + 1, depth)).collect();
-        let head = match self.rng.weighted(&[5, 5, 3, 3, 4]) {
+        let parallel = if self.nodes.parallel { 4 } else { 0 };
+        let head = match self.rng.weighted(&[5, 5, 3, 3, parallel]) {
             0 => "sequence".to_owned(),
             1 => "fallback".to_owned(),
             2 => "sequence*".to_owned(),
@@ -347,7 +383,7 @@ impl TreeGen<'_> {
     }
 
     fn decorator(&mut self, level: usize, depth: usize) -> String {
-        let head = match self.rng.below(5) {
+        let head = match self.rng.below(if self.nodes.loops { 5 } else { 3 }) {
             0 => "invert".to_owned(),
             1 => "force_success".to_owned(),
             2 => "force_failure".to_owned(),

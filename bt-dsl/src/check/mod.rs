@@ -8,6 +8,7 @@ mod style;
 
 use crate::ast::File;
 use crate::diagnostic::Diagnostic;
+use crate::ir::Program;
 use crate::resolve::Resolved;
 
 pub use reachability::{Statuses, statuses};
@@ -25,4 +26,10 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
         reachability::check(program, &recursive, diagnostics);
     }
     style::check(program, complete, diagnostics);
+}
+
+/// The statuses each tree's root can return, for a checked program (where no tree is
+/// recursive), indexed like [`Program::trees`].
+pub fn root_statuses(program: &Program) -> Vec<Option<Statuses>> {
+    reachability::tree_statuses(program, &vec![false; program.trees.len()])
 }

@@ -136,7 +136,7 @@ pub fn check(program: &Program, recursive: &[bool], diagnostics: &mut Vec<Diagno
 }
 
 /// The statuses of every tree's root, computed callees first.
-fn tree_statuses(program: &Program, recursive: &[bool]) -> Vec<Option<Statuses>> {
+pub(super) fn tree_statuses(program: &Program, recursive: &[bool]) -> Vec<Option<Statuses>> {
     let mut done: Vec<Option<Statuses>> = vec![None; program.trees.len()];
     for (index, on_cycle) in recursive.iter().enumerate() {
         if *on_cycle {

@@ -165,8 +165,11 @@ fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
             (element, attributes, std::slice::from_ref(&**child))
         }
         Node::Leaf { decl, args, .. } => {
+            // The compact form `<grasp hand="Left"/>`: BehaviorTree.CPP 4 refuses
+            // `<Action ID=".."/>` under its reactive nodes, which look the child's tag up
+            // as a node type.
             let decl = program.leaf(*decl);
-            let mut attributes = format!(r#" ID="{}""#, escape(&decl.name.name));
+            let mut attributes = String::new();
             for ((param, _), arg) in decl.params.iter().zip(args) {
                 let _ = write!(
                     attributes,
@@ -175,7 +178,7 @@ fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
                     escape(&port_value(&arg.kind, &arg.text))
                 );
             }
-            (element_of(decl.kind), attributes, &[])
+            (decl.name.name.as_str(), attributes, &[])
         }
         Node::Subtree { tree, .. } => {
             let name = &program.trees[*tree].name.name;

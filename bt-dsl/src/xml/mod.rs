@@ -4,9 +4,11 @@
 //!
 //! `docs/interop.md` has the mapping table and the semantic differences.
 
+pub mod differences;
 pub mod export;
 pub mod import;
 
+pub use differences::differences;
 pub use export::{ExportError, export, main_tree};
 pub use import::{Import, import};
 

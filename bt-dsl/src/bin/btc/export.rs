@@ -20,12 +20,18 @@ pub struct ExportArgs {
     pub color: input::Color,
 }
 
-/// Runs `btc export`: the XML on stdout, diagnostics on stderr; exit 1 when the file has
-/// errors, 2 when it cannot be read or has no such tree.
+/// Runs `btc export`: the XML on stdout, diagnostics on stderr (with a warning for each
+/// node whose meaning differs in BehaviorTree.CPP); exit 1 when the file has errors, 2
+/// when it cannot be read or has no such tree.
 pub fn main(args: ExportArgs) -> ExitCode {
-    let program = match input::compile(&args.file, args.color.style()) {
-        Ok(compiled) => compiled.program,
+    let style = args.color.style();
+    let input::Compiled { source, program } = match input::compile(&args.file, style) {
+        Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
-    input::finish(bt_dsl::xml::export(&program, args.tree.as_deref()))
+    let xml = bt_dsl::xml::export(&program, args.tree.as_deref());
+    if xml.is_ok() {
+        input::print_diagnostics(&bt_dsl::xml::differences(&program), &source, style);
+    }
+    input::finish(xml)
 }

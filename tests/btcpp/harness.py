@@ -1,0 +1,127 @@
+"""Runs exported trees in BehaviorTree.CPP 4 (through its Python bindings,
+`behaviortreepy`) with scripted leaves, and prints what every tick did.
+
+Reads one JSON object from stdin:
+
+    {"cases": [{"xml": "<root ...>", "uses": ["c0", "near(3)", ...],
+                "scripts": [{"lists": {"c0": "SFS", "near(3)": "F"}, "halt_after": 5}],
+                "ticks": 24}]}
+
+`uses` holds the call text of every leaf element of the document, in document order:
+ports cannot be declared through the bindings, so each leaf element loses its port
+attributes and is named after its call text instead (the `name` attribute, which
+BehaviorTree.CPP passes to the callbacks). A leaf answers from the list of its call text,
+one status per tick of it, the last one repeating; a halt does not move the list.
+
+Prints one JSON object: {"results": [[run, ...] per case]}, where a run is
+{"steps": [{"status": "S"|"F"|"R"|null, "ticked": [[text, "S"], ...], "halted": [text]}]}
+or {"error": "what BehaviorTree.CPP said"}; a halt from outside is a step with status null.
+"""
+
+import json
+import sys
+import xml.etree.ElementTree as ET
+
+import behaviortreepy as bt
+
+# The elements the exporter writes that are not leaves.
+STRUCTURE = {
+    "root", "BehaviorTree", "TreeNodesModel", "Sequence", "ReactiveSequence",
+    "Fallback", "ReactiveFallback", "Parallel", "Inverter", "ForceSuccess",
+    "ForceFailure", "RetryUntilSuccessful", "Repeat", "SubTree",
+}
+
+LETTER = {
+    bt.NodeStatus.SUCCESS: "S",
+    bt.NodeStatus.FAILURE: "F",
+    bt.NodeStatus.RUNNING: "R",
+}
+STATUS = {letter: status for status, letter in LETTER.items()}
+
+
+def prepare(text, uses):
+    """The document with each leaf named after its call text and without its ports, and
+    the leaf IDs the model declares as conditions and as actions."""
+    root = ET.fromstring(text)
+    conditions, actions = [], []
+    model = root.find("TreeNodesModel")
+    if model is not None:
+        for decl in model:
+            (conditions if decl.tag == "Condition" else actions).append(decl.get("ID"))
+        root.remove(model)
+    leaves = [el for tree in root.findall("BehaviorTree") for el in tree.iter()
+              if el.tag not in STRUCTURE]
+    if len(leaves) != len(uses):
+        raise ValueError(f"{len(leaves)} leaf elements, {len(uses)} call texts")
+    for el, use in zip(leaves, uses):
+        el.attrib.clear()
+        el.set("name", use)
+    return ET.tostring(root, encoding="unicode"), conditions, actions
+
+
+class Leaves:
+    """The scripted leaves of one run, and the record of the current tick."""
+
+    def __init__(self, lists):
+        self.lists = lists
+        self.positions = {key: 0 for key in lists}
+        self.ticked = []
+        self.halted = []
+
+    def answer(self, node):
+        text = node.name()
+        letters = self.lists[text]
+        letter = letters[min(self.positions[text], len(letters) - 1)]
+        self.positions[text] += 1
+        self.ticked.append([text, letter])
+        return STATUS[letter]
+
+    def halt(self, node):
+        self.halted.append(node.name())
+
+    def take(self, status):
+        step = {"status": status, "ticked": self.ticked, "halted": self.halted}
+        self.ticked, self.halted = [], []
+        return step
+
+
+def run(xml, conditions, actions, script, ticks):
+    leaves = Leaves(script["lists"])
+    factory = bt.BehaviorTreeFactory()
+    for name in conditions:
+        factory.register_simple_condition(name, leaves.answer)
+    for name in actions:
+        factory.register_simple_stateful_action(name, leaves.answer, leaves.answer, leaves.halt)
+    tree = factory.create_tree_from_text(xml)
+    steps = []
+    for tick in range(1, ticks + 1):
+        status = tree.tick_exactly_once()
+        steps.append(leaves.take(LETTER[status]))
+        if script.get("halt_after") == tick:
+            tree.halt_tree()
+            steps.append(leaves.take(None))
+    return {"steps": steps}
+
+
+def main():
+    request = json.load(sys.stdin)
+    results = []
+    for case in request["cases"]:
+        runs = []
+        try:
+            xml, conditions, actions = prepare(case["xml"], case["uses"])
+        except Exception as error:  # reported per run, like a tree that does not load
+            runs = [{"error": f"prepare: {error}"} for _ in case["scripts"]]
+            results.append(runs)
+            continue
+        for script in case["scripts"]:
+            try:
+                runs.append(run(xml, conditions, actions, script, case["ticks"]))
+            except Exception as error:
+                runs.append({"error": str(error)})
+        results.append(runs)
+    json.dump({"results": results}, sys.stdout)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,404 @@
+//! Exported trees run in the real BehaviorTree.CPP 4 and tick as the interpreter does.
+//!
+//! Every tree of every example and every random tree of the differential test
+//! (`bt_tests::random_trees`) is exported with `bt_dsl::xml::export`, loaded into
+//! BehaviorTree.CPP through its Python bindings (PyPI `behaviortreepy`, in a virtual
+//! environment under `target/`, made on first use) by `tests/btcpp/harness.py`, and
+//! ticked with scripted leaves; the interpreter runs the same tree against the same
+//! script. Every tick must agree on the root's status, the leaves ticked in order with
+//! what they returned, and the halts in order; so must each halt of the whole tree.
+//!
+//! Where the two differ by design (`docs/interop.md`), the exporter warns (W0204, W0205):
+//! trees with such a warning are only checked to load, and every tree on which the two
+//! disagree must have one. The test is skipped, loudly, only when `python3` is missing.
+
+use std::collections::HashSet;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use bt_dsl::interpret::{Status, call_text};
+use bt_dsl::ir::{Node, Program};
+use bt_tests::diff::{Script, Step, StepKind, run_interpreted};
+use bt_tests::random_trees::{self, Nodes, Rng, TICKS};
+use serde_json::{Value, json};
+
+/// The version of the bindings the test was written against (BehaviorTree.CPP 4).
+const BINDINGS: &str = "behaviortreepy==0.1.4";
+
+/// The seed of the random trees without the nodes that differ.
+const PLAIN_SEED: u64 = 0xB7C9_9000_0000_0002;
+
+/// How many trees without a warning must be compared tick by tick.
+const MIN_COMPARED_TREES: usize = 200;
+
+/// How many scripts each example tree runs against.
+const EXAMPLE_SCRIPTS: usize = 6;
+
+/// One tree to export and run.
+struct Case {
+    /// Where it comes from, for messages.
+    label: String,
+    source: String,
+    tree: String,
+    scripts: Vec<Script>,
+}
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The virtual environment's python with the bindings installed, or `None` when there
+/// is no `python3` at all.
+fn python() -> Option<PathBuf> {
+    if Command::new("python3").arg("--version").output().is_err() {
+        return None;
+    }
+    let venv = workspace().join("target/btcpp-venv");
+    let python = venv.join("bin/python");
+    let has_bindings = |python: &Path| {
+        Command::new(python)
+            .args(["-c", "import behaviortreepy"])
+            .output()
+            .is_ok_and(|out| out.status.success())
+    };
+    if !has_bindings(&python) {
+        let made = Command::new("python3")
+            .args(["-m", "venv"])
+            .arg(&venv)
+            .status()
+            .expect("python3 runs");
+        assert!(made.success(), "python3 -m venv {} failed", venv.display());
+        let installed = Command::new(&python)
+            .args(["-m", "pip", "install", "--quiet", BINDINGS])
+            .status()
+            .expect("pip runs");
+        assert!(installed.success(), "pip install {BINDINGS} failed");
+        assert!(
+            has_bindings(&python),
+            "{BINDINGS} installed but cannot be imported"
+        );
+    }
+    Some(python)
+}
+
+/// The call text of every leaf element of the exported document, in document order:
+/// the trees in source order, each node before its children.
+fn document_uses(program: &Program) -> Vec<String> {
+    fn walk(node: &Node, program: &Program, out: &mut Vec<String>) {
+        if let Node::Leaf { decl, args, .. } = node {
+            out.push(call_text(&program.leaf(*decl).name.name, args));
+        }
+        for child in node.children() {
+            walk(child, program, out);
+        }
+    }
+    let mut out = Vec::new();
+    for tree in &program.trees {
+        walk(&tree.root, program, &mut out);
+    }
+    out
+}
+
+/// The distinct call texts that ticking tree `tree` can reach, through its subtrees,
+/// with whether each is a condition.
+fn reachable_uses(program: &Program, tree: usize) -> Vec<(String, bool)> {
+    fn walk(
+        node: &Node,
+        program: &Program,
+        seen: &mut HashSet<String>,
+        out: &mut Vec<(String, bool)>,
+    ) {
+        match node {
+            Node::Leaf { decl, args, .. } => {
+                let decl = program.leaf(*decl);
+                let text = call_text(&decl.name.name, args);
+                if seen.insert(text.clone()) {
+                    out.push((text, decl.kind == bt_dsl::ast::LeafKind::Condition));
+                }
+            }
+            Node::Subtree { tree, .. } => walk(&program.trees[*tree].root, program, seen, out),
+            _ => {}
+        }
+        for child in node.children() {
+            walk(child, program, seen, out);
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        &program.trees[tree].root,
+        program,
+        &mut HashSet::new(),
+        &mut out,
+    );
+    out
+}
+
+fn leak<T>(value: T) -> &'static T {
+    Box::leak(Box::new(value))
+}
+
+/// A script giving each of `uses` a random list, from `rng`.
+fn random_script(uses: &[(String, bool)], rng: &mut Rng, halt: bool) -> Script {
+    let lists: Vec<(&'static str, &'static str)> = uses
+        .iter()
+        .map(|(text, condition)| {
+            let letters: String = (0..random_trees::LIST_LEN)
+                .map(|_| {
+                    let choices: &[char] = if *condition {
+                        &['S', 'F']
+                    } else {
+                        &['S', 'F', 'R', 'R']
+                    };
+                    choices[rng.below(choices.len())]
+                })
+                .collect();
+            (leak(text.clone()).as_str(), leak(letters).as_str())
+        })
+        .collect();
+    let json: serde_json::Map<String, Value> = lists
+        .iter()
+        .map(|(key, letters)| {
+            (
+                key.to_string(),
+                json!(letters.chars().map(String::from).collect::<Vec<_>>()),
+            )
+        })
+        .collect();
+    let json = Value::Object(json).to_string();
+    Script {
+        json: leak(json).as_str(),
+        lists: Box::leak(lists.into_boxed_slice()),
+        halt_after: halt.then(|| 1 + rng.below(TICKS)),
+    }
+}
+
+fn example_cases() -> Vec<Case> {
+    let dir = workspace().join("examples/trees");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("examples/trees")
+        .map(|entry| entry.expect("an entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "bt"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty());
+    let mut rng = Rng::new(0xB7C9_9000_0000_0001);
+    let mut cases = Vec::new();
+    for path in paths {
+        let source = std::fs::read_to_string(&path).expect("a readable example");
+        let program = bt_dsl::compile(&source)
+            .program
+            .unwrap_or_else(|| panic!("{} does not compile", path.display()));
+        for (index, tree) in program.trees.iter().enumerate() {
+            let uses = reachable_uses(&program, index);
+            let scripts = (0..EXAMPLE_SCRIPTS)
+                .map(|i| random_script(&uses, &mut rng, i % 2 == 1))
+                .collect();
+            cases.push(Case {
+                label: format!("{} tree {}", path.display(), tree.name.name),
+                source: source.clone(),
+                tree: tree.name.name.clone(),
+                scripts,
+            });
+        }
+    }
+    cases
+}
+
+/// The random trees of the differential test, which use every node; and as many again
+/// without `parallel`, `retry` and `repeat`, the nodes that differ, so that many trees
+/// are compared tick by tick.
+fn random_cases() -> Vec<Case> {
+    let plain = Nodes {
+        parallel: false,
+        loops: false,
+    };
+    let specs = random_trees::cases()
+        .into_iter()
+        .map(|spec| ("random", spec));
+    let plain_specs = random_trees::cases_from(PLAIN_SEED, random_trees::CASES, plain)
+        .into_iter()
+        .map(|spec| ("random without parallel/retry/repeat", spec));
+    specs
+        .chain(plain_specs)
+        .enumerate()
+        .map(|(index, (kind, spec))| Case {
+            label: format!("{kind} case {index}: {}", spec.tree),
+            source: spec.source(),
+            tree: spec.tree.clone(),
+            scripts: spec
+                .scripts
+                .iter()
+                .map(|script| {
+                    let lists: Vec<(&'static str, &'static str)> = script
+                        .entries
+                        .iter()
+                        .map(|(key, _, letters)| {
+                            (leak(key.clone()).as_str(), leak(letters.clone()).as_str())
+                        })
+                        .collect();
+                    Script {
+                        json: leak(script.to_json()).as_str(),
+                        lists: Box::leak(lists.into_boxed_slice()),
+                        halt_after: script.halt_after,
+                    }
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+fn letter(status: Status) -> String {
+    status.letter().to_string()
+}
+
+/// A step as the harness prints it.
+fn step_json(step: &Step) -> Value {
+    json!({
+        "status": step.status.map(letter),
+        "ticked": step.ticked.iter().map(|(text, s)| json!([text, letter(*s)])).collect::<Vec<_>>(),
+        "halted": step.halted,
+    })
+}
+
+fn describe(kind: StepKind) -> String {
+    match kind {
+        StepKind::Tick(n) => format!("tick {n}"),
+        StepKind::Halt => "the halt of the tree".to_owned(),
+    }
+}
+
+#[test]
+fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
+    let Some(python) = python() else {
+        eprintln!(
+            "\n\n==========================================================================\n\
+             SKIPPED: python3 is not installed, so exported trees were NOT run in\n\
+             BehaviorTree.CPP. Install python3 (with venv) to run this test.\n\
+             ==========================================================================\n"
+        );
+        return;
+    };
+    let cases: Vec<Case> = example_cases().into_iter().chain(random_cases()).collect();
+    assert!(cases.len() >= 200 + 3, "{} cases", cases.len());
+
+    // Export every case, and note which carry a warning about a difference.
+    let mut requests = Vec::new();
+    let mut warned = Vec::new();
+    let mut expected = Vec::new();
+    for case in &cases {
+        let program = bt_dsl::compile(&case.source)
+            .program
+            .unwrap_or_else(|| panic!("{} does not compile", case.label));
+        let xml = bt_dsl::xml::export(&program, Some(&case.tree)).expect("the tree exports");
+        warned.push(!bt_dsl::xml::differences(&program).is_empty());
+        let runs: Vec<Vec<Step>> = case
+            .scripts
+            .iter()
+            .map(|script| {
+                run_interpreted(&case.source, &case.tree, script)
+                    .unwrap_or_else(|error| panic!("{}: {error}", case.label))
+            })
+            .collect();
+        expected.push(runs);
+        let scripts: Vec<Value> = case
+            .scripts
+            .iter()
+            .map(|script| {
+                let lists: serde_json::Map<String, Value> = script
+                    .lists
+                    .iter()
+                    .map(|(key, letters)| (key.to_string(), json!(letters)))
+                    .collect();
+                json!({ "lists": lists, "halt_after": script.halt_after })
+            })
+            .collect();
+        requests.push(json!({
+            "xml": xml,
+            "uses": document_uses(&program),
+            "scripts": scripts,
+            "ticks": TICKS,
+        }));
+    }
+
+    let harness = workspace().join("tests/btcpp/harness.py");
+    let mut child = Command::new(&python)
+        .arg(&harness)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("the harness starts");
+    let request = json!({ "cases": requests }).to_string();
+    child
+        .stdin
+        .take()
+        .expect("a stdin")
+        .write_all(request.as_bytes())
+        .expect("the harness reads its request");
+    let output = child.wait_with_output().expect("the harness finishes");
+    assert!(output.status.success(), "the harness failed");
+    let response: Value = serde_json::from_slice(&output.stdout).expect("the harness prints JSON");
+    let results = response["results"].as_array().expect("results");
+    assert_eq!(results.len(), cases.len());
+
+    let compared_trees = warned.iter().filter(|warned| !**warned).count();
+    assert!(
+        compared_trees >= MIN_COMPARED_TREES,
+        "only {compared_trees} trees without a warning to compare"
+    );
+    let mut failures = Vec::new();
+    let (mut agreed, mut differed_with_warning, mut runs_total) = (0, 0, 0);
+    for (((case, runs), expected), warned) in cases.iter().zip(results).zip(&expected).zip(&warned)
+    {
+        for (script, (run, steps)) in case
+            .scripts
+            .iter()
+            .zip(runs.as_array().expect("runs").iter().zip(expected))
+        {
+            runs_total += 1;
+            if let Some(error) = run.get("error") {
+                failures.push(format!(
+                    "{}: BehaviorTree.CPP refused the tree: {error}",
+                    case.label
+                ));
+                continue;
+            }
+            let theirs = run["steps"].as_array().expect("steps");
+            let first_difference = steps
+                .iter()
+                .zip(theirs)
+                .find(|(ours, theirs)| step_json(ours) != **theirs)
+                .map(|(ours, theirs)| (describe(ours.kind), step_json(ours), theirs.clone()))
+                .or_else(|| {
+                    (steps.len() != theirs.len()).then(|| {
+                        (
+                            "the number of steps".to_owned(),
+                            json!(steps.len()),
+                            json!(theirs.len()),
+                        )
+                    })
+                });
+            match (first_difference, warned) {
+                (None, _) => agreed += 1,
+                (Some(_), true) => differed_with_warning += 1,
+                (Some((at, ours, theirs)), false) => failures.push(format!(
+                    "{}: BehaviorTree.CPP differs from the interpreter at {at}, and the export \
+                     gave no warning\n  ours:   {ours}\n  theirs: {theirs}\n  script: {}\n  source:\n{}",
+                    case.label, script.json, case.source
+                )),
+            }
+        }
+    }
+    eprintln!(
+        "BehaviorTree.CPP: {} trees ({compared_trees} without a warning), {runs_total} runs of \
+         {TICKS} ticks: {agreed} agreed, {differed_with_warning} differed where the export warned",
+        cases.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} of {runs_total} runs failed; the first:\n{}",
+        failures.len(),
+        failures[0]
+    );
+}
