@@ -90,6 +90,8 @@ codes! {
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
+    /// A lower-case name in the arguments of a tree with parameters that names none of them.
+    UnknownParam = "E0150", Error, "unknown tree parameter";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
@@ -118,6 +120,8 @@ codes! {
     /// An exported `retry`/`repeat` around a child that can be Running, which
     /// BehaviorTree.CPP starts again in the same tick when it finishes.
     ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
+    /// A tree parameter that the tree's body never uses.
+    UnusedParam = "W0225", Warning, "unused tree parameter";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.
