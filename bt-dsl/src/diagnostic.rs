@@ -114,8 +114,8 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
-    /// An exported `parallel(M)` that can be Running with finished children, which
-    /// BehaviorTree.CPP's `Parallel` does not tick again.
+    /// An exported `parallel(M)` with several children: BehaviorTree.CPP's `Parallel`
+    /// stops at the deciding child and does not tick finished children again.
     ExportParallel = "W0204", Warning, "parallel means something else in BehaviorTree.CPP";
     /// An exported `retry`/`repeat` around a child that can be Running, which
     /// BehaviorTree.CPP starts again in the same tick when it finishes.

@@ -8,14 +8,16 @@ use crate::ir::{Decorator, Node, Program};
 
 /// One warning per node of `program` that BehaviorTree.CPP would tick differently:
 ///
-/// - W0204, a `parallel(M)` with several children that can be Running: ours ticks every
-///   child on every tick, finished ones too; BehaviorTree.CPP's `Parallel` does not tick
-///   a finished child again until the parallel completes.
+/// - W0204, a `parallel(M)` with several children: ours ticks every child on every tick,
+///   finished ones too; BehaviorTree.CPP's `Parallel` stops at the child whose status
+///   decides, leaving the children after it unticked, and does not tick a finished child
+///   again until the parallel completes.
 /// - W0205, a `retry(n)`/`repeat(n)` around a child that can be Running: when such a
 ///   child finishes in a later tick, ours starts the next attempt on the next tick;
 ///   BehaviorTree.CPP's `RetryUntilSuccessful`/`Repeat` start it at once, in the same tick.
 ///
-/// Nodes that cannot be Running finish in the tick they start, where both agree.
+/// A retry or repeat whose child cannot be Running finishes each attempt in the tick it
+/// starts, and there both agree.
 pub fn differences(program: &Program) -> Vec<Diagnostic> {
     let trees = root_statuses(program);
     let mut out = Vec::new();
@@ -33,23 +35,30 @@ fn visit(node: &Node, program: &Program, trees: &[Option<Statuses>], out: &mut V
             threshold,
             children,
             span,
-        } if children.len() > 1 && children.iter().any(can_run) => out.push(
+        } if children.len() > 1 => out.push(
             Diagnostic::new(
                 Code::ExportParallel,
-                format!("`parallel({threshold})` ticks finished children again; BehaviorTree.CPP's `Parallel` does not"),
+                format!(
+                    "`parallel({threshold})` ticks every child in every tick; \
+                     BehaviorTree.CPP's `Parallel` does not"
+                ),
                 span.clone(),
-                "a child that finished is ticked again here while another is Running",
+                "here every child is ticked, finished ones too",
             )
             .with_help(
-                "in BehaviorTree.CPP a child that returned Success or Failure is not ticked \
-                 again until the parallel completes, so a condition child is checked once",
+                "BehaviorTree.CPP's `Parallel` stops at the child that decides its status, \
+                 and does not tick a child that finished again until the parallel completes",
             ),
         ),
         Node::Decorator {
             kind: Decorator::Retry(n),
             child,
             span,
-        } if can_run(child) => out.push(loop_warning(("retry", "RetryUntilSuccessful", "fails"), *n, span)),
+        } if can_run(child) => out.push(loop_warning(
+            ("retry", "RetryUntilSuccessful", "fails"),
+            *n,
+            span,
+        )),
         Node::Decorator {
             kind: Decorator::Repeat(n),
             child,
@@ -97,8 +106,8 @@ mod tests {
     const LEAVES: &str = "leaves L { condition c  condition d  action a }\n";
 
     #[test]
-    fn nodes_that_cannot_be_running_agree_and_get_no_warning() {
-        assert!(codes(&format!("{LEAVES} tree T {{ sequence {{ parallel(1) {{ c d }} retry(3) c parallel(1) {{ a }} }} }}")).is_empty());
+    fn loops_around_children_that_cannot_run_and_single_child_parallels_agree() {
+        assert!(codes(&format!("{LEAVES} tree T {{ sequence {{ retry(3) c parallel(1) {{ a }} repeat(2) invert d }} }}")).is_empty());
     }
 
     #[test]
