@@ -5,10 +5,10 @@
 //! begins, and a scan from there to the position counts the open braces and
 //! parentheses, skipping comments and literals as the grammar does.
 
-use super::hover::signature;
+use super::hover::{signature, tree_signature};
 use super::index::Index;
 use super::keywords::{KEYWORDS, Place};
-use crate::ast::LeafKind;
+use crate::ast::{LeafKind, Param};
 use crate::parse::{scan, split};
 
 /// What a completion inserts.
@@ -18,6 +18,8 @@ pub enum CompletionKind {
     Leaf(LeafKind),
     /// A tree.
     Tree,
+    /// A parameter of the tree around the position, as an argument.
+    Param,
     /// A keyword, with a snippet of its construct.
     Keyword,
 }
@@ -44,42 +46,35 @@ enum Context {
     Declaration,
     /// Where a node begins inside the tree of this name.
     Node(Option<String>),
+    /// Inside an argument list in the tree of this name.
+    Argument(Option<String>),
     /// Inside a comment, a literal, an argument list, or where a new name is written.
     Nothing,
 }
 
 /// The completions valid at byte `offset` of `source`: item keywords at the top level,
 /// `condition` and `action` in the leaves block, and in a tree the control nodes and
-/// decorators, the declared leaves (with their parameters as snippet stops) and the
-/// other trees. Nothing inside comments, literals and argument lists.
+/// decorators, the declared leaves and the other trees (with their parameters as
+/// snippet stops); in an argument list, the parameters of the tree it is in. Nothing
+/// inside comments and literals.
 pub fn completions(source: &str, offset: usize) -> Vec<Completion> {
     let context = context(source, offset);
     let place = match &context {
         Context::Item => Place::Item,
         Context::Declaration => Place::Declaration,
         Context::Node(_) => Place::Node,
+        Context::Argument(tree) => return arguments(source, tree.as_deref()),
         Context::Nothing => return Vec::new(),
     };
     let mut out: Vec<Completion> = Vec::new();
     if let Context::Node(current) = &context {
         let index = Index::new(source);
         for decl in index.leaf_decls() {
-            let stops: Vec<String> = decl
-                .params
-                .iter()
-                .enumerate()
-                .map(|(i, p)| format!("${{{}:{}}}", i + 1, p.name.name))
-                .collect();
-            let snippet = if stops.is_empty() {
-                decl.name.name.clone()
-            } else {
-                format!("{}({})", decl.name.name, stops.join(", "))
-            };
             out.push(Completion {
                 label: decl.name.name.clone(),
                 kind: CompletionKind::Leaf(decl.kind),
                 detail: signature(decl),
-                snippet,
+                snippet: with_stops(&decl.name.name, &decl.params),
             });
         }
         // A tree cannot use itself (E0115), so it is not offered inside itself.
@@ -88,8 +83,8 @@ pub fn completions(source: &str, offset: usize) -> Vec<Completion> {
                 out.push(Completion {
                     label: tree.name.name.clone(),
                     kind: CompletionKind::Tree,
-                    detail: format!("tree {}", tree.name.name),
-                    snippet: tree.name.name.clone(),
+                    detail: tree_signature(tree),
+                    snippet: with_stops(&tree.name.name, &tree.params),
                 });
             }
         }
@@ -106,6 +101,36 @@ pub fn completions(source: &str, offset: usize) -> Vec<Completion> {
             }),
     );
     out
+}
+
+/// `name`, or `name(${1:a}, ${2:b})` with a snippet stop per parameter.
+fn with_stops(name: &str, params: &[Param]) -> String {
+    if params.is_empty() {
+        return name.to_owned();
+    }
+    let stops: Vec<String> = params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| format!("${{{}:{}}}", i + 1, p.name.name))
+        .collect();
+    format!("{name}({})", stops.join(", "))
+}
+
+/// The parameters of the tree `name`, which may stand as arguments inside it.
+fn arguments(source: &str, tree: Option<&str>) -> Vec<Completion> {
+    let index = Index::new(source);
+    let Some(tree) = index.trees().find(|t| Some(t.name.name.as_str()) == tree) else {
+        return Vec::new();
+    };
+    tree.params
+        .iter()
+        .map(|p| Completion {
+            label: p.name.name.clone(),
+            kind: CompletionKind::Param,
+            detail: format!("{}: {}", p.name.name, p.ty.text),
+            snippet: p.name.name.clone(),
+        })
+        .collect()
 }
 
 /// What may be written at `offset`, from the text of the item around it.
@@ -194,13 +219,17 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
     if closed {
         return Context::Item;
     }
-    if braces == 0 || parens > 0 {
+    let tree = || words.get(item + 1).map(|w| (*w).to_owned());
+    if braces == 0 || (parens > 0 && words[item] != "tree") {
         return Context::Nothing;
+    }
+    if parens > 0 {
+        return Context::Argument(tree());
     }
     match words[item] {
         "leaves" if matches!(words.last(), Some(&"condition" | &"action")) => Context::Nothing,
         "leaves" => Context::Declaration,
-        _ => Context::Node(words.get(item + 1).map(|w| (*w).to_owned())),
+        _ => Context::Node(tree()),
     }
 }
 
@@ -275,10 +304,30 @@ mod tests {
             "leaves L { action say(s: &str) }\ntree T { sequence { /* a */ say(\"x y\") // c\n } }";
         assert!(labels(source, source.find("a */").unwrap()).is_empty());
         assert!(labels(source, source.find("x y").unwrap() + 2).is_empty());
-        assert!(labels(source, source.find("say(").unwrap() + 4).is_empty());
+        assert!(
+            labels(source, source.find("say(").unwrap() + 4).is_empty(),
+            "no parameters"
+        );
         assert!(labels(source, source.find("// c").unwrap() + 4).is_empty());
         assert!(labels(source, source.find("T {").unwrap()).is_empty());
         assert!(!labels(source, source.find("\n }").unwrap() + 1).is_empty());
+    }
+
+    #[test]
+    fn tree_parameters_in_arguments_and_trees_with_parameters() {
+        let source = "leaves L { action go(p: Place) }\ntree GoTo(place: Place, speed: f32) { go() }\ntree Main { sequence {  } }";
+        let args = completions(source, source.find("go()").unwrap() + 3);
+        let args: Vec<(&str, &str)> = args
+            .iter()
+            .map(|c| (c.label.as_str(), c.detail.as_str()))
+            .collect();
+        assert_eq!(args, [("place", "place: Place"), ("speed", "speed: f32")]);
+        let in_main = completions(source, source.find("{  }").unwrap() + 2);
+        let goto = in_main.iter().find(|c| c.label == "GoTo").unwrap();
+        assert_eq!(goto.snippet, "GoTo(${1:place}, ${2:speed})");
+        assert_eq!(goto.detail, "tree GoTo(place: Place, speed: f32)");
+        // Main has no parameters: nothing to offer in its argument lists.
+        assert!(labels("tree Main { go( }", 15).is_empty());
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! Hover: what a name or keyword at a position is, as Markdown.
 
-use super::index::{Index, SymbolKind, leaf_word};
+use super::index::{Index, Occurrence, SymbolKind, leaf_word};
 use super::keywords;
-use crate::ast::{LeafDecl, LeafKind, NodeKind, Span, TreeDef};
+use crate::ast::{LeafDecl, LeafKind, NodeKind, Param, Span, TreeDef};
 
 /// What to show for a position.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -24,13 +24,14 @@ pub fn hover(source: &str, offset: usize) -> Option<Hover> {
                 let decl = index
                     .leaf_decls()
                     .find(|d| d.name.name == occurrence.name)?;
-                leaf_text(source, &index, decl)
+                leaf_text(source, decl, &index, occurrence)
             }
             SymbolKind::Tree => {
                 let tree = index.trees().find(|t| t.name.name == occurrence.name)?;
-                tree_text(source, &index, tree)
+                tree_text(source, tree, &index, occurrence)
             }
             SymbolKind::Leaves => leaves_text(source, &index, &occurrence.name),
+            SymbolKind::Param => param_text(&index, occurrence)?,
         };
         return Some(Hover {
             markdown,
@@ -53,19 +54,57 @@ pub fn hover(source: &str, offset: usize) -> Option<Hover> {
 
 /// The declaration as written in the canonical layout: `action grasp(hand: Hand)`.
 pub(crate) fn signature(decl: &LeafDecl) -> String {
-    let mut out = format!("{} {}", leaf_word(decl.kind), decl.name.name);
-    if !decl.params.is_empty() {
-        let params: Vec<String> = decl
-            .params
-            .iter()
-            .map(|p| format!("{}: {}", p.name.name, p.ty.text))
-            .collect();
-        out.push_str(&format!("({})", params.join(", ")));
-    }
-    out
+    format!(
+        "{} {}{}",
+        leaf_word(decl.kind),
+        decl.name.name,
+        param_list(&decl.params)
+    )
 }
 
-fn leaf_text(source: &str, index: &Index, decl: &LeafDecl) -> String {
+/// A tree's head as written in the canonical layout: `tree GoTo(place: Place)`.
+pub(crate) fn tree_signature(tree: &TreeDef) -> String {
+    format!("tree {}{}", tree.name.name, param_list(&tree.params))
+}
+
+/// `(a: A, b: B)`, or nothing without parameters.
+fn param_list(params: &[Param]) -> String {
+    if params.is_empty() {
+        return String::new();
+    }
+    let params: Vec<String> = params
+        .iter()
+        .map(|p| format!("{}: {}", p.name.name, p.ty.text))
+        .collect();
+    format!("({})", params.join(", "))
+}
+
+/// How often the symbol of `occurrence` is used.
+fn uses(index: &Index, occurrence: &Occurrence) -> usize {
+    index
+        .occurrences_of(occurrence)
+        .iter()
+        .filter(|o| !o.declaration)
+        .count()
+}
+
+fn param_text(index: &Index, occurrence: &Occurrence) -> Option<String> {
+    let tree = index.trees().nth(occurrence.owner?)?;
+    let param = tree
+        .params
+        .iter()
+        .find(|p| p.name.name == occurrence.name)?;
+    Some(format!(
+        "```bt\n{}: {}\n```\nA parameter of `{}`: each use of the tree gives it a value, which stands wherever `{}` is an argument inside. {}",
+        param.name.name,
+        param.ty.text,
+        tree_signature(tree),
+        param.name.name,
+        used(uses(index, occurrence))
+    ))
+}
+
+fn leaf_text(source: &str, decl: &LeafDecl, index: &Index, occurrence: &Occurrence) -> String {
     let trait_name = index
         .occurrences
         .iter()
@@ -81,17 +120,17 @@ fn leaf_text(source: &str, index: &Index, decl: &LeafDecl) -> String {
             decl.name.name
         ),
     };
-    let uses = index
-        .occurrences_of(SymbolKind::Leaf, &decl.name.name)
-        .len()
-        - 1;
     with_doc(
-        format!("```bt\n{}\n```\n{meaning} {}", signature(decl), used(uses)),
+        format!(
+            "```bt\n{}\n```\n{meaning} {}",
+            signature(decl),
+            used(uses(index, occurrence))
+        ),
         doc_comment(source, decl.span.start),
     )
 }
 
-fn tree_text(source: &str, index: &Index, tree: &TreeDef) -> String {
+fn tree_text(source: &str, tree: &TreeDef, index: &Index, occurrence: &Occurrence) -> String {
     let vis = tree
         .vis
         .as_ref()
@@ -101,16 +140,12 @@ fn tree_text(source: &str, index: &Index, tree: &TreeDef) -> String {
         [] => "It has no root node yet.".to_owned(),
         more => format!("It has {} root nodes, where one is needed.", more.len()),
     };
-    let uses = index
-        .occurrences_of(SymbolKind::Tree, &tree.name.name)
-        .len()
-        - 1;
     with_doc(
         format!(
-            "```bt\n{vis}tree {}\n```\nA tree: the struct `{}`. {root} {}",
+            "```bt\n{vis}{}\n```\nA tree: the struct `{}`. {root} {}",
+            tree_signature(tree),
             tree.name.name,
-            tree.name.name,
-            used(uses)
+            used(uses(index, occurrence))
         ),
         doc_comment(
             source,
@@ -279,6 +314,26 @@ mod tests {
             hover.markdown.contains("did you mean `fallback`?"),
             "{}",
             hover.markdown
+        );
+    }
+
+    #[test]
+    fn a_tree_parameter_and_a_tree_with_parameters() {
+        let source = "leaves L { action go(p: Place) }\ntree GoTo(place: Place) { go(place) }\ntree Main { GoTo(Place::Home) }\n";
+        let param = hover(source, source.find("(place)").unwrap() + 2).unwrap();
+        assert!(
+            param
+                .markdown
+                .starts_with("```bt\nplace: Place\n```\nA parameter of `tree GoTo(place: Place)`"),
+            "{}",
+            param.markdown
+        );
+        assert!(param.markdown.ends_with("Used once in this file."));
+        let tree = hover(source, source.rfind("GoTo").unwrap()).unwrap();
+        assert!(
+            tree.markdown.contains("tree GoTo(place: Place)"),
+            "{}",
+            tree.markdown
         );
     }
 

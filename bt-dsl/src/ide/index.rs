@@ -5,7 +5,7 @@
 //! items that parse are indexed, the others are not. A use names a leaf when a leaf of
 //! that name is declared and a tree otherwise, as resolution decides.
 
-use crate::ast::{File, Item, LeafDecl, LeafKind, Node, NodeKind, Span, TreeDef};
+use crate::ast::{ArgKind, File, Item, LeafDecl, LeafKind, Node, NodeKind, Span, TreeDef};
 
 /// What a name stands for: the thing that a definition declares and a use refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -16,6 +16,8 @@ pub enum SymbolKind {
     Tree,
     /// The leaves block's trait.
     Leaves,
+    /// A parameter of a tree, used as an argument inside that tree.
+    Param,
 }
 
 impl SymbolKind {
@@ -25,6 +27,7 @@ impl SymbolKind {
             SymbolKind::Leaf => "leaf",
             SymbolKind::Tree => "tree",
             SymbolKind::Leaves => "leaves trait",
+            SymbolKind::Param => "tree parameter",
         }
     }
 }
@@ -40,6 +43,16 @@ pub(crate) struct Occurrence {
     pub name: String,
     /// Whether this is the declaration rather than a use.
     pub declaration: bool,
+    /// For a tree parameter, the tree it belongs to (its index among the trees): two
+    /// trees may each have a parameter of one name.
+    pub owner: Option<usize>,
+}
+
+impl Occurrence {
+    /// Whether `other` names the same thing.
+    pub fn same_symbol(&self, other: &Occurrence) -> bool {
+        self.kind == other.kind && self.name == other.name && self.owner == other.owner
+    }
 }
 
 /// One keyword as written, as the parser read it.
@@ -92,9 +105,22 @@ impl Index {
                 }
             }
         }
-        for tree in trees(&file) {
+        for (owner, tree) in trees(&file).enumerate() {
+            for param in &tree.params {
+                index.occurrences.push(Occurrence {
+                    span: param.name.span.clone(),
+                    kind: SymbolKind::Param,
+                    name: param.name.name.clone(),
+                    declaration: true,
+                    owner: Some(owner),
+                });
+            }
+            let scope = Scope {
+                owner,
+                params: tree.params.iter().map(|p| p.name.name.as_str()).collect(),
+            };
             for node in &tree.body {
-                index.node(node);
+                index.node(node, &scope);
             }
         }
         index.occurrences.sort_by_key(|o| o.span.start);
@@ -109,6 +135,7 @@ impl Index {
             kind,
             name: name.to_owned(),
             declaration: true,
+            owner: None,
         });
     }
 
@@ -119,7 +146,7 @@ impl Index {
         });
     }
 
-    fn node(&mut self, node: &Node) {
+    fn node(&mut self, node: &Node, scope: &Scope<'_>) {
         match &node.kind {
             NodeKind::Control(control) => {
                 let mut span = control.keyword.span.clone();
@@ -130,13 +157,13 @@ impl Index {
                 }
                 self.keyword(span, &word);
                 for child in &control.children {
-                    self.node(child);
+                    self.node(child, scope);
                 }
             }
             NodeKind::Decorator(decorator) => {
                 self.keyword(decorator.keyword.clone(), decorator.kind.keyword());
                 if let Some(child) = &decorator.child {
-                    self.node(child);
+                    self.node(child, scope);
                 }
             }
             NodeKind::Use(use_) => {
@@ -151,7 +178,22 @@ impl Index {
                     kind,
                     name: name.clone(),
                     declaration: false,
+                    owner: None,
                 });
+                // A one-segment path that is a parameter's name is a use of it, as
+                // resolution substitutes it.
+                let args = use_.args.iter().flat_map(|args| &args.items);
+                for arg in args.filter(|a| a.kind == ArgKind::Path) {
+                    if scope.params.contains(&arg.text.as_str()) {
+                        self.occurrences.push(Occurrence {
+                            span: arg.span.clone(),
+                            kind: SymbolKind::Param,
+                            name: arg.text.clone(),
+                            declaration: false,
+                            owner: Some(scope.owner),
+                        });
+                    }
+                }
             }
         }
     }
@@ -173,12 +215,12 @@ impl Index {
         at(&self.keywords, offset, |k| &k.span)
     }
 
-    /// Every occurrence of the symbol `kind` `name`, declarations first.
-    pub fn occurrences_of(&self, kind: SymbolKind, name: &str) -> Vec<&Occurrence> {
+    /// Every occurrence of the symbol that `of` names, declarations first.
+    pub fn occurrences_of(&self, of: &Occurrence) -> Vec<&Occurrence> {
         let mut found: Vec<&Occurrence> = self
             .occurrences
             .iter()
-            .filter(|o| o.kind == kind && o.name == name)
+            .filter(|o| o.same_symbol(of))
             .collect();
         found.sort_by_key(|o| (!o.declaration, o.span.start));
         found
@@ -196,6 +238,12 @@ impl Index {
     pub fn trees(&self) -> impl Iterator<Item = &TreeDef> {
         trees(&self.file)
     }
+}
+
+/// The tree whose body is being indexed.
+struct Scope<'a> {
+    owner: usize,
+    params: Vec<&'a str>,
 }
 
 fn trees(file: &File) -> impl Iterator<Item = &TreeDef> {

@@ -4,7 +4,7 @@
 use std::fmt;
 
 use super::Edit;
-use super::index::{Index, SymbolKind};
+use super::index::{Index, Occurrence, SymbolKind};
 use crate::ast::{LeafKind, Span};
 use crate::names;
 
@@ -13,7 +13,7 @@ use crate::names;
 pub fn definition(source: &str, offset: usize) -> Option<Span> {
     let index = Index::new(source);
     let occurrence = index.occurrence_at(offset)?;
-    let first = index.occurrences_of(occurrence.kind, &occurrence.name)[0];
+    let first = index.occurrences_of(occurrence)[0];
     first.declaration.then(|| first.span.clone())
 }
 
@@ -25,7 +25,7 @@ pub fn references(source: &str, offset: usize, include_declaration: bool) -> Vec
         return Vec::new();
     };
     let mut spans: Vec<Span> = index
-        .occurrences_of(occurrence.kind, &occurrence.name)
+        .occurrences_of(occurrence)
         .into_iter()
         .filter(|o| include_declaration || !o.declaration)
         .map(|o| o.span.clone())
@@ -105,7 +105,7 @@ pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, 
         return Err(RenameError::NotAnIdentifier(new_name.to_owned()));
     }
     let existing = (new_name != occurrence.name)
-        .then(|| clash(&index, occurrence.kind, &occurrence.name, new_name))
+        .then(|| clash(&index, occurrence, new_name))
         .flatten();
     if let Some(existing) = existing {
         return Err(RenameError::Clash {
@@ -114,7 +114,7 @@ pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, 
         });
     }
     Ok(index
-        .occurrences_of(occurrence.kind, &occurrence.name)
+        .occurrences_of(occurrence)
         .into_iter()
         .map(|o| Edit {
             span: o.span.clone(),
@@ -123,14 +123,20 @@ pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, 
         .collect())
 }
 
-/// What already has `new_name`, described, when renaming `kind` `old` to it would make
-/// two things of one name. Leaves, trees and the trait share one namespace (E0106),
-/// and an action `x` owns the method name `halt_x` (E0103).
-fn clash(index: &Index, kind: SymbolKind, old: &str, new_name: &str) -> Option<String> {
+/// What already has `new_name`, described, when renaming the symbol of `renamed` to it
+/// would make two things of one name. Leaves, trees and the trait share one namespace
+/// (E0106), and an action `x` owns the method name `halt_x` (E0103); a tree's
+/// parameters are a namespace of their own.
+fn clash(index: &Index, renamed: &Occurrence, new_name: &str) -> Option<String> {
+    let (kind, old) = (renamed.kind, renamed.name.as_str());
+    let namespace = |o: &Occurrence| match kind {
+        SymbolKind::Param => o.kind == SymbolKind::Param && o.owner == renamed.owner,
+        _ => o.kind != SymbolKind::Param,
+    };
     if let Some(o) = index
         .occurrences
         .iter()
-        .find(|o| o.declaration && o.name == new_name)
+        .find(|o| o.declaration && o.name == new_name && namespace(o))
     {
         return Some(format!("a {} declared here", o.kind.word()));
     }
@@ -259,5 +265,40 @@ mod tests {
             Err(RenameError::NothingToRename)
         );
         assert_eq!(rename(SOURCE, at, "reach").unwrap().len(), 2);
+    }
+
+    #[test]
+    fn tree_parameters_are_scoped_to_their_tree() {
+        let source = "leaves L { action go(p: u8, q: u8) }\ntree A(x: u8, y: u8) { go(x, 1) }\ntree B(x: u8) { go(x, x) }\ntree Main { sequence { A(1, 2) B(3) } }\n";
+        let in_b = source.find("go(x, x)").unwrap() + 3;
+        let b_decl = source.find("B(x").unwrap() + 2;
+        assert_eq!(definition(source, in_b), Some(b_decl..b_decl + 1));
+        assert_eq!(
+            references(source, in_b, true),
+            [b_decl..b_decl + 1, in_b..in_b + 1, in_b + 3..in_b + 4]
+        );
+        let edits = rename(source, b_decl, "n").unwrap();
+        assert_eq!(edits.len(), 3);
+        let mut renamed = source.to_owned();
+        for edit in edits.iter().rev() {
+            renamed.replace_range(edit.span.clone(), &edit.text);
+        }
+        assert!(renamed.contains("tree B(n: u8) { go(n, n) }") && renamed.contains("go(x, 1)"));
+        let codes = |s: &str| -> Vec<_> {
+            crate::compile(s)
+                .diagnostics
+                .iter()
+                .map(|d| (d.code, d.span()))
+                .collect()
+        };
+        assert_eq!(codes(&renamed), codes(source), "{renamed}");
+        // `x` to `y` clashes in A, not in B; a parameter may share a leaf's name.
+        let a_decl = source.find("A(x").unwrap() + 2;
+        assert!(matches!(
+            rename(source, a_decl, "y"),
+            Err(RenameError::Clash { .. })
+        ));
+        assert!(rename(source, b_decl, "y").is_ok());
+        assert!(rename(source, b_decl, "go").is_ok());
     }
 }

@@ -1,7 +1,7 @@
 //! Document symbols: the outline of a source, the leaves block with its leaves and
 //! each tree.
 
-use super::hover::signature;
+use super::hover::{signature, tree_signature};
 use crate::ast::{Item, LeafKind, Span};
 
 /// What an outline entry is.
@@ -66,7 +66,7 @@ pub fn symbols(source: &str) -> Vec<Symbol> {
             Item::Tree(tree) => Symbol {
                 name: tree.name.name.clone(),
                 kind: OutlineKind::Tree,
-                detail: "tree".to_owned(),
+                detail: tree_signature(tree),
                 span: tree.span.clone(),
                 selection: tree.name.span.clone(),
                 children: Vec::new(),
@@ -81,7 +81,7 @@ mod tests {
 
     #[test]
     fn the_outline_nests_leaves_in_their_block() {
-        let source = "leaves L { condition c action a(x: u8) }\ntree T { a(1) }\ntree { broken }\ntree U { c }";
+        let source = "leaves L { condition c action a(x: u8) }\ntree T { a(1) }\ntree { broken }\ntree U(n: u8) { a(n) }";
         let outline = symbols(source);
         let names: Vec<(&str, OutlineKind)> =
             outline.iter().map(|s| (s.name.as_str(), s.kind)).collect();
@@ -101,5 +101,6 @@ mod tests {
         assert_eq!(leaves, [("c", "condition c"), ("a", "action a(x: u8)")]);
         assert_eq!(&source[outline[1].span.clone()], "tree T { a(1) }");
         assert_eq!(&source[outline[1].selection.clone()], "T");
+        assert_eq!(outline[2].detail, "tree U(n: u8)");
     }
 }

@@ -403,6 +403,49 @@ fn diagnostics_carry_related_information_and_help() {
 }
 
 #[test]
+fn tree_parameters_hover_definition_references_rename() {
+    let source = "leaves L { action go(p: Place) }\n// 🦀\ntree GoTo(place: Place) { retry(2) go(place) }\ntree Main { sequence { GoTo(Place::Home) GoTo(Place::Dock) } }\n";
+    let mut client = Client::initialized();
+    open(&mut client, URI, source);
+    assert_eq!(client.diagnostics(URI), Vec::<Value>::new());
+    let hover = client.call("textDocument/hover", at_word(source, "place", 1));
+    let text = hover["contents"]["value"].as_str().unwrap();
+    assert!(
+        text.contains("place: Place") && text.contains("tree GoTo(place: Place)"),
+        "{text}"
+    );
+    let hover = client.call("textDocument/hover", at_word(source, "GoTo", 1));
+    assert!(
+        hover["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .contains("Used 2 times"),
+        "{hover}"
+    );
+    let definition = client.call("textDocument/definition", at_word(source, "place", 1));
+    assert_eq!(definition["range"], range_of(source, "place", 0));
+    let mut params = at_word(source, "place", 0);
+    params["context"] = json!({"includeDeclaration": false});
+    let uses = client.call("textDocument/references", params);
+    assert_eq!(uses[0]["range"], range_of(source, "place", 1));
+    assert_eq!(uses.as_array().unwrap().len(), 1);
+    let mut params = at_word(source, "place", 1);
+    params["newName"] = json!("target");
+    let edit = client.call("textDocument/rename", params);
+    let renamed = apply_edits(source, edit["changes"][URI].as_array().unwrap());
+    assert!(
+        renamed.contains("tree GoTo(target: Place) { retry(2) go(target) }"),
+        "{renamed}"
+    );
+    assert_eq!(renamed.matches("Place::Home").count(), 1);
+    let mut params = at_word(source, "GoTo", 0);
+    params["newName"] = json!("Visit");
+    let edit = client.call("textDocument/rename", params);
+    let renamed = apply_edits(source, edit["changes"][URI].as_array().unwrap());
+    assert_eq!(renamed, source.replace("GoTo", "Visit"));
+}
+
+#[test]
 fn exit_without_shutdown_and_end_of_input_exit_1() {
     let mut client = Client::initialized();
     client.notify("exit", Value::Null);

@@ -475,6 +475,7 @@ impl<W: Write> Server<W> {
                 lsp::CompletionItemKind::METHOD
             }
             ide::CompletionKind::Tree => lsp::CompletionItemKind::STRUCT,
+            ide::CompletionKind::Param => lsp::CompletionItemKind::VARIABLE,
             ide::CompletionKind::Keyword => lsp::CompletionItemKind::KEYWORD,
         };
         let (insert_text, format) = if self.snippets {
