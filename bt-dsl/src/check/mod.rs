@@ -10,6 +10,7 @@ mod style;
 
 use crate::ast::File;
 use crate::diagnostic::Diagnostic;
+use crate::ir::Program;
 use crate::resolve::Resolved;
 
 pub use reachability::{Statuses, statuses};
@@ -30,4 +31,10 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
     if complete {
         params::check(program, diagnostics);
     }
+}
+
+/// The statuses each tree's root can return, for a checked program (where no tree is
+/// recursive), indexed like [`Program::trees`].
+pub fn root_statuses(program: &Program) -> Vec<Option<Statuses>> {
+    reachability::tree_statuses(program, &vec![false; program.trees.len()])
 }
