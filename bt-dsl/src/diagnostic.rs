@@ -114,6 +114,12 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// An exported `parallel(M)` with several children: BehaviorTree.CPP's `Parallel`
+    /// stops at the deciding child and does not tick finished children again.
+    ExportParallel = "W0204", Warning, "parallel means something else in BehaviorTree.CPP";
+    /// An exported `retry`/`repeat` around a child that can be Running, which
+    /// BehaviorTree.CPP starts again in the same tick when it finishes.
+    ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
