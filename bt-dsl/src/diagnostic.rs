@@ -92,6 +92,8 @@ codes! {
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
     /// A tree with more nodes of its own than the runtime's `u16` node ids can number.
     TooManyNodes = "E0130", Error, "tree has more nodes than node ids";
+    /// A lower-case name in the arguments of a tree with parameters that names none of them.
+    UnknownParam = "E0150", Error, "unknown tree parameter";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
@@ -114,6 +116,14 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// An exported `parallel(M)` with several children: BehaviorTree.CPP's `Parallel`
+    /// stops at the deciding child and does not tick finished children again.
+    ExportParallel = "W0204", Warning, "parallel means something else in BehaviorTree.CPP";
+    /// An exported `retry`/`repeat` around a child that can be Running, which
+    /// BehaviorTree.CPP starts again in the same tick when it finishes.
+    ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
+    /// A tree parameter that the tree's body never uses.
+    UnusedParam = "W0225", Warning, "unused tree parameter";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

@@ -1,15 +1,18 @@
 //! The behavior-tree language: parser, checker, code generator and interpreter.
 //!
 //! Everything reads through one pipeline, [`compile`]: [`parse`] the text into a
-//! spanned [`ast`], [`resolve`] names into the checked [`ir`], and [`check`] what the
-//! structure implies (cycles, unreachable children, unused leaves, naming). The
+//! spanned [`ast`], [`resolve`] names into the checked [`ir`], [`check`] what the
+//! structure implies (cycles, unreachable children, unused leaves, naming), and
+//! [`lower`] trees with parameters into instances. The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
-//! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//! over these; [`ide`] answers an editor's questions for `btc lsp`. The [`xml`] module
+//! exchanges trees with BehaviorTree.CPP 4; [`graph`] draws them and [`view`] makes a
+//! page that steps through a trace of one.
 //!
 //! The default feature `cli` carries what only the `btc` tool needs: the formatter,
-//! graphs, XML exchange, scripts and reports in JSON, and formatted `emit` output. The `bt!`
-//! macro uses the crate without it, so a crate using the macro compiles only the
+//! graphs, XML exchange, the editor functions, scripts and reports in JSON, and
+//! formatted `emit` output. The `bt!` macro uses the crate without it, so a crate using the macro compiles only the
 //! parser, the checker, the code generator and plain-text reports.
 #![warn(missing_docs)]
 
@@ -22,12 +25,17 @@ pub mod explore;
 pub mod format;
 #[cfg(feature = "cli")]
 pub mod graph;
+#[cfg(feature = "cli")]
+pub mod ide;
 pub mod interpret;
 pub mod ir;
+pub mod lower;
 pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+#[cfg(feature = "cli")]
+pub mod view;
 #[cfg(feature = "cli")]
 pub mod xml;
 
@@ -73,7 +81,7 @@ pub fn compile(source: &str) -> Compilation {
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     Compilation {
-        program: ok.then_some(resolved.program),
+        program: ok.then(|| lower::instantiate(resolved.program)),
         diagnostics,
     }
 }

@@ -230,8 +230,34 @@ pub fn leaves_impl(recorder: &str) -> String {
 
 /// Every case, from [`SEED`].
 pub fn cases() -> Vec<CaseSpec> {
-    let mut rng = Rng::new(SEED);
-    (0..CASES).map(|index| case(&mut rng, index)).collect()
+    cases_from(SEED, CASES, Nodes::ALL)
+}
+
+/// Which nodes the generator may use besides sequences, fallbacks, their memory forms,
+/// `invert`, `force_success` and `force_failure`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Nodes {
+    /// `parallel(M)`.
+    pub parallel: bool,
+    /// `retry(n)` and `repeat(n)`.
+    pub loops: bool,
+}
+
+impl Nodes {
+    /// Every node of the language.
+    pub const ALL: Nodes = Nodes {
+        parallel: true,
+        loops: true,
+    };
+}
+
+/// `count` cases from `seed`, with the nodes `nodes` allows; [`cases`] is
+/// `cases_from(SEED, CASES, Nodes::ALL)`.
+pub fn cases_from(seed: u64, count: usize, nodes: Nodes) -> Vec<CaseSpec> {
+    let mut rng = Rng::new(seed);
+    (0..count)
+        .map(|index| case(&mut rng, index, nodes))
+        .collect()
 }
 
 /// The leaf uses and subtree uses of one tree's own nodes.
@@ -239,14 +265,24 @@ pub fn cases() -> Vec<CaseSpec> {
 struct Uses {
     /// Script key and whether it is a condition, in order of first use.
     keys: Vec<(String, bool)>,
-    /// The subtrees used, by index among the case's subtrees.
-    subtrees: BTreeSet<usize>,
+    /// The subtrees used, by index among the case's subtrees, with the argument of each
+    /// use of a subtree with a parameter (`p` when it passes its own parameter on).
+    subtrees: BTreeSet<(usize, Option<String>)>,
 }
+
+/// The parameter a subtree may take, and what the uses pass it: the values of the
+/// leaves' `i32` parameters, which a tree with the parameter may pass `p` to instead.
+const TREE_PARAM: &str = "p: i32";
+const TREE_ARGS: &[&str] = &["-2", "0", "5"];
 
 struct TreeGen<'r> {
     rng: &'r mut Rng,
-    /// The subtrees this tree may use.
-    subtrees: Vec<String>,
+    /// The nodes it may use.
+    nodes: Nodes,
+    /// The subtrees this tree may use, each with whether it takes the parameter.
+    subtrees: Vec<(String, bool)>,
+    /// Whether this tree takes the parameter `p`.
+    param: bool,
     /// How many more leaves (and subtree uses) the tree may get.
     budget: usize,
     /// Whether the root gets more children than the code generator inlines.
@@ -254,7 +290,7 @@ struct TreeGen<'r> {
     uses: Uses,
 }
 
-fn case(rng: &mut Rng, index: usize) -> CaseSpec {
+fn case(rng: &mut Rng, index: usize, nodes: Nodes) -> CaseSpec {
     let tree = format!("Case{index}");
     // Most cases have subtrees; a subtree may use the ones before it.
     let subtree_count = [0, 1, 1, 2, 2, 3][rng.below(6)];
@@ -265,9 +301,16 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
         let name = format!("{tree}Sub{k}");
         let depth = 2 + rng.below(2);
         let budget = 2 + rng.below(5);
-        let (body, used) = tree_body(rng, &names, depth, budget);
-        let _ = writeln!(text, "tree {name} {{ {body} }}");
-        names.push(name);
+        let param = rng.chance(1, 2);
+        let (body, used) = tree_body(rng, &names, param, depth, budget, nodes);
+        // A parameter the body happens not to use is declared all the same (W0225).
+        let params = if param {
+            format!("({TREE_PARAM})")
+        } else {
+            String::new()
+        };
+        let _ = writeln!(text, "tree {name}{params} {{ {body} }}");
+        names.push((name, param));
         uses.push(used);
     }
     // Every sixteenth tree is large, so that the code generator splits some of its nodes
@@ -281,25 +324,35 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
     };
     let (body, used) = if index % 16 == 7 {
         let budget = 60 + rng.below(60);
-        wide_tree_body(rng, &names, budget)
+        wide_tree_body(rng, &names, budget, nodes)
     } else {
-        tree_body(rng, &names, depth, budget)
+        tree_body(rng, &names, false, depth, budget, nodes)
     };
     let _ = writeln!(text, "pub tree {tree} {{ {body} }}");
 
-    // The keys of every leaf use the tree reaches, through its subtrees.
+    // The keys of every leaf use the tree reaches, through its subtrees, with each
+    // subtree's argument in place of `p`: the call texts the uses tick.
     let mut keys: Vec<(String, bool)> = Vec::new();
-    let mut pending: Vec<&Uses> = vec![&used];
+    let mut pending: Vec<(&Uses, Option<String>)> = vec![(&used, None)];
     let mut seen = BTreeSet::new();
-    while let Some(u) = pending.pop() {
-        for key in &u.keys {
-            if !keys.contains(key) {
-                keys.push(key.clone());
+    while let Some((u, arg)) = pending.pop() {
+        let bind = |text: &str| match &arg {
+            Some(arg) => text.replace("(p)", &format!("({arg})")),
+            None => text.to_owned(),
+        };
+        for (key, condition) in &u.keys {
+            let key = (bind(key), *condition);
+            if !keys.contains(&key) {
+                keys.push(key);
             }
         }
-        for &s in &u.subtrees {
-            if seen.insert(s) {
-                pending.push(&uses[s]);
+        for (s, sub_arg) in &u.subtrees {
+            let sub_arg = sub_arg.as_ref().map(|a| match (a.as_str(), &arg) {
+                ("p", Some(outer)) => outer.clone(),
+                _ => a.clone(),
+            });
+            if seen.insert((*s, sub_arg.clone())) {
+                pending.push((&uses[*s], sub_arg));
             }
         }
     }
@@ -312,10 +365,19 @@ fn case(rng: &mut Rng, index: usize) -> CaseSpec {
 }
 
 /// A root node (never a bare leaf) of at most `depth` levels and about `budget` leaves.
-fn tree_body(rng: &mut Rng, subtrees: &[String], depth: usize, budget: usize) -> (String, Uses) {
+fn tree_body(
+    rng: &mut Rng,
+    subtrees: &[(String, bool)],
+    param: bool,
+    depth: usize,
+    budget: usize,
+    nodes: Nodes,
+) -> (String, Uses) {
     let mut generator = TreeGen {
+        nodes,
         rng,
         subtrees: subtrees.to_vec(),
+        param,
         budget,
         wide: false,
         uses: Uses::default(),
@@ -325,10 +387,17 @@ fn tree_body(rng: &mut Rng, subtrees: &[String], depth: usize, budget: usize) ->
 }
 
 /// A root node of between 33 and 80 children, of at most 3 levels.
-fn wide_tree_body(rng: &mut Rng, subtrees: &[String], budget: usize) -> (String, Uses) {
+fn wide_tree_body(
+    rng: &mut Rng,
+    subtrees: &[(String, bool)],
+    budget: usize,
+    nodes: Nodes,
+) -> (String, Uses) {
     let mut generator = TreeGen {
+        nodes,
         rng,
         subtrees: subtrees.to_vec(),
+        param: false,
         budget,
         wide: true,
         uses: Uses::default(),
@@ -361,7 +430,8 @@ impl TreeGen<'_> {
             1 + self.rng.weighted(&[1, 4, 4, 2])
         };
         let children: Vec<String> = (0..n).map(|_| self.node(level + 1, depth)).collect();
-        let head = match self.rng.weighted(&[5, 5, 3, 3, 4]) {
+        let parallel = if self.nodes.parallel { 4 } else { 0 };
+        let head = match self.rng.weighted(&[5, 5, 3, 3, parallel]) {
             0 => "sequence".to_owned(),
             1 => "fallback".to_owned(),
             2 => "sequence*".to_owned(),
@@ -372,7 +442,7 @@ impl TreeGen<'_> {
     }
 
     fn decorator(&mut self, level: usize, depth: usize) -> String {
-        let head = match self.rng.below(5) {
+        let head = match self.rng.below(if self.nodes.loops { 5 } else { 3 }) {
             0 => "invert".to_owned(),
             1 => "force_success".to_owned(),
             2 => "force_failure".to_owned(),
@@ -387,8 +457,14 @@ impl TreeGen<'_> {
         self.budget = self.budget.saturating_sub(1);
         if !self.subtrees.is_empty() && self.rng.chance(1, 4) {
             let k = self.rng.below(self.subtrees.len());
-            self.uses.subtrees.insert(k);
-            return self.subtrees[k].clone();
+            let (name, takes_param) = self.subtrees[k].clone();
+            if !takes_param {
+                self.uses.subtrees.insert((k, None));
+                return name;
+            }
+            let arg = self.int_arg(TREE_ARGS);
+            self.uses.subtrees.insert((k, Some(arg.to_owned())));
+            return format!("{name}({arg})");
         }
         let decl = LEAVES[self.rng.below(LEAVES.len())];
         let text = if decl.params.is_empty() {
@@ -397,7 +473,10 @@ impl TreeGen<'_> {
             let args: Vec<&str> = decl
                 .params
                 .iter()
-                .map(|(_, _, values)| values[self.rng.below(values.len())])
+                .map(|(_, ty, values)| match *ty {
+                    "i32" => self.int_arg(values),
+                    _ => values[self.rng.below(values.len())],
+                })
                 .collect();
             format!("{}({})", decl.name, args.join(", "))
         };
@@ -406,6 +485,17 @@ impl TreeGen<'_> {
             self.uses.keys.push(key);
         }
         text
+    }
+}
+
+impl TreeGen<'_> {
+    /// An argument for an `i32` parameter: one of `values`, or the tree's own parameter.
+    fn int_arg(&mut self, values: &[&'static str]) -> &'static str {
+        if self.param && self.rng.chance(1, 2) {
+            "p"
+        } else {
+            values[self.rng.below(values.len())]
+        }
     }
 }
 

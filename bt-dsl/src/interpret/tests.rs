@@ -51,8 +51,10 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
             .map(|(name, root)| ir::Tree {
                 vis: None,
                 name: ident(name),
+                params: Vec::new(),
                 root,
                 span: 0..0,
+                instance_of: None,
             })
             .collect(),
     }
@@ -128,7 +130,11 @@ fn dec(kind: Decorator, child: Node) -> Node {
 }
 
 fn sub(tree: usize) -> Node {
-    Node::Subtree { tree, span: 0..0 }
+    Node::Subtree {
+        tree,
+        args: Vec::new(),
+        span: 0..0,
+    }
 }
 
 /// One line per tick: `leaf:S leaf:R halt:leaf => R`.
@@ -207,7 +213,7 @@ fn worked_example_of_the_reference() {
     );
     assert_eq!(
         records[3].to_json(),
-        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"]}"#
+        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"nodes":"RRFR--H---"}"#
     );
 }
 

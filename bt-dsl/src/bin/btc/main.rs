@@ -19,7 +19,9 @@ mod fsm;
 mod graph;
 mod import;
 mod input;
+mod lsp;
 mod run;
+mod view;
 
 /// The behavior-tree compiler.
 #[derive(Debug, Parser)]
@@ -47,6 +49,10 @@ enum Command {
     Import(import::ImportArgs),
     /// Prints the finite-state machine equivalent to a tree, or its counts.
     Fsm(fsm::FsmArgs),
+    /// Serves editors over stdio as a language server (LSP).
+    Lsp(lsp::LspArgs),
+    /// Writes an HTML page that steps through a trace of a tree.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,5 +65,7 @@ fn main() -> ExitCode {
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
         Command::Fsm(args) => fsm::main(args),
+        Command::Lsp(args) => lsp::main(args),
+        Command::View(args) => view::main(args),
     }
 }

@@ -8,7 +8,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bt_dsl::interpret::{Interpreter, Script, ScriptError, ScriptedLeaves, Ticks, Trace};
+use bt_dsl::interpret::{
+    Interpreter, NodeStatuses, Script, ScriptError, ScriptedLeaves, Ticks, Trace,
+};
 use bt_dsl::ir::Program;
 use bt_dsl::names::did_you_mean;
 
@@ -39,6 +41,9 @@ pub struct RunArgs {
     /// Print one JSON object per tick instead of the tree-shaped trace.
     #[arg(long)]
     pub json: bool,
+    /// Also write the run as a trace-viewer page (as `btc view` does).
+    #[arg(long, value_name = "VIEW.html")]
+    pub html: Option<PathBuf>,
     #[command(flatten)]
     pub color: input::Color,
 }
@@ -46,7 +51,7 @@ pub struct RunArgs {
 /// Runs `btc run`.
 pub fn main(args: RunArgs) -> ExitCode {
     match run(&args) {
-        Ok(()) => input::exit(input::OK),
+        Ok(code) => code,
         Err(Failure::Reported(failure)) => failure.into(),
         Err(Failure::Usage(message)) => {
             eprintln!("error: {message}");
@@ -69,7 +74,7 @@ impl From<input::Failure> for Failure {
     }
 }
 
-fn run(args: &RunArgs) -> Result<(), Failure> {
+fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     if input::is_stdin(&args.file) && input::is_stdin(&args.script) {
         return Err(Failure::Usage(
             "FILE and --script cannot both be `-` (standard input)".to_owned(),
@@ -98,13 +103,16 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     };
     let tree_name = &program.trees[tree].name.name;
     let mut interpreter = Interpreter::new(&program, tree);
-    let mut trace = Trace::new(&program);
+    let mut observers = (Trace::new(&program), NodeStatuses::new(&program, tree));
     let mut out = std::io::stdout().lock();
     let mut last = None;
+    let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        trace.clear();
-        let status = interpreter.tick_with(&mut leaves, &mut trace);
-        let record = leaves.take_record(tick, status);
+        observers.0.clear();
+        let status = interpreter.tick_with(&mut leaves, &mut observers);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(observers.1.take());
+        let trace = &observers.0;
         let written = if args.json {
             writeln!(out, "{}", record.to_json())
         } else {
@@ -115,9 +123,12 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
                 trace.render(2)
             )
         };
-        if written.is_err() {
+        if args.html.is_some() {
+            records.push(serde_json::from_str(&record.to_json()).expect("records are JSON"));
+        }
+        if written.is_err() && args.html.is_none() {
             // The reader went away (`btc run ... | head`): nothing more to say.
-            return Ok(());
+            return Ok(input::exit(input::OK));
         }
         last = Some(status);
         if ticks.stops_after(status) {
@@ -129,21 +140,35 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     {
         eprintln!("note: `{tree_name}` was still Running after {max} ticks");
     }
-    Ok(())
+    Ok(match &args.html {
+        Some(path) => crate::view::write(&program, tree, &source, &records, path),
+        None => input::exit(input::OK),
+    })
 }
 
 /// The tree called `wanted`, or the only tree of the program; the error says why
 /// neither can be had.
 pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, String> {
-    let names: Vec<&str> = program
-        .trees
-        .iter()
-        .map(|tree| tree.name.name.as_str())
-        .collect();
+    // A tree with parameters runs only as the uses that give it arguments.
+    let (indices, names): (Vec<usize>, Vec<&str>) = program
+        .source_trees()
+        .filter(|(_, tree)| !tree.is_template())
+        .map(|(index, tree)| (index, tree.name.name.as_str()))
+        .unzip();
+    if let Some(template) = wanted
+        .and_then(|wanted| program.tree(wanted))
+        .filter(|tree| tree.is_template())
+    {
+        return Err(format!(
+            "the tree `{}` has parameters: run a tree that uses it with arguments",
+            template.name.name
+        ));
+    }
     match wanted {
         Some(wanted) => names
             .iter()
             .position(|name| *name == wanted)
+            .map(|position| indices[position])
             .ok_or_else(|| {
                 let mut message = format!("{file} has no tree `{wanted}`");
                 match did_you_mean(wanted, names.iter().copied()) {
@@ -152,8 +177,8 @@ pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<
                 }
                 message
             }),
-        None => match names.as_slice() {
-            [_] => Ok(0),
+        None => match indices.as_slice() {
+            [index] => Ok(*index),
             [] => Err(format!("{file} has no tree to run")),
             _ => Err(format!(
                 "{file} has {} trees ({}): pick one with --tree NAME",
