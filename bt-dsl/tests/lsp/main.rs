@@ -576,6 +576,22 @@ fn diagnostics_latency_on_a_megabyte() {
         compiles.push(started.elapsed());
         assert_eq!(compiled.diagnostics.len(), usize::from(round % 2 == 0));
     }
+    // Requests on the same megabyte: each reads the whole text again.
+    let mut requests = Vec::new();
+    for (method, params) in [
+        ("textDocument/hover", at(URI, line, character + 1)),
+        ("textDocument/definition", at(URI, line, character + 1)),
+        ("textDocument/completion", at(URI, line, character)),
+    ] {
+        let mut times = Vec::new();
+        for _ in 0..5 {
+            let started = Instant::now();
+            client.call(method, params.clone());
+            times.push(started.elapsed());
+        }
+        times.sort();
+        requests.push((method, times[2]));
+    }
     latencies.sort();
     compiles.sort();
     let ms = |d: Duration| d.as_secs_f64() * 1000.0;
@@ -590,4 +606,7 @@ fn diagnostics_latency_on_a_megabyte() {
         ms(median(&compiles)),
         ms(median(&latencies)) / ms(median(&compiles)),
     );
+    for (method, time) in requests {
+        println!("1 MB: {method}: median of 5 {:.1} ms", ms(time));
+    }
 }
