@@ -52,23 +52,19 @@ enum Context {
     Nothing,
 }
 
-/// The completions valid at byte `offset` of `source`: item keywords at the top level,
-/// `condition` and `action` in the leaves block, and in a tree the control nodes and
-/// decorators, the declared leaves and the other trees (with their parameters as
-/// snippet stops); in an argument list, the parameters of the tree it is in. Nothing
-/// inside comments and literals.
-pub fn completions(source: &str, offset: usize) -> Vec<Completion> {
+/// See [`super::Analysis::completions`].
+pub(crate) fn completions(index: &Index, offset: usize) -> Vec<Completion> {
+    let source = index.source.as_str();
     let context = context(source, offset);
     let place = match &context {
         Context::Item => Place::Item,
         Context::Declaration => Place::Declaration,
         Context::Node(_) => Place::Node,
-        Context::Argument(tree) => return arguments(source, tree.as_deref()),
+        Context::Argument(tree) => return arguments(index, tree.as_deref()),
         Context::Nothing => return Vec::new(),
     };
     let mut out: Vec<Completion> = Vec::new();
     if let Context::Node(current) = &context {
-        let index = Index::new(source);
         for decl in index.leaf_decls() {
             out.push(Completion {
                 label: decl.name.name.clone(),
@@ -117,8 +113,7 @@ fn with_stops(name: &str, params: &[Param]) -> String {
 }
 
 /// The parameters of the tree `name`, which may stand as arguments inside it.
-fn arguments(source: &str, tree: Option<&str>) -> Vec<Completion> {
-    let index = Index::new(source);
+fn arguments(index: &Index, tree: Option<&str>) -> Vec<Completion> {
     let Some(tree) = index.trees().find(|t| Some(t.name.name.as_str()) == tree) else {
         return Vec::new();
     };
@@ -235,7 +230,9 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::CompletionKind;
+    use crate::ast::LeafKind;
+    use crate::ide::completions;
 
     const SOURCE: &str = "leaves L {\n    condition close\n    action grasp(hand: Hand, speed: f32)\n    \n}\ntree Pick { sequence { close  } }\ntree Main { fallback { Pick gr } }\n";
 

@@ -13,25 +13,23 @@ pub struct Hover {
     pub span: Span,
 }
 
-/// The hover text for byte `offset` of `source`: for a leaf (its kind, parameters and
-/// doc comment), a tree (its root and doc comment), the leaves trait, or a keyword (one
-/// line of the reference). `None` anywhere else.
-pub fn hover(source: &str, offset: usize) -> Option<Hover> {
-    let index = Index::new(source);
+/// The hover text for byte `offset`: see [`super::Analysis::hover`].
+pub(crate) fn hover(index: &Index, offset: usize) -> Option<Hover> {
+    let source = index.source.as_str();
     if let Some(occurrence) = index.occurrence_at(offset) {
         let markdown = match occurrence.kind {
             SymbolKind::Leaf => {
                 let decl = index
                     .leaf_decls()
                     .find(|d| d.name.name == occurrence.name)?;
-                leaf_text(source, decl, &index, occurrence)
+                leaf_text(source, decl, index, occurrence)
             }
             SymbolKind::Tree => {
                 let tree = index.trees().find(|t| t.name.name == occurrence.name)?;
-                tree_text(source, tree, &index, occurrence)
+                tree_text(source, tree, index, occurrence)
             }
-            SymbolKind::Leaves => leaves_text(source, &index, &occurrence.name),
-            SymbolKind::Param => param_text(&index, occurrence)?,
+            SymbolKind::Leaves => leaves_text(source, index, &occurrence.name),
+            SymbolKind::Param => param_text(index, occurrence)?,
         };
         return Some(Hover {
             markdown,
@@ -247,7 +245,11 @@ pub(crate) fn doc_comment(source: &str, start: usize) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::Hover;
+
+    fn hover(source: &str, offset: usize) -> Option<Hover> {
+        crate::ide::hover(source, offset)
+    }
 
     const SOURCE: &str = "leaves Robot {\n    // Whether the object is within reach.\n    condition object_close\n    action grasp(hand: Hand, speed: f32)\n}\n\n/// Picks it up.\ntree Pick {\n    sequence { object_close grasp(Hand::Left, 1.0) }\n}\ntree Main { fallback { Pick Pick } }\n";
 
@@ -309,7 +311,7 @@ mod tests {
             "{}",
             hover.markdown
         );
-        let hover = super::hover("tree A { selector { a } }", 10).unwrap();
+        let hover = crate::ide::hover("tree A { selector { a } }", 10).unwrap();
         assert!(
             hover.markdown.contains("did you mean `fallback`?"),
             "{}",

@@ -67,6 +67,8 @@ pub(crate) struct KeywordUse {
 /// The names and keywords of a source, in source order.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Index {
+    /// The source.
+    pub source: String,
     /// The parsed source.
     pub file: File,
     /// Every name written, declarations and uses.
@@ -80,6 +82,7 @@ impl Index {
     pub fn new(source: &str) -> Index {
         let (file, _) = crate::parse::parse(source, crate::MAX_DEPTH);
         let mut index = Index {
+            source: source.to_owned(),
             file,
             ..Index::default()
         };

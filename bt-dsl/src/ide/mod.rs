@@ -1,6 +1,7 @@
 //! What an editor asks about a source, answered as plain functions of the text and a
 //! byte offset: [`hover()`], [`definition`], [`references`], [`rename()`],
-//! [`symbols()`], [`completions`], [`formatting`] and [`diagnostics`].
+//! [`symbols()`], [`completions`], [`formatting`] and [`diagnostics`]. Each parses the
+//! text; an [`Analysis`] parses one version once and answers several questions about it.
 //!
 //! They read the same parse, resolution and formatter as `btc`, and need no protocol:
 //! `btc lsp` only maps LSP positions (UTF-16) to byte offsets and back. Every function
@@ -15,15 +16,120 @@ mod keywords;
 mod navigate;
 mod symbols;
 
-pub use complete::{Completion, CompletionKind, completions};
-pub use hover::{Hover, hover};
+pub use complete::{Completion, CompletionKind};
+pub use hover::Hover;
 pub use index::SymbolKind;
 pub use keywords::{KEYWORDS, Keyword, Place, keyword};
-pub use navigate::{RenameError, definition, references, rename, rename_target};
-pub use symbols::{OutlineKind, Symbol, symbols};
+pub use navigate::RenameError;
+pub use symbols::{OutlineKind, Symbol};
 
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
+use index::Index;
+
+/// One version of a source, parsed once: the names and keywords it writes, for any
+/// number of questions about it.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    index: Index,
+}
+
+impl Analysis {
+    /// Parses `source`; the items with syntax errors are left out of the answers.
+    pub fn new(source: &str) -> Analysis {
+        Analysis {
+            index: Index::new(source),
+        }
+    }
+
+    /// The source analysed.
+    pub fn source(&self) -> &str {
+        &self.index.source
+    }
+
+    /// The hover text for byte `offset`: for a leaf (its kind, parameters and doc
+    /// comment), a tree (its parameters, root and doc comment), a tree parameter, the
+    /// leaves trait, or a keyword (one line of the reference). `None` anywhere else.
+    pub fn hover(&self, offset: usize) -> Option<Hover> {
+        hover::hover(&self.index, offset)
+    }
+
+    /// Where the leaf, tree, tree parameter or leaves trait named at byte `offset` is
+    /// declared (its name in the declaration; the first one when it is declared twice).
+    pub fn definition(&self, offset: usize) -> Option<Span> {
+        navigate::definition(&self.index, offset)
+    }
+
+    /// Every place the symbol named at byte `offset` is written, in source order; its
+    /// declarations only when `include_declaration`. Empty when no name is there.
+    pub fn references(&self, offset: usize, include_declaration: bool) -> Vec<Span> {
+        navigate::references(&self.index, offset, include_declaration)
+    }
+
+    /// The name at byte `offset` that [`Analysis::rename`] would rename, if there is one.
+    pub fn rename_target(&self, offset: usize) -> Option<Span> {
+        navigate::rename_target(&self.index, offset)
+    }
+
+    /// The edits that rename the symbol named at byte `offset` to `new_name` everywhere
+    /// in the source (a tree parameter: in its tree), or why that would break the
+    /// source: a name that is not an identifier, a Rust keyword, a keyword of the
+    /// language, or one that another leaf, tree or the leaves trait already has (an
+    /// action's `halt_` hook included; for a parameter, another of its tree).
+    pub fn rename(&self, offset: usize, new_name: &str) -> Result<Vec<Edit>, RenameError> {
+        navigate::rename(&self.index, offset, new_name)
+    }
+
+    /// The outline: the items in source order, each leaves block with its declarations
+    /// inside.
+    pub fn symbols(&self) -> Vec<Symbol> {
+        symbols::symbols(&self.index)
+    }
+
+    /// The completions valid at byte `offset`: item keywords at the top level,
+    /// `condition` and `action` in the leaves block, and in a tree the control nodes and
+    /// decorators, the declared leaves and the other trees (with their parameters as
+    /// snippet stops); in an argument list, the parameters of the tree it is in.
+    /// Nothing inside comments and literals.
+    pub fn completions(&self, offset: usize) -> Vec<Completion> {
+        complete::completions(&self.index, offset)
+    }
+}
+
+/// [`Analysis::hover`] of `source`.
+pub fn hover(source: &str, offset: usize) -> Option<Hover> {
+    Analysis::new(source).hover(offset)
+}
+
+/// [`Analysis::definition`] of `source`.
+pub fn definition(source: &str, offset: usize) -> Option<Span> {
+    Analysis::new(source).definition(offset)
+}
+
+/// [`Analysis::references`] of `source`.
+pub fn references(source: &str, offset: usize, include_declaration: bool) -> Vec<Span> {
+    Analysis::new(source).references(offset, include_declaration)
+}
+
+/// [`Analysis::rename_target`] of `source`.
+pub fn rename_target(source: &str, offset: usize) -> Option<Span> {
+    Analysis::new(source).rename_target(offset)
+}
+
+/// [`Analysis::rename`] of `source`.
+pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, RenameError> {
+    Analysis::new(source).rename(offset, new_name)
+}
+
+/// [`Analysis::symbols`] of `source`.
+pub fn symbols(source: &str) -> Vec<Symbol> {
+    Analysis::new(source).symbols()
+}
+
+/// [`Analysis::completions`] of `source`.
+pub fn completions(source: &str, offset: usize) -> Vec<Completion> {
+    Analysis::new(source).completions(offset)
+}
 
 /// A replacement of one span of the source.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -8,19 +8,15 @@ use super::index::{Index, Occurrence, SymbolKind};
 use crate::ast::{LeafKind, Span};
 use crate::names;
 
-/// Where the leaf, tree or leaves trait named at byte `offset` is declared (its name
-/// in the declaration; the first one when it is declared twice).
-pub fn definition(source: &str, offset: usize) -> Option<Span> {
-    let index = Index::new(source);
+/// See [`super::Analysis::definition`].
+pub(crate) fn definition(index: &Index, offset: usize) -> Option<Span> {
     let occurrence = index.occurrence_at(offset)?;
     let first = index.occurrences_of(occurrence)[0];
     first.declaration.then(|| first.span.clone())
 }
 
-/// Every place the symbol named at byte `offset` is written, in source order; its
-/// declarations only when `include_declaration`. Empty when no name is there.
-pub fn references(source: &str, offset: usize, include_declaration: bool) -> Vec<Span> {
-    let index = Index::new(source);
+/// See [`super::Analysis::references`].
+pub(crate) fn references(index: &Index, offset: usize, include_declaration: bool) -> Vec<Span> {
     let Some(occurrence) = index.occurrence_at(offset) else {
         return Vec::new();
     };
@@ -34,11 +30,9 @@ pub fn references(source: &str, offset: usize, include_declaration: bool) -> Vec
     spans
 }
 
-/// The name at byte `offset` that [`rename`] would rename, if there is one.
-pub fn rename_target(source: &str, offset: usize) -> Option<Span> {
-    Index::new(source)
-        .occurrence_at(offset)
-        .map(|o| o.span.clone())
+/// See [`super::Analysis::rename_target`].
+pub(crate) fn rename_target(index: &Index, offset: usize) -> Option<Span> {
+    index.occurrence_at(offset).map(|o| o.span.clone())
 }
 
 /// Why a rename was refused.
@@ -86,12 +80,12 @@ impl fmt::Display for RenameError {
 
 impl std::error::Error for RenameError {}
 
-/// The edits that rename the symbol named at byte `offset` to `new_name` everywhere in
-/// `source`, or why that would break the source: a name that is not an identifier, a
-/// Rust keyword, a keyword of the language, or one that another leaf, tree or the
-/// leaves trait already has (an action's `halt_` hook included).
-pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, RenameError> {
-    let index = Index::new(source);
+/// See [`super::Analysis::rename`].
+pub(crate) fn rename(
+    index: &Index,
+    offset: usize,
+    new_name: &str,
+) -> Result<Vec<Edit>, RenameError> {
     let occurrence = index
         .occurrence_at(offset)
         .ok_or(RenameError::NothingToRename)?;
@@ -105,7 +99,7 @@ pub fn rename(source: &str, offset: usize, new_name: &str) -> Result<Vec<Edit>, 
         return Err(RenameError::NotAnIdentifier(new_name.to_owned()));
     }
     let existing = (new_name != occurrence.name)
-        .then(|| clash(&index, occurrence, new_name))
+        .then(|| clash(index, occurrence, new_name))
         .flatten();
     if let Some(existing) = existing {
         return Err(RenameError::Clash {
@@ -160,7 +154,9 @@ fn clash(index: &Index, renamed: &Occurrence, new_name: &str) -> Option<String> 
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::RenameError;
+    use crate::ast::Span;
+    use crate::ide::{definition, references, rename};
 
     const SOURCE: &str = "leaves Robot { condition close action reach action halt_grab }\ntree Pick { fallback { close reach } }\ntree Main { sequence { Pick close } }\n";
 

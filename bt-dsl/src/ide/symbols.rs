@@ -2,6 +2,7 @@
 //! each tree.
 
 use super::hover::{signature, tree_signature};
+use super::index::Index;
 use crate::ast::{Item, LeafKind, Span};
 
 /// What an outline entry is.
@@ -34,11 +35,11 @@ pub struct Symbol {
     pub children: Vec<Symbol>,
 }
 
-/// The outline of `source`: its items in source order, each leaves block with its
-/// declarations inside. Items with syntax errors are left out.
-pub fn symbols(source: &str) -> Vec<Symbol> {
-    let (file, _) = crate::parse::parse(source, crate::MAX_DEPTH);
-    file.items
+/// See [`super::Analysis::symbols`].
+pub(crate) fn symbols(index: &Index) -> Vec<Symbol> {
+    index
+        .file
+        .items
         .iter()
         .map(|item| match item {
             Item::Leaves(block) => Symbol {
@@ -77,7 +78,8 @@ pub fn symbols(source: &str) -> Vec<Symbol> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::OutlineKind;
+    use crate::ide::symbols;
 
     #[test]
     fn the_outline_nests_leaves_in_their_block() {

@@ -576,21 +576,31 @@ fn diagnostics_latency_on_a_megabyte() {
         compiles.push(started.elapsed());
         assert_eq!(compiled.diagnostics.len(), usize::from(round % 2 == 0));
     }
-    // Requests on the same megabyte: each reads the whole text again.
+    // Requests on the same megabyte: the first after a change analyses the text, the
+    // next ones reuse that.
     let mut requests = Vec::new();
     for (method, params) in [
         ("textDocument/hover", at(URI, line, character + 1)),
         ("textDocument/definition", at(URI, line, character + 1)),
         ("textDocument/completion", at(URI, line, character)),
     ] {
+        // A change first, so the first request finds no analysis of this version.
+        client.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": URI, "version": 100}, "contentChanges": [
+                {"range": {"start": position(0, 0), "end": position(0, 0)}, "text": ""}
+            ]}),
+        );
+        client.diagnostics(URI);
         let mut times = Vec::new();
         for _ in 0..5 {
             let started = Instant::now();
             client.call(method, params.clone());
             times.push(started.elapsed());
         }
+        let first = times.remove(0);
         times.sort();
-        requests.push((method, times[2]));
+        requests.push((method, first, times[2]));
     }
     latencies.sort();
     compiles.sort();
@@ -606,7 +616,11 @@ fn diagnostics_latency_on_a_megabyte() {
         ms(median(&compiles)),
         ms(median(&latencies)) / ms(median(&compiles)),
     );
-    for (method, time) in requests {
-        println!("1 MB: {method}: median of 5 {:.1} ms", ms(time));
+    for (method, first, again) in requests {
+        println!(
+            "1 MB: {method}: first after a change {:.1} ms, again (median of 4) {:.2} ms",
+            ms(first),
+            ms(again)
+        );
     }
 }

@@ -3,7 +3,8 @@
 //! Everything the server knows comes from `bt_dsl::ide`, pure functions of a source
 //! and a byte offset; this module only speaks the protocol: it reads JSON-RPC messages,
 //! keeps the open documents, maps LSP positions (UTF-16 code units, as LSP requires) to
-//! byte offsets and back, and answers.
+//! byte offsets and back, and answers. Each document's analysis is made once per
+//! version, by the first request that needs it.
 //!
 //! Robustness: a message that is not JSON, or JSON that is not a request, a response or
 //! a notification, is answered with the JSON-RPC error for it (id `null` when it has
@@ -14,6 +15,7 @@
 //! empty, for the latest text only, so a change per keystroke does not queue one
 //! analysis per keystroke.
 
+use std::cell::OnceCell;
 use std::collections::{HashMap, HashSet};
 use std::io::{self, BufRead, Read, Write};
 use std::process::ExitCode;
@@ -159,10 +161,12 @@ enum State {
     ShutDown,
 }
 
-/// An open document: its text and where its lines begin.
+/// An open document: its text, where its lines begin, and its analysis, made by the
+/// first request after a change and kept for the next ones.
 struct Document {
     text: String,
     lines: Vec<usize>,
+    analysis: OnceCell<ide::Analysis>,
 }
 
 impl Document {
@@ -170,7 +174,15 @@ impl Document {
         let lines = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
-        Document { text, lines }
+        Document {
+            text,
+            lines,
+            analysis: OnceCell::new(),
+        }
+    }
+
+    fn analysis(&self) -> &ide::Analysis {
+        self.analysis.get_or_init(|| ide::Analysis::new(&self.text))
     }
 
     /// The byte offset of an LSP position, clamped to its line and to the text.
@@ -307,7 +319,7 @@ impl<W: Write> Server<W> {
             "textDocument/hover" => {
                 let p: lsp::HoverParams = params(raw)?;
                 let (doc, offset) = self.at(&p.text_document_position_params)?;
-                Ok(to_value(ide::hover(&doc.text, offset).map(|hover| {
+                Ok(to_value(doc.analysis().hover(offset).map(|hover| {
                     lsp::Hover {
                         contents: lsp::HoverContents::Markup(lsp::MarkupContent {
                             kind: lsp::MarkupKind::Markdown,
@@ -322,7 +334,7 @@ impl<W: Write> Server<W> {
                 let position = &p.text_document_position_params;
                 let (doc, offset) = self.at(position)?;
                 let uri = &position.text_document.uri;
-                Ok(to_value(ide::definition(&doc.text, offset).map(|span| {
+                Ok(to_value(doc.analysis().definition(offset).map(|span| {
                     lsp::GotoDefinitionResponse::Scalar(location(uri, doc, &span))
                 })))
             }
@@ -330,7 +342,9 @@ impl<W: Write> Server<W> {
                 let p: lsp::ReferenceParams = params(raw)?;
                 let (doc, offset) = self.at(&p.text_document_position)?;
                 let uri = &p.text_document_position.text_document.uri;
-                let spans = ide::references(&doc.text, offset, p.context.include_declaration);
+                let spans = doc
+                    .analysis()
+                    .references(offset, p.context.include_declaration);
                 let locations: Vec<lsp::Location> =
                     spans.iter().map(|s| location(uri, doc, s)).collect();
                 Ok(to_value(locations))
@@ -338,14 +352,16 @@ impl<W: Write> Server<W> {
             "textDocument/prepareRename" => {
                 let p: lsp::TextDocumentPositionParams = params(raw)?;
                 let (doc, offset) = self.at(&p)?;
-                Ok(to_value(ide::rename_target(&doc.text, offset).map(
-                    |span| lsp::PrepareRenameResponse::Range(doc.range(&span)),
-                )))
+                Ok(to_value(doc.analysis().rename_target(offset).map(|span| {
+                    lsp::PrepareRenameResponse::Range(doc.range(&span))
+                })))
             }
             "textDocument/rename" => {
                 let p: lsp::RenameParams = params(raw)?;
                 let (doc, offset) = self.at(&p.text_document_position)?;
-                let edits = ide::rename(&doc.text, offset, &p.new_name)
+                let edits = doc
+                    .analysis()
+                    .rename(offset, &p.new_name)
                     .map_err(|error| (ErrorCode::RequestFailed, error.to_string()))?;
                 let edits = edits.iter().map(|e| text_edit(doc, e)).collect();
                 let uri = p.text_document_position.text_document.uri;
@@ -356,7 +372,9 @@ impl<W: Write> Server<W> {
             "textDocument/documentSymbol" => {
                 let p: lsp::DocumentSymbolParams = params(raw)?;
                 let doc = self.document(&p.text_document.uri)?;
-                let symbols: Vec<lsp::DocumentSymbol> = ide::symbols(&doc.text)
+                let symbols: Vec<lsp::DocumentSymbol> = doc
+                    .analysis()
+                    .symbols()
                     .iter()
                     .map(|s| document_symbol(doc, s))
                     .collect();
@@ -381,7 +399,9 @@ impl<W: Write> Server<W> {
             "textDocument/completion" => {
                 let p: lsp::CompletionParams = params(raw)?;
                 let (doc, offset) = self.at(&p.text_document_position)?;
-                let items: Vec<lsp::CompletionItem> = ide::completions(&doc.text, offset)
+                let items: Vec<lsp::CompletionItem> = doc
+                    .analysis()
+                    .completions(offset)
                     .into_iter()
                     .map(|c| self.completion_item(c))
                     .collect();
