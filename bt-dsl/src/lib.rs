@@ -7,7 +7,8 @@
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
 //! over these; [`ide`] answers an editor's questions for `btc lsp`. The [`xml`] module
-//! exchanges trees with BehaviorTree.CPP 4.
+//! exchanges trees with BehaviorTree.CPP 4; [`graph`] draws them and [`view`] makes a
+//! page that steps through a trace of one.
 //!
 //! The default feature `cli` carries what only the `btc` tool needs: the formatter,
 //! graphs, XML exchange, the editor functions, scripts and reports in JSON, and
@@ -33,6 +34,8 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+#[cfg(feature = "cli")]
+pub mod view;
 #[cfg(feature = "cli")]
 pub mod xml;
 

@@ -21,6 +21,7 @@ mod import;
 mod input;
 mod lsp;
 mod run;
+mod view;
 
 /// The behavior-tree compiler.
 #[derive(Debug, Parser)]
@@ -50,6 +51,8 @@ enum Command {
     Fsm(fsm::FsmArgs),
     /// Serves editors over stdio as a language server (LSP).
     Lsp(lsp::LspArgs),
+    /// Writes an HTML page that steps through a trace of a tree.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,5 +66,6 @@ fn main() -> ExitCode {
         Command::Import(args) => import::main(args),
         Command::Fsm(args) => fsm::main(args),
         Command::Lsp(args) => lsp::main(args),
+        Command::View(args) => view::main(args),
     }
 }
