@@ -33,6 +33,7 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+pub mod select;
 #[cfg(feature = "cli")]
 pub mod xml;
 

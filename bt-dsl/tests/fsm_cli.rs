@@ -73,9 +73,10 @@ fn the_paper_fsm_in_every_format() {
 
 #[test]
 fn a_tree_that_cannot_be_chosen_is_exit_2() {
+    // Two trees that no tree uses, neither of them `pub`.
     let out = btc()
         .arg("fsm")
-        .arg(workspace("examples/trees/mobile_manipulator.bt"))
+        .arg(workspace("bt-dsl/tests/fixtures/run/pick_and_place.bt"))
         .assert()
         .code(2);
     let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();

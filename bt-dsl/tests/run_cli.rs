@@ -114,7 +114,7 @@ fn several_trees_need_a_choice() {
     assert_eq!((code, stdout.as_str()), (2, ""));
     assert_eq!(
         stderr,
-        "error: tests/fixtures/run/pick_and_place.bt has 2 trees (PickAndPlace, Grasp): pick one with --tree NAME\n"
+        "error: tests/fixtures/run/pick_and_place.bt: 2 trees are used by no other tree (PickAndPlace, Grasp): pick one with --tree NAME, or make it the only `pub` one\n"
     );
 }
 
@@ -130,7 +130,7 @@ fn an_unknown_tree_gets_a_suggestion() {
     assert_eq!(code, 2);
     assert_eq!(
         stderr,
-        "error: tests/fixtures/run/pick_and_place.bt has no tree `PickAndPlac`; did you mean `PickAndPlace`?\n"
+        "error: tests/fixtures/run/pick_and_place.bt: there is no tree `PickAndPlac`; did you mean `PickAndPlace`?\n"
     );
     let (code, _, stderr) = btc_run(&[
         PICK,
@@ -142,7 +142,7 @@ fn an_unknown_tree_gets_a_suggestion() {
     assert_eq!(code, 2);
     assert_eq!(
         stderr,
-        "error: tests/fixtures/run/pick_and_place.bt has no tree `Zzz`; its trees: PickAndPlace, Grasp\n"
+        "error: tests/fixtures/run/pick_and_place.bt: there is no tree `Zzz`; the trees are: PickAndPlace, Grasp\n"
     );
 }
 

@@ -91,19 +91,24 @@ fn export_every_construct() {
 }
 
 #[test]
-fn main_tree_is_the_requested_one_or_the_first_unused_one() {
-    let source = "leaves L { action a } tree Sub { a } tree Top { Sub } tree Other { a }";
+fn main_tree_is_the_requested_one_or_the_one_no_other_tree_uses() {
+    let source = "leaves L { action a } tree Sub { a } tree Top { Sub } tree Other { Sub }";
     let p = program(source);
-    assert_eq!(xml::main_tree(&p, None), Ok(1));
-    assert_eq!(xml::main_tree(&p, Some("Other")), Ok(2));
-    let error = xml::main_tree(&p, Some("Nope")).unwrap_err();
+    let main = |xml: String| xml.contains(r#"main_tree_to_execute="Other""#);
+    assert!(main(xml::export(&p, Some("Other")).unwrap()));
+    // Top and Other are both unused: the rule of bt_dsl::select asks.
+    assert!(matches!(
+        xml::export(&p, None),
+        Err(bt_dsl::select::SelectError::Ambiguous { .. })
+    ));
+    let error = xml::export(&p, Some("Nope")).unwrap_err();
     assert_eq!(
         error.to_string(),
         "there is no tree `Nope`; the trees are: Sub, Top, Other"
     );
     assert_eq!(
         xml::export(&program("leaves L { action a }"), None),
-        Err(xml::ExportError::NoTrees)
+        Err(bt_dsl::select::SelectError::NoTrees)
     );
 }
 

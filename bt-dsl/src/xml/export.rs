@@ -1,83 +1,16 @@
 //! A checked program to BehaviorTree.CPP 4 XML.
 
-use std::fmt::{self, Write as _};
+use std::fmt::Write as _;
 
 use crate::ast::{ArgKind, LeafKind};
 use crate::ir::{Decorator, Node, Program};
 
 use super::escape;
-
-/// Why a program cannot be exported.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum ExportError {
-    /// The program has no trees, so there is nothing to execute.
-    NoTrees,
-    /// `--tree` named a tree the program does not have.
-    UnknownTree {
-        /// The name asked for.
-        name: String,
-        /// The trees there are.
-        available: Vec<String>,
-    },
-}
-
-impl fmt::Display for ExportError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ExportError::NoTrees => f.write_str("the program has no tree to export"),
-            ExportError::UnknownTree { name, available } => write!(
-                f,
-                "there is no tree `{name}`; the trees are: {}",
-                available.join(", ")
-            ),
-        }
-    }
-}
-
-impl std::error::Error for ExportError {}
-
-/// The index of the tree to execute: `requested` if given, else the first tree, in
-/// source order, that no other tree uses (a checked program has no cycles, so one
-/// exists whenever there is a tree).
-pub fn main_tree(program: &Program, requested: Option<&str>) -> Result<usize, ExportError> {
-    if let Some(name) = requested {
-        return program
-            .trees
-            .iter()
-            .position(|tree| tree.name.name == name)
-            .ok_or_else(|| ExportError::UnknownTree {
-                name: name.to_owned(),
-                available: program.trees.iter().map(|t| t.name.name.clone()).collect(),
-            });
-    }
-    let mut used = vec![false; program.trees.len()];
-    for tree in &program.trees {
-        mark_subtrees(&tree.root, &mut used);
-    }
-    used.iter()
-        .position(|used| !used)
-        .or(if program.trees.is_empty() {
-            None
-        } else {
-            Some(0)
-        })
-        .ok_or(ExportError::NoTrees)
-}
-
-fn mark_subtrees(node: &Node, used: &mut [bool]) {
-    if let Node::Subtree { tree, .. } = node
-        && let Some(slot) = used.get_mut(*tree)
-    {
-        *slot = true;
-    }
-    for child in node.children() {
-        mark_subtrees(child, used);
-    }
-}
+use crate::select::{SelectError, main_tree};
 
 /// The program as a `BTCPP_format="4"` document: every tree, the main one chosen by
-/// [`main_tree`], and a `<TreeNodesModel>` declaring every leaf with its typed ports.
-pub fn export(program: &Program, requested: Option<&str>) -> Result<String, ExportError> {
+/// [`main_tree`] (the rule every command follows), and a `<TreeNodesModel>` declaring every leaf with its typed ports.
+pub fn export(program: &Program, requested: Option<&str>) -> Result<String, SelectError> {
     let main = main_tree(program, requested)?;
     let mut out = String::new();
     let _ = writeln!(out, r#"<?xml version="1.0" encoding="UTF-8"?>"#);

@@ -9,7 +9,7 @@ pub mod export;
 pub mod import;
 
 pub use differences::differences;
-pub use export::{ExportError, export, main_tree};
+pub use export::export;
 pub use import::{Import, import};
 
 /// `text` with the five XML special characters escaped, fit for an attribute value

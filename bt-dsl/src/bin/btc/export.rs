@@ -13,7 +13,7 @@ pub struct ExportArgs {
     /// Write BehaviorTree.CPP 4 XML (the only format so far).
     #[arg(long, required = true)]
     pub xml: bool,
-    /// The tree to execute; by default the first tree that no other tree uses.
+    /// The tree to execute; by default the tree no other tree uses (else the `pub` one).
     #[arg(long, value_name = "NAME")]
     pub tree: Option<String>,
     #[command(flatten)]

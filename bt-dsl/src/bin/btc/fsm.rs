@@ -23,7 +23,7 @@ pub enum FsmFormat {
 pub struct FsmArgs {
     /// The `.bt` file; `-` reads standard input.
     pub file: PathBuf,
-    /// The tree; may be left out when the file has only one.
+    /// The tree; by default the tree no other tree uses (else the `pub` one).
     #[arg(long, value_name = "NAME")]
     pub tree: Option<String>,
     /// The output format.

@@ -10,7 +10,6 @@ use std::process::ExitCode;
 
 use bt_dsl::interpret::{Interpreter, Script, ScriptError, ScriptedLeaves, Ticks, Trace};
 use bt_dsl::ir::Program;
-use bt_dsl::names::did_you_mean;
 
 use crate::input;
 
@@ -22,7 +21,7 @@ const DEFAULT_MAX_TICKS: usize = 100;
 pub struct RunArgs {
     /// The `.bt` file; `-` reads standard input.
     pub file: PathBuf,
-    /// The tree to run; may be left out when the file has only one.
+    /// The tree to run; by default the tree no other tree uses (else the `pub` one).
     #[arg(long, value_name = "NAME")]
     pub tree: Option<String>,
     /// The JSON script: for each leaf, the statuses it returns tick by tick; `-` reads
@@ -132,47 +131,10 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The tree called `wanted`, or the only tree of the program; the error says why
-/// neither can be had.
+/// The tree to run, by the rule every command follows ([`bt_dsl::select`]); the error
+/// names the file and says why no tree could be chosen.
 pub fn pick_tree(program: &Program, wanted: Option<&str>, file: &str) -> Result<usize, String> {
-    // A tree with parameters runs only as the uses that give it arguments.
-    let (indices, names): (Vec<usize>, Vec<&str>) = program
-        .source_trees()
-        .filter(|(_, tree)| !tree.is_template())
-        .map(|(index, tree)| (index, tree.name.name.as_str()))
-        .unzip();
-    if let Some(template) = wanted
-        .and_then(|wanted| program.tree(wanted))
-        .filter(|tree| tree.is_template())
-    {
-        return Err(format!(
-            "the tree `{}` has parameters: run a tree that uses it with arguments",
-            template.name.name
-        ));
-    }
-    match wanted {
-        Some(wanted) => names
-            .iter()
-            .position(|name| *name == wanted)
-            .map(|position| indices[position])
-            .ok_or_else(|| {
-                let mut message = format!("{file} has no tree `{wanted}`");
-                match did_you_mean(wanted, names.iter().copied()) {
-                    Some(close) => message.push_str(&format!("; did you mean `{close}`?")),
-                    None => message.push_str(&format!("; its trees: {}", names.join(", "))),
-                }
-                message
-            }),
-        None => match indices.as_slice() {
-            [index] => Ok(*index),
-            [] => Err(format!("{file} has no tree to run")),
-            _ => Err(format!(
-                "{file} has {} trees ({}): pick one with --tree NAME",
-                names.len(),
-                names.join(", ")
-            )),
-        },
-    }
+    bt_dsl::select::main_tree(program, wanted).map_err(|error| format!("{file}: {error}"))
 }
 
 /// `file:line:column: message`, or `file: message` for an error without a position.

@@ -1,0 +1,181 @@
+//! Which tree a command works on when it needs one (`btc run`, `btc export`, `btc fsm`):
+//! one rule for every command, here.
+//!
+//! The tree named by `--tree` if given; else the tree that no other tree uses; if several
+//! trees are unused, the one among them that is `pub`; else the command asks for
+//! `--tree`. Trees with parameters run only through the uses that give them arguments,
+//! so they are never chosen.
+
+use std::fmt;
+
+use crate::ir::{Node, Program};
+use crate::names::did_you_mean;
+
+/// Why no tree could be chosen.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SelectError {
+    /// The program has no tree that can run on its own.
+    NoTrees,
+    /// `--tree` named a tree the program does not have.
+    UnknownTree {
+        /// The name asked for.
+        name: String,
+        /// A close name, if there is one.
+        suggestion: Option<String>,
+        /// The trees there are.
+        available: Vec<String>,
+    },
+    /// `--tree` named a tree with parameters.
+    Template {
+        /// Its name.
+        name: String,
+    },
+    /// Several trees are unused and not exactly one of them is `pub`.
+    Ambiguous {
+        /// The trees to choose from.
+        candidates: Vec<String>,
+    },
+}
+
+impl fmt::Display for SelectError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SelectError::NoTrees => f.write_str("the program has no tree to run"),
+            SelectError::UnknownTree {
+                name,
+                suggestion: Some(close),
+                ..
+            } => write!(f, "there is no tree `{name}`; did you mean `{close}`?"),
+            SelectError::UnknownTree {
+                name, available, ..
+            } => write!(
+                f,
+                "there is no tree `{name}`; the trees are: {}",
+                available.join(", ")
+            ),
+            SelectError::Template { name } => write!(
+                f,
+                "the tree `{name}` has parameters: pick a tree that uses it with arguments"
+            ),
+            SelectError::Ambiguous { candidates } => write!(
+                f,
+                "{} trees are used by no other tree ({}): pick one with --tree NAME, or make \
+                 it the only `pub` one",
+                candidates.len(),
+                candidates.join(", ")
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SelectError {}
+
+/// The index of the tree to work on, by the rule of this module.
+pub fn main_tree(program: &Program, requested: Option<&str>) -> Result<usize, SelectError> {
+    let runnable: Vec<(usize, &crate::ir::Tree)> = program
+        .source_trees()
+        .filter(|(_, tree)| !tree.is_template())
+        .collect();
+    if let Some(name) = requested {
+        if let Some(tree) = program.tree(name).filter(|tree| tree.is_template()) {
+            return Err(SelectError::Template {
+                name: tree.name.name.clone(),
+            });
+        }
+        let names = runnable.iter().map(|(_, tree)| tree.name.name.as_str());
+        return runnable
+            .iter()
+            .find(|(_, tree)| tree.name.name == name)
+            .map(|(index, _)| *index)
+            .ok_or_else(|| SelectError::UnknownTree {
+                name: name.to_owned(),
+                suggestion: did_you_mean(name, names.clone()).map(str::to_owned),
+                available: names.map(str::to_owned).collect(),
+            });
+    }
+    let mut used = vec![false; program.trees.len()];
+    for tree in &program.trees {
+        mark_subtrees(program, &tree.root, &mut used);
+    }
+    let unused: Vec<(usize, &crate::ir::Tree)> = runnable
+        .into_iter()
+        .filter(|(index, _)| !used[*index])
+        .collect();
+    let public: Vec<&(usize, &crate::ir::Tree)> = unused
+        .iter()
+        .filter(|(_, tree)| tree.vis.is_some())
+        .collect();
+    match (unused.as_slice(), public.as_slice()) {
+        ([], _) => Err(SelectError::NoTrees),
+        ([(index, _)], _) | (_, [(index, _)]) => Ok(*index),
+        (_, []) => Err(ambiguous(&unused)),
+        _ => Err(ambiguous(&public.into_iter().copied().collect::<Vec<_>>())),
+    }
+}
+
+fn ambiguous(trees: &[(usize, &crate::ir::Tree)]) -> SelectError {
+    SelectError::Ambiguous {
+        candidates: trees.iter().map(|(_, t)| t.name.name.clone()).collect(),
+    }
+}
+
+/// Marks every tree `node` uses; an instance counts as a use of its template.
+fn mark_subtrees(program: &Program, node: &Node, used: &mut [bool]) {
+    if let Node::Subtree { tree, .. } = node {
+        used[*tree] = true;
+        if let Some(template) = program.trees[*tree].instance_of {
+            used[template] = true;
+        }
+    }
+    for child in node.children() {
+        mark_subtrees(program, child, used);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SelectError, main_tree};
+
+    fn pick(source: &str, requested: Option<&str>) -> Result<String, SelectError> {
+        let program = crate::compile(source).program.expect("a valid source");
+        main_tree(&program, requested).map(|i| program.trees[i].name.name.clone())
+    }
+
+    const LEAVES: &str = "leaves L { action a }\n";
+
+    #[test]
+    fn the_tree_no_other_uses_then_the_pub_one_then_ask() {
+        let used = format!("{LEAVES} tree Sub {{ a }} tree Top {{ Sub }}");
+        assert_eq!(pick(&used, None).as_deref(), Ok("Top"));
+        let two = format!("{LEAVES} tree One {{ a }} pub tree Two {{ a }}");
+        assert_eq!(pick(&two, None).as_deref(), Ok("Two"));
+        assert_eq!(pick(&two, Some("One")).as_deref(), Ok("One"));
+        let neither = format!("{LEAVES} tree One {{ a }} tree Two {{ a }}");
+        assert_eq!(
+            pick(&neither, None).unwrap_err().to_string(),
+            "2 trees are used by no other tree (One, Two): pick one with --tree NAME, or make \
+             it the only `pub` one"
+        );
+        let both = format!("{LEAVES} pub tree One {{ a }} pub tree Two {{ a }} tree Three {{ a }}");
+        assert_eq!(
+            pick(&both, None),
+            Err(SelectError::Ambiguous {
+                candidates: vec!["One".to_owned(), "Two".to_owned()]
+            })
+        );
+    }
+
+    #[test]
+    fn unknown_names_get_a_suggestion_and_no_trees_is_an_error() {
+        let two = format!("{LEAVES} tree PickAndPlace {{ a }} tree Grasp {{ a }}");
+        assert_eq!(
+            pick(&two, Some("PickAndPlac")).unwrap_err().to_string(),
+            "there is no tree `PickAndPlac`; did you mean `PickAndPlace`?"
+        );
+        assert_eq!(
+            pick(&two, Some("Zzz")).unwrap_err().to_string(),
+            "there is no tree `Zzz`; the trees are: PickAndPlace, Grasp"
+        );
+        assert_eq!(pick(LEAVES, None), Err(SelectError::NoTrees));
+    }
+}
