@@ -138,8 +138,11 @@ fn round_trips_give_back_the_same_program() {
         );
         let back = program(&imported.text);
         assert_eq!(shape(&back), shape(&original), "{}", imported.text);
-        // And the import exports to the same XML again.
-        assert_eq!(xml::export(&back, None).unwrap(), exported);
+        // And the import exports to the same XML again (visibilities are not in the XML,
+        // so the main tree is named).
+        let main = bt_dsl::select::main_tree(&original, None).unwrap();
+        let main = Some(original.trees[main].name.name.as_str());
+        assert_eq!(xml::export(&back, main).unwrap(), exported);
     }
 }
 
