@@ -4,7 +4,8 @@ use std::collections::HashMap;
 
 use super::script::canonical;
 use super::{
-    Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text,
+    Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
+    call_text,
 };
 use crate::ast::LeafKind;
 use crate::ir::{Node, Program};
@@ -21,11 +22,14 @@ pub struct TickRecord {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
+    /// Every node's status in the tick, by node id, as [`NodeStatuses`] records it;
+    /// `None` when the run did not observe the nodes.
+    pub nodes: Option<String>,
 }
 
 impl TickRecord {
-    /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]}`:
+    /// The record as one line of JSON, `"nodes"` last and only when recorded:
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"nodes":"RRFR------"}`:
     /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
@@ -39,8 +43,13 @@ impl TickRecord {
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
+        let nodes = match &self.nodes {
+            // Only `S`, `F`, `R`, `H` and `-`: nothing to escape.
+            Some(nodes) => format!(r#","nodes":"{nodes}""#),
+            None => String::new(),
+        };
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}{nodes}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
@@ -224,6 +233,7 @@ impl ScriptedLeaves {
             status,
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
+            nodes: None,
         }
     }
 
@@ -304,10 +314,13 @@ pub fn run_script(
     };
     let mut leaves = ScriptedLeaves::new(program, index, script)?;
     let mut interpreter = Interpreter::new(program, index);
+    let mut nodes = NodeStatuses::new(program, index);
     let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        let status = interpreter.tick(&mut leaves);
-        records.push(leaves.take_record(tick, status));
+        let status = interpreter.tick_with(&mut leaves, &mut nodes);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(nodes.take());
+        records.push(record);
         if ticks.stops_after(status) {
             break;
         }
@@ -317,7 +330,7 @@ pub fn run_script(
 
 /// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
 /// the order of first use: the declaration and the call text.
-pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
+pub(crate) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
     fn walk(
         program: &Program,
         node: &Node,

@@ -8,7 +8,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bt_dsl::interpret::{Interpreter, Script, ScriptError, ScriptedLeaves, Ticks, Trace};
+use bt_dsl::interpret::{
+    Interpreter, NodeStatuses, Script, ScriptError, ScriptedLeaves, Ticks, Trace,
+};
 use bt_dsl::ir::Program;
 
 use crate::input;
@@ -38,6 +40,9 @@ pub struct RunArgs {
     /// Print one JSON object per tick instead of the tree-shaped trace.
     #[arg(long)]
     pub json: bool,
+    /// Also write the run as a trace-viewer page (as `btc view` does).
+    #[arg(long, value_name = "VIEW.html")]
+    pub html: Option<PathBuf>,
     #[command(flatten)]
     pub color: input::Color,
 }
@@ -45,7 +50,7 @@ pub struct RunArgs {
 /// Runs `btc run`.
 pub fn main(args: RunArgs) -> ExitCode {
     match run(&args) {
-        Ok(()) => input::exit(input::OK),
+        Ok(code) => code,
         Err(Failure::Reported(failure)) => failure.into(),
         Err(Failure::Usage(message)) => {
             eprintln!("error: {message}");
@@ -68,7 +73,7 @@ impl From<input::Failure> for Failure {
     }
 }
 
-fn run(args: &RunArgs) -> Result<(), Failure> {
+fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     if input::is_stdin(&args.file) && input::is_stdin(&args.script) {
         return Err(Failure::Usage(
             "FILE and --script cannot both be `-` (standard input)".to_owned(),
@@ -97,13 +102,16 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     };
     let tree_name = &program.trees[tree].name.name;
     let mut interpreter = Interpreter::new(&program, tree);
-    let mut trace = Trace::new(&program);
+    let mut observers = (Trace::new(&program), NodeStatuses::new(&program, tree));
     let mut out = std::io::stdout().lock();
     let mut last = None;
+    let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        trace.clear();
-        let status = interpreter.tick_with(&mut leaves, &mut trace);
-        let record = leaves.take_record(tick, status);
+        observers.0.clear();
+        let status = interpreter.tick_with(&mut leaves, &mut observers);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(observers.1.take());
+        let trace = &observers.0;
         let written = if args.json {
             writeln!(out, "{}", record.to_json())
         } else {
@@ -114,9 +122,12 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
                 trace.render(2)
             )
         };
-        if written.is_err() {
+        if args.html.is_some() {
+            records.push(serde_json::from_str(&record.to_json()).expect("records are JSON"));
+        }
+        if written.is_err() && args.html.is_none() {
             // The reader went away (`btc run ... | head`): nothing more to say.
-            return Ok(());
+            return Ok(input::exit(input::OK));
         }
         last = Some(status);
         if ticks.stops_after(status) {
@@ -128,7 +139,10 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     {
         eprintln!("note: `{tree_name}` was still Running after {max} ticks");
     }
-    Ok(())
+    Ok(match &args.html {
+        Some(path) => crate::view::write(&program, tree, &source, &records, path),
+        None => input::exit(input::OK),
+    })
 }
 
 /// The tree to run, by the rule every command follows ([`bt_dsl::select`]); the error
