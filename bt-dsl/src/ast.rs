@@ -32,6 +32,8 @@ pub enum Item {
     Leaves(LeavesBlock),
     /// `tree Name { ... }`
     Tree(TreeDef),
+    /// `assert Tree { ... }`
+    Assert(AssertDef),
 }
 
 /// A Rust visibility as written: `pub`, `pub(crate)`, `pub(in crate::a)`.
@@ -76,6 +78,8 @@ pub struct LeafDecl {
     pub name: Ident,
     /// The typed parameters.
     pub params: Vec<Param>,
+    /// The conditions an action's success makes true or false (`ensures at(p)`).
+    pub ensures: Vec<Literal>,
     /// The whole declaration.
     pub span: Span,
 }
@@ -261,4 +265,57 @@ pub enum ArgKind {
     Bool(bool),
     /// A path such as `Hand::Left` or `MAX`.
     Path,
+}
+
+/// `c`, `!c` or `at(p)`: a condition use that holds, or with `!` does not.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Literal {
+    /// Written with `!`.
+    pub negated: bool,
+    /// The condition use.
+    pub use_: Use,
+    /// The whole literal.
+    pub span: Span,
+}
+
+/// `assert Tree { property* }`
+#[derive(Debug, Clone, PartialEq)]
+pub struct AssertDef {
+    /// The span of the `assert` keyword.
+    pub keyword: Span,
+    /// The tree the properties are about.
+    pub tree: Ident,
+    /// The properties, in source order.
+    pub properties: Vec<Property>,
+    /// The whole item.
+    pub span: Span,
+}
+
+/// One property of an `assert` item.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Property {
+    /// What it says.
+    pub kind: PropertyKind,
+    /// The whole property.
+    pub span: Span,
+}
+
+/// The properties of LANGUAGE.md §6.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PropertyKind {
+    /// `leaf requires c, !d`: whenever the leaf is ticked, each literal was seen before
+    /// it in that tick.
+    Requires {
+        /// The leaf (every use of it, or the uses with these arguments).
+        leaf: Use,
+        /// The literals, at least one.
+        conditions: Vec<Literal>,
+    },
+    /// `exclusive a, b`: never two of them Running after a tick.
+    Exclusive {
+        /// The leaves, at least two.
+        uses: Vec<Use>,
+    },
+    /// `converges`: with the leaves' effects, the tree reaches Success from everywhere.
+    Converges,
 }

@@ -90,6 +90,20 @@ codes! {
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
+    /// A condition is needed (a literal of `requires` or `ensures`) and the name is an action.
+    NotACondition = "E0160", Error, "not a condition";
+    /// A property names a tree where it needs a leaf.
+    NotALeaf = "E0161", Error, "not a leaf";
+    /// A property names a leaf use that its tree never has.
+    UseNotInTree = "E0162", Error, "the tree has no such use";
+    /// `converges` in a source whose actions declare no effects.
+    NoEffects = "E0163", Error, "converges without effects";
+    /// `ensures` on a condition: conditions change nothing.
+    EffectOfCondition = "E0164", Error, "a condition with effects";
+    /// A property that exploring the tree refutes (`bt!`, `bt_file!`).
+    PropertyRefuted = "E0170", Error, "property refuted";
+    /// A tree whose states exceed the exploration's limits (`bt!`, `bt_file!`).
+    ExplorationLimit = "E0171", Error, "exploration limit reached";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
@@ -112,6 +126,8 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// A leaf use that no path from any reachable state ticks (`btc verify`).
+    UnreachableUse = "W0230", Warning, "leaf use never ticked";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

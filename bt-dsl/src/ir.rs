@@ -11,6 +11,8 @@ pub struct Program {
     pub leaves: Option<Leaves>,
     /// The trees, in source order; [`Node::Subtree`] indexes into this.
     pub trees: Vec<Tree>,
+    /// The `assert` items, in source order.
+    pub asserts: Vec<Assert>,
 }
 
 impl Program {
@@ -53,7 +55,81 @@ pub struct LeafDecl {
     pub name: Ident,
     /// The parameters: names and Rust types.
     pub params: Vec<(Ident, TypeText)>,
+    /// What an action's success makes true or false (`ensures`); empty for conditions.
+    pub ensures: Vec<Effect>,
     /// The whole declaration.
+    pub span: Span,
+}
+
+/// One effect of an action: a condition use that its success makes true, or false.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Effect {
+    /// `!c`: the success makes the condition false.
+    pub negated: bool,
+    /// The index of the condition's declaration.
+    pub condition: usize,
+    /// The condition's arguments, one per parameter.
+    pub args: Vec<EffectArg>,
+    /// The effect as written.
+    pub span: Span,
+}
+
+/// An argument of an effect's condition.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum EffectArg {
+    /// The action's parameter with this index: the value of the use's argument.
+    Param(usize),
+    /// A literal or path, as Rust text.
+    Value(String),
+}
+
+/// `assert Tree { .. }`: properties of one tree, proved by exploring its states.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assert {
+    /// The index of the tree.
+    pub tree: usize,
+    /// The properties, in source order.
+    pub properties: Vec<Property>,
+    /// The whole item.
+    pub span: Span,
+}
+
+/// One property.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Property {
+    /// What it says.
+    pub kind: PropertyKind,
+    /// The property in canonical form: `place_object requires !object_placed`.
+    pub text: String,
+    /// The property as written.
+    pub span: Span,
+}
+
+/// The properties of LANGUAGE.md §6.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PropertyKind {
+    /// Whenever a use of `leaf` is ticked, every literal (`true`: negated) was seen
+    /// before it in that tick: a use of the condition returned Success (Failure).
+    Requires {
+        /// The leaf.
+        leaf: LeafRef,
+        /// The literals: whether negated, and the condition.
+        conditions: Vec<(bool, LeafRef)>,
+    },
+    /// Never two of the uses Running after a tick.
+    Exclusive(Vec<LeafRef>),
+    /// With the leaves' effects, the tree reaches Success from every reachable state.
+    Converges,
+}
+
+/// The leaf uses a property names: every use of a leaf, or those with given arguments.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LeafRef {
+    /// The index of the declaration.
+    pub decl: usize,
+    /// The call text the uses must have (`grasp(Hand::Left)`); `None` for every use.
+    pub call: Option<String>,
+    /// Where it is written.
     pub span: Span,
 }
 

@@ -4,7 +4,8 @@
 //! spanned [`ast`], [`resolve`] names into the checked [`ir`], and [`check`] what the
 //! structure implies (cycles, unreachable children, unused leaves, naming). The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
-//! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
+//! module runs it directly; the [`explore`] module walks every state a tree can reach,
+//! for `btc fsm`, `btc verify` and the proofs of `bt!`. The `btc` binary and the `bt!` macro are thin front ends
 //! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
 #![warn(missing_docs)]
 
@@ -55,6 +56,24 @@ impl Compilation {
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
     }
+}
+
+/// Compiles `source` as [`compile`] does, then proves the properties of its `assert`
+/// items by exploring the trees they name ([`explore::verify::prove`]): what `bt!` and
+/// `bt_file!` do. A refuted property is an error, so the program is then `None`.
+pub fn compile_and_prove(source: &str) -> Compilation {
+    let mut compilation = compile(source);
+    if let Some(program) = &compilation.program {
+        let proofs = explore::verify::prove(program);
+        if proofs.iter().any(Diagnostic::is_error) {
+            compilation.program = None;
+        }
+        compilation.diagnostics.extend(proofs);
+        compilation
+            .diagnostics
+            .sort_by_key(|d| (d.span().start, d.code));
+    }
+    compilation
 }
 
 /// Parses, resolves and checks `source`, collecting every diagnostic on the way.

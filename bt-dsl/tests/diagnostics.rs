@@ -1,7 +1,7 @@
 //! Every fixture in `tests/fixtures/diagnostics`, rendered as a user sees it
 //! (colour-free), one snapshot per fixture; and every diagnostic code has a fixture.
 //!
-//! A fixture is a `.bt` source, compiled, or a BehaviorTree.CPP `.xml` document,
+//! A fixture is a `.bt` source, compiled with its properties proved, or a BehaviorTree.CPP `.xml` document,
 //! imported. Its first line names the codes it must produce: `// expect: E0101`,
 //! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
 //! (`cargo insta review`).
@@ -70,7 +70,7 @@ fn fixtures_render_as_in_their_snapshots() {
         let diagnostics = if is_xml(&path) {
             bt_dsl::xml::import(&source, "Leaves").diagnostics
         } else {
-            bt_dsl::compile(&source).diagnostics
+            bt_dsl::compile_and_prove(&source).diagnostics
         };
         let produced: BTreeSet<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();
         for code in expected(&path, &source) {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use bt_dsl::ast::Span;
 use bt_dsl::format::{comments::comments, format};
-use bt_dsl::ir::{Node, Program};
+use bt_dsl::ir::{Node, Program, PropertyKind};
 
 // ---- comparing programs with spans ignored ----
 
@@ -43,6 +43,21 @@ fn strip(mut program: Program) -> Program {
             for (name, ty) in &mut decl.params {
                 zero(&mut name.span);
                 zero(&mut ty.span);
+            }
+            decl.ensures.iter_mut().for_each(|e| zero(&mut e.span));
+        }
+    }
+    for assert in &mut program.asserts {
+        zero(&mut assert.span);
+        for property in &mut assert.properties {
+            zero(&mut property.span);
+            match &mut property.kind {
+                PropertyKind::Requires { leaf, conditions } => {
+                    zero(&mut leaf.span);
+                    conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
+                }
+                PropertyKind::Exclusive(uses) => uses.iter_mut().for_each(|u| zero(&mut u.span)),
+                PropertyKind::Converges => {}
             }
         }
     }

@@ -28,7 +28,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
         .collect();
     let block = file.items.iter().find_map(|item| match item {
         Item::Leaves(block) => Some(block),
-        Item::Tree(_) => None,
+        Item::Tree(_) | Item::Assert(_) => None,
     });
 
     let leaves = block.map(|block| {

@@ -18,6 +18,8 @@ mod guard;
 mod transfer;
 
 pub mod fsm;
+pub mod verify;
+mod walk;
 
 use std::collections::HashMap;
 use std::fmt;
@@ -72,6 +74,21 @@ pub enum ExploreError {
         /// The limit that was reached.
         limit: usize,
     },
+    /// More condition uses than convergence enumerates worlds for, or more literals
+    /// than `requires` follows.
+    TooManyConditions {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: usize,
+    },
+    /// More (tree state, world) pairs than convergence looks at.
+    TooManyPairs {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: usize,
+    },
 }
 
 impl fmt::Display for ExploreError {
@@ -85,6 +102,14 @@ impl fmt::Display for ExploreError {
                 f,
                 "a node of tree `{tree}` has more than {limit} distinct outcomes from one state: \
                  the exploration stopped there"
+            ),
+            ExploreError::TooManyConditions { tree, limit } => write!(
+                f,
+                "tree `{tree}` has more than {limit} conditions to follow: the property is not decided"
+            ),
+            ExploreError::TooManyPairs { tree, limit } => write!(
+                f,
+                "tree `{tree}` has more than {limit} (state, world) pairs: convergence is not decided"
             ),
         }
     }
@@ -366,3 +391,5 @@ fn name_states(flat: &Flat<'_>, states: Vec<StateEntries>) -> Vec<State> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod verify_tests;

@@ -4,7 +4,7 @@
 use super::*;
 use crate::interpret::{Interpreter, LeafCall, Leaves, Status};
 
-const PICK_AND_PLACE: &str = "leaves M {
+pub(super) const PICK_AND_PLACE: &str = "leaves M {
     condition object_close condition object_picked condition object_placed
     action approach_object action pick_object action place_object
 }
@@ -14,7 +14,7 @@ tree PickAndPlace { sequence {
     fallback { object_placed place_object }
 } }";
 
-fn program(source: &str) -> Program {
+pub(super) fn program(source: &str) -> Program {
     let compilation = crate::compile(source);
     compilation
         .program
@@ -264,10 +264,10 @@ fn predicted(exploration: &Exploration<'_>, ticks: usize) -> (u128, Vec<Status>)
 }
 
 /// SplitMix64.
-struct Rng(u64);
+pub(super) struct Rng(pub(super) u64);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
+    pub(super) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -275,12 +275,12 @@ impl Rng {
         z ^ (z >> 31)
     }
 
-    fn below(&mut self, n: usize) -> usize {
+    pub(super) fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
 }
 
-fn random_node(rng: &mut Rng, depth: usize, out: &mut String) {
+pub(super) fn random_node(rng: &mut Rng, depth: usize, out: &mut String) {
     let leaf = depth >= 3 || rng.below(3) == 0;
     if leaf {
         let names = ["c0", "c1", "a0", "a1", "a2", "set(1)", "set(2)"];

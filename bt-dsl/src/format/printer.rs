@@ -292,6 +292,7 @@ impl Printer<'_> {
             let (vis, keyword) = match item {
                 Item::Leaves(leaves) => (&leaves.vis, &leaves.keyword),
                 Item::Tree(tree) => (&tree.vis, &tree.keyword),
+                Item::Assert(assert) => (&None, &assert.keyword),
             };
             let start = vis.as_ref().map_or(keyword.start, |vis| vis.span.start);
             self.break_before(start, blank, true);
@@ -301,6 +302,7 @@ impl Printer<'_> {
             match item {
                 Item::Leaves(leaves) => self.leaves(leaves),
                 Item::Tree(tree) => self.tree(tree),
+                Item::Assert(assert) => self.assert(assert),
             }
             blank = Blank::Force;
         }
@@ -336,6 +338,77 @@ impl Printer<'_> {
     }
 
     fn decl(&mut self, decl: &LeafDecl) {
+        self.decl_head(decl);
+        if let Some(first) = decl.ensures.first() {
+            self.token(first.span.start, "ensures", true);
+            self.literals(&decl.ensures);
+        }
+    }
+
+    /// `l1, !l2`, after a keyword.
+    fn literals(&mut self, literals: &[Literal]) {
+        for (i, literal) in literals.iter().enumerate() {
+            if i > 0 {
+                self.glue(",");
+            }
+            if literal.negated {
+                self.token(literal.span.start, "!", true);
+                self.use_(&literal.use_, false);
+            } else {
+                self.use_(&literal.use_, true);
+            }
+        }
+    }
+
+    fn use_(&mut self, use_: &Use, space: bool) {
+        self.token(use_.name.span.start, &use_.name.name, space);
+        if let Some(args) = &use_.args {
+            self.args(args);
+        }
+    }
+
+    fn assert(&mut self, assert: &AssertDef) {
+        self.token(assert.keyword.start, "assert", true);
+        self.token(assert.tree.span.start, &assert.tree.name, true);
+        let open = self.next_token(assert.tree.span.end);
+        let close = self.real_end(&assert.span) - 1;
+        self.token(open, "{", true);
+        if assert.properties.is_empty() && self.no_comments_before(close) {
+            self.token(close, "}", false);
+            return;
+        }
+        self.indent += 1;
+        let mut blank = Blank::No;
+        for property in &assert.properties {
+            self.break_before(property.span.start, blank, true);
+            match &property.kind {
+                PropertyKind::Converges => self.token(property.span.start, "converges", false),
+                PropertyKind::Exclusive { uses } => {
+                    self.token(property.span.start, "exclusive", false);
+                    for (i, use_) in uses.iter().enumerate() {
+                        if i > 0 {
+                            self.glue(",");
+                        }
+                        self.use_(use_, true);
+                    }
+                }
+                PropertyKind::Requires { leaf, conditions } => {
+                    self.use_(leaf, false);
+                    let at = conditions
+                        .first()
+                        .map_or(property.span.end, |c| c.span.start);
+                    self.token(at, "requires", true);
+                    self.literals(conditions);
+                }
+            }
+            blank = Blank::Keep;
+        }
+        self.break_before(close, blank, false);
+        self.indent -= 1;
+        self.token(close, "}", false);
+    }
+
+    fn decl_head(&mut self, decl: &LeafDecl) {
         let kind = match decl.kind {
             LeafKind::Condition => "condition",
             LeafKind::Action => "action",
@@ -346,7 +419,12 @@ impl Printer<'_> {
             return;
         }
         let open = self.next_token(decl.name.span.end);
-        let close = self.real_end(&decl.span) - 1;
+        // The parameters end before `ensures`, when there is one.
+        let head_end = match decl.ensures.first() {
+            None => decl.span.end,
+            Some(first) => self.real_end(&(decl.span.start..first.span.start)) - "ensures".len(),
+        };
+        let close = self.real_end(&(decl.span.start..head_end)) - 1;
         let mark = self.mark();
         self.token(open, "(", false);
         for (i, param) in decl.params.iter().enumerate() {
@@ -407,12 +485,7 @@ impl Printer<'_> {
     /// Writes `node`; `root` when it is a tree's root, through decorators.
     fn node(&mut self, node: &Node, root: bool, space: bool) {
         match &node.kind {
-            NodeKind::Use(use_) => {
-                self.token(use_.name.span.start, &use_.name.name, space);
-                if let Some(args) = &use_.args {
-                    self.args(args);
-                }
-            }
+            NodeKind::Use(use_) => self.use_(use_, space),
             NodeKind::Decorator(decorator) => {
                 self.token(decorator.keyword.start, decorator.kind.keyword(), space);
                 if let Some(args) = &decorator.args {

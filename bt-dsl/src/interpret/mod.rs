@@ -17,7 +17,9 @@ mod trace;
 #[cfg(test)]
 mod tests;
 
+pub(crate) use script::canonical;
 pub use script::{Script, ScriptError, ScriptErrorKind};
+pub(crate) use scripted::leaf_uses;
 pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
 

@@ -223,7 +223,7 @@ fn parse_key(key: &str) -> Option<(String, String)> {
 
 /// `text` without whitespace outside string and character literals, so that keys match
 /// call texts however they are spaced.
-pub(super) fn canonical(text: &str) -> String {
+pub(crate) fn canonical(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut quote = None;
     let mut escaped = false;

@@ -302,7 +302,7 @@ pub fn run_script(
 
 /// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
 /// the order of first use: the declaration and the call text.
-pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
+pub(crate) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
     fn walk(
         program: &Program,
         node: &Node,

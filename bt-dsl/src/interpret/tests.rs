@@ -36,6 +36,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
                 kind,
                 name: ident(name),
                 params,
+                ensures: Vec::new(),
                 span: 0..0,
             }
         })
@@ -55,6 +56,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
                 span: 0..0,
             })
             .collect(),
+        asserts: Vec::new(),
     }
 }
 

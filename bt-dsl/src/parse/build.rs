@@ -41,8 +41,8 @@ impl Builder<'_> {
         }
     }
 
-    /// `item = { SOI ~ visibility? ~ (leaves_block | tree_def) ~ EOI }`; `None` when the
-    /// item nests too deeply (already reported).
+    /// `item = { SOI ~ (assert_def | visibility? ~ (leaves_block | tree_def)) ~ EOI }`;
+    /// `None` when the item nests too deeply (already reported).
     pub fn item(&mut self, pair: Pair<'_, Rule>) -> Option<Item> {
         let mut vis = None;
         for inner in pair.into_inner() {
@@ -50,6 +50,7 @@ impl Builder<'_> {
                 Rule::visibility => vis = Some(self.visibility(inner)),
                 Rule::leaves_block => return Some(Item::Leaves(self.leaves_block(vis, inner))),
                 Rule::tree_def => return self.tree_def(vis, inner).map(Item::Tree),
+                Rule::assert_def => return Some(Item::Assert(self.assert_def(inner))),
                 _ => {}
             }
         }
@@ -114,20 +115,102 @@ impl Builder<'_> {
             _ => LeafKind::Action,
         };
         let name = self.ident(inner.next().expect("ident"));
-        let params = inner
-            .next()
-            .map(|params| {
-                params
-                    .into_inner()
-                    .filter(|p| p.as_rule() == Rule::param)
-                    .map(|p| self.param(p))
-                    .collect()
-            })
-            .unwrap_or_default();
+        let mut params = Vec::new();
+        let mut ensures = Vec::new();
+        for part in inner {
+            match part.as_rule() {
+                Rule::params => {
+                    params = part
+                        .into_inner()
+                        .filter(|p| p.as_rule() == Rule::param)
+                        .map(|p| self.param(p))
+                        .collect();
+                }
+                Rule::ensures => ensures = self.literals(part),
+                _ => {}
+            }
+        }
         LeafDecl {
             kind,
             name,
             params,
+            ensures,
+            span,
+        }
+    }
+
+    /// The `literal`s among the pair's children.
+    fn literals(&self, pair: Pair<'_, Rule>) -> Vec<Literal> {
+        pair.into_inner()
+            .filter(|p| p.as_rule() == Rule::literal)
+            .map(|literal| {
+                let span = self.span(&literal);
+                let mut negated = false;
+                let mut use_ = None;
+                for part in literal.into_inner() {
+                    match part.as_rule() {
+                        Rule::bang => negated = true,
+                        Rule::use_ => use_ = Some(self.use_(part)),
+                        _ => {}
+                    }
+                }
+                Literal {
+                    negated,
+                    use_: use_.expect("use"),
+                    span,
+                }
+            })
+            .collect()
+    }
+
+    /// `use_ = { ident ~ args? }`
+    fn use_(&self, pair: Pair<'_, Rule>) -> Use {
+        let mut parts = pair.into_inner();
+        let name = self.ident(parts.next().expect("ident"));
+        let args = parts.next().map(|p| self.args(p));
+        Use { name, args }
+    }
+
+    /// `assert_def = { kw_assert ~ ident ~ lbrace ~ property* ~ rbrace }`
+    fn assert_def(&self, pair: Pair<'_, Rule>) -> AssertDef {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let keyword = self.span(&inner.next().expect("kw_assert"));
+        let tree = self.ident(inner.next().expect("ident"));
+        let properties = inner
+            .filter(|p| p.as_rule() == Rule::property)
+            .map(|property| {
+                let span = self.span(&property);
+                let body = property.into_inner().next().expect("a property");
+                let kind = match body.as_rule() {
+                    Rule::converges => PropertyKind::Converges,
+                    Rule::exclusive => PropertyKind::Exclusive {
+                        uses: body
+                            .into_inner()
+                            .filter(|p| p.as_rule() == Rule::use_)
+                            .map(|p| self.use_(p))
+                            .collect(),
+                    },
+                    _ => {
+                        let leaf = body
+                            .clone()
+                            .into_inner()
+                            .find(|p| p.as_rule() == Rule::use_)
+                            .map(|p| self.use_(p))
+                            .expect("the leaf");
+                        PropertyKind::Requires {
+                            leaf,
+                            conditions: self.literals(body),
+                        }
+                    }
+                };
+                Property { kind, span }
+            })
+            .collect();
+        AssertDef {
+            keyword,
+            tree,
+            properties,
             span,
         }
     }
@@ -277,12 +360,7 @@ impl Builder<'_> {
                     body,
                 })
             }
-            _ => {
-                let mut parts = inner.into_inner();
-                let name = self.ident(parts.next().expect("ident"));
-                let args = parts.next().map(|p| self.args(p));
-                NodeKind::Use(Use { name, args })
-            }
+            _ => NodeKind::Use(self.use_(inner)),
         };
         Some(Node { kind, span })
     }

@@ -2,7 +2,7 @@
 //! the others, and measuring how deeply each item nests before pest (which recurses)
 //! sees it.
 //!
-//! `tree`, `leaves` and `pub` can only begin an item, so each of them (outside comments
+//! `tree`, `leaves`, `assert` and `pub` can only begin an item, so each of them (outside comments
 //! and literals) starts a new chunk, whatever the braces around it: an unclosed brace
 //! costs the one item it is in.
 
@@ -136,6 +136,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 let begins_item = match word {
                     "pub" => true,
                     "tree" | "leaves" => vis != Vis::Complete,
+                    "assert" => true,
                     _ => false,
                 };
                 if begins_item {

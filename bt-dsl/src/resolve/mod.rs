@@ -6,6 +6,7 @@
 
 mod args;
 mod nodes;
+mod properties;
 
 use std::collections::HashMap;
 
@@ -24,13 +25,14 @@ pub struct Resolved {
 
 /// Resolves `file`, reporting into `diagnostics`.
 pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
-    let leaves = leaves(file, diagnostics);
+    let mut leaves = leaves(file, diagnostics);
     let (trees, kept) = tree_names(file, leaves.as_ref(), diagnostics);
     let scope = nodes::Scope {
         leaves: leaves.as_ref(),
         trees: &trees,
         unparsed: &file.unparsed_names,
     };
+    let effects = properties::effects(file, &scope, diagnostics);
     let mut program_trees = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
     for def in kept {
@@ -43,12 +45,24 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             span: def.span.clone(),
         });
     }
-    Resolved {
-        program: Program {
-            leaves,
-            trees: program_trees,
-        },
+    if let Some(leaves) = &mut leaves {
+        for (decl, effects) in leaves.decls.iter_mut().zip(effects) {
+            decl.ensures = effects;
+        }
     }
+    let mut program = Program {
+        leaves,
+        trees: program_trees,
+        asserts: Vec::new(),
+    };
+    let scope = nodes::Scope {
+        leaves: program.leaves.as_ref(),
+        trees: &trees,
+        unparsed: &file.unparsed_names,
+    };
+    let asserts = properties::asserts(file, &scope, &program, diagnostics);
+    program.asserts = asserts;
+    Resolved { program }
 }
 
 fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
@@ -56,7 +70,7 @@ fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
         .iter()
         .filter_map(|item| match item {
             Item::Tree(tree) => Some(tree),
-            Item::Leaves(_) => None,
+            Item::Leaves(_) | Item::Assert(_) => None,
         })
         .collect()
 }
@@ -66,7 +80,7 @@ fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
 fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> {
     let mut blocks = file.items.iter().filter_map(|item| match item {
         Item::Leaves(block) => Some(block),
-        Item::Tree(_) => None,
+        Item::Tree(_) | Item::Assert(_) => None,
     });
     let first = blocks.next()?;
     check_visibility(first.vis.as_ref(), diagnostics);
@@ -113,6 +127,7 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
                 kind: decl.kind,
                 name: decl.name.clone(),
                 params,
+                ensures: Vec::new(),
                 span: decl.span.clone(),
             });
         }

@@ -26,6 +26,11 @@ impl Scope<'_> {
             .find(|(_, decl)| decl.name.name == name)
     }
 
+    /// The index of the leaf called `name`.
+    pub fn leaf_index(&self, name: &str) -> Option<usize> {
+        self.leaf(name).map(|(index, _)| index)
+    }
+
     /// Resolves `node`; `None` when it cannot be (already reported).
     pub fn node(&self, node: &ast::Node, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Node> {
         let span = node.span.clone();
@@ -275,7 +280,9 @@ impl Scope<'_> {
         })
     }
 
-    fn use_(
+    /// Resolves a use: a leaf use with its arguments checked, or a subtree use; `None`
+    /// when it cannot be (already reported).
+    pub fn use_(
         &self,
         use_: &ast::Use,
         span: ast::Span,

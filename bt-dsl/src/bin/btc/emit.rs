@@ -96,9 +96,11 @@ fn only(program: &Program, name: &str) -> Option<Program> {
             tree
         })
         .collect();
+    // Properties are proved, not generated: the emitted code has none.
     Some(Program {
         leaves: program.leaves.clone(),
         trees,
+        asserts: Vec::new(),
     })
 }
 

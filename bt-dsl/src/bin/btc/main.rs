@@ -20,6 +20,7 @@ mod graph;
 mod import;
 mod input;
 mod run;
+mod verify;
 
 /// The behavior-tree compiler.
 #[derive(Debug, Parser)]
@@ -47,6 +48,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Prints the finite-state machine equivalent to a tree, or its counts.
     Fsm(fsm::FsmArgs),
+    /// Proves or refutes the properties of a source's `assert` items.
+    Verify(verify::VerifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,5 +62,6 @@ fn main() -> ExitCode {
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
         Command::Fsm(args) => fsm::main(args),
+        Command::Verify(args) => verify::main(args),
     }
 }

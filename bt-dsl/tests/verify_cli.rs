@@ -1,0 +1,147 @@
+//! `btc verify` as a user runs it: the verdicts, the counterexample that `btc run`
+//! replays, and the exit codes.
+
+use assert_cmd::Command;
+
+fn btc() -> Command {
+    let mut command = Command::cargo_bin("btc").unwrap();
+    command.env("NO_COLOR", "1");
+    command
+}
+
+fn temp(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("btc-verify-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const PAPER: &str = "leaves Manipulator {
+    condition object_close
+    condition object_picked
+    condition object_placed
+    action approach_object ensures object_close
+    action pick_object ensures object_picked
+    action place_object ensures object_placed
+}
+
+tree PickAndPlace {
+    sequence {
+        fallback { object_close approach_object }
+        fallback { object_picked pick_object }
+        fallback { object_placed place_object }
+    }
+}
+";
+
+#[test]
+fn properties_that_hold_exit_0() {
+    let file = temp(
+        "holds.bt",
+        &format!(
+            "{PAPER}\nassert PickAndPlace {{\n    place_object requires !object_placed\n    converges\n}}\n"
+        ),
+    );
+    let out = btc().arg("verify").arg(&file).assert().code(0);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert_eq!(
+        stdout,
+        "tree PickAndPlace: 4 states; the root can return Success, Failure, Running\n  \
+         holds    place_object requires !object_placed\n  holds    converges\n"
+    );
+}
+
+#[test]
+fn a_refuted_property_exits_1_with_a_script_that_btc_run_replays() {
+    let file = temp(
+        "refuted.bt",
+        &format!(
+            "{PAPER}\nassert PickAndPlace {{\n    place_object requires !object_placed\n    place_object requires object_close\n}}\n"
+        ),
+    );
+    let out = btc()
+        .args(["verify", "--format", "json"])
+        .arg(&file)
+        .assert()
+        .code(1);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(report["tree"], "PickAndPlace");
+    let properties = report["properties"].as_array().unwrap();
+    assert_eq!(
+        properties[0]["property"],
+        "place_object requires !object_placed"
+    );
+    assert_eq!(properties[0]["holds"], true);
+    assert!(properties[0]["counterexample"].is_null());
+    assert_eq!(
+        properties[1]["property"],
+        "place_object requires object_close"
+    );
+    assert_eq!(properties[1]["holds"], false);
+    assert_eq!(report["unreachable"], serde_json::json!([]));
+    let counterexample = &properties[1]["counterexample"];
+    let ticks = counterexample["ticks"].as_u64().unwrap();
+    let script = temp("counterexample.json", &counterexample["script"].to_string());
+    let out = btc()
+        .args(["run", "--json", "--ticks", &ticks.to_string(), "--script"])
+        .arg(&script)
+        .arg(&file)
+        .assert()
+        .code(0);
+    let records = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let last: serde_json::Value = serde_json::from_str(records.lines().last().unwrap()).unwrap();
+    // place_object is ticked in a tick where object_close never returned S.
+    let ticked: Vec<&str> = last["ticked"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect();
+    assert!(ticked.contains(&"place_object"), "{records}");
+    assert!(ticked.contains(&"approach_object"), "{records}");
+}
+
+#[test]
+fn unreachable_uses_are_warned_and_listed() {
+    let file = temp(
+        "unreachable.bt",
+        "leaves D { condition open action knock action enter }\n\
+         tree T { sequence { fallback { open knock } invert force_success knock enter } }\n",
+    );
+    let out = btc()
+        .args(["verify", "--format", "json"])
+        .arg(&file)
+        .assert()
+        .code(0);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
+    assert!(stderr.contains("W0230"), "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(report["unreachable"], serde_json::json!(["enter"]));
+    assert_eq!(report["results"], serde_json::json!(["Failure", "Running"]));
+}
+
+#[test]
+fn the_exploration_limit_and_usage_errors_exit_2() {
+    let mut source = String::from("leaves L {");
+    for i in 0..17 {
+        source.push_str(&format!(" condition c{i}"));
+    }
+    source.push_str(" action act ensures c0 } tree T { sequence {");
+    for i in 0..17 {
+        source.push_str(&format!(" c{i}"));
+    }
+    source.push_str(" act } } assert T { converges }");
+    let file = temp("limit.bt", &source);
+    let out = btc().arg("verify").arg(&file).assert().code(2);
+    let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
+    assert!(stderr.contains("more than 16 conditions"), "{stderr}");
+    btc()
+        .args(["verify", "--tree", "Nope"])
+        .arg(&file)
+        .assert()
+        .code(2);
+    btc().args(["verify", "/nonexistent/x.bt"]).assert().code(2);
+}
