@@ -84,8 +84,8 @@ codes! {
     InvalidType = "E0116", Error, "invalid parameter type";
     /// Two parameters of one leaf with one name.
     DuplicateParam = "E0117", Error, "duplicate parameter";
-    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`).
-    RustKeyword = "E0118", Error, "name is a Rust keyword";
+    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`) or `_`.
+    RustKeyword = "E0118", Error, "name is a Rust keyword or `_`";
     /// A visibility that is not Rust visibility syntax.
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
@@ -104,6 +104,8 @@ codes! {
     PropertyRefuted = "E0170", Error, "property refuted";
     /// A tree whose states exceed the exploration's limits (`bt!`, `bt_file!`).
     ExplorationLimit = "E0171", Error, "exploration limit reached";
+    /// A lower-case name in the arguments of a tree with parameters that names none of them.
+    UnknownParam = "E0150", Error, "unknown tree parameter";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
@@ -128,6 +130,8 @@ codes! {
     UnreachableChild = "W0203", Warning, "unreachable child";
     /// A leaf use that no path from any reachable state ticks (`btc verify`).
     UnreachableUse = "W0230", Warning, "leaf use never ticked";
+    /// A tree parameter that the tree's body never uses.
+    UnusedParam = "W0225", Warning, "unused tree parameter";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

@@ -25,11 +25,10 @@ fn strip_node(node: &mut Node) {
             zero(span);
             strip_node(child);
         }
-        Node::Leaf { args, span, .. } => {
+        Node::Leaf { args, span, .. } | Node::Subtree { args, span, .. } => {
             zero(span);
             args.iter_mut().for_each(|arg| zero(&mut arg.span));
         }
-        Node::Subtree { span, .. } => zero(span),
     }
 }
 
@@ -65,6 +64,10 @@ fn strip(mut program: Program) -> Program {
         tree.vis.iter_mut().for_each(|vis| zero(&mut vis.span));
         zero(&mut tree.name.span);
         zero(&mut tree.span);
+        for (name, ty) in &mut tree.params {
+            zero(&mut name.span);
+            zero(&mut ty.span);
+        }
         strip_node(&mut tree.root);
     }
     program
@@ -173,6 +176,14 @@ fn snapshots_of_the_formatted_examples() {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         insta::assert_snapshot!(name, check(&source));
     }
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_and_kept() {
+    let source = "\u{FEFF}leaves M { action a }\ntree T { a }\n";
+    assert!(!bt_dsl::compile(source).has_errors());
+    let formatted = check(source);
+    assert!(formatted.starts_with("\u{FEFF}leaves M {"), "{formatted}");
 }
 
 #[test]

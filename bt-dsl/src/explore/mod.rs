@@ -391,5 +391,6 @@ fn name_states(flat: &Flat<'_>, states: Vec<StateEntries>) -> Vec<State> {
 
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
+// The replays read counterexamples back as scripts, which come with the `cli` feature.
+#[cfg(all(test, feature = "cli"))]
 mod verify_tests;

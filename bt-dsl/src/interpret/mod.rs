@@ -10,18 +10,23 @@
 //! and [`run_script`] runs one for a number of ticks, for dry runs (`btc run`) and for
 //! unit tests of trees written in the language.
 
+// Scripts are JSON: they come with the `cli` feature.
+#[cfg(feature = "cli")]
 mod script;
+#[cfg(feature = "cli")]
 mod scripted;
 mod trace;
+mod uses;
 
-#[cfg(test)]
+#[cfg(all(test, feature = "cli"))]
 mod tests;
 
-pub(crate) use script::canonical;
+#[cfg(feature = "cli")]
 pub use script::{Script, ScriptError, ScriptErrorKind};
-pub(crate) use scripted::leaf_uses;
+#[cfg(feature = "cli")]
 pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
+pub use uses::{canonical, leaf_uses};
 
 use std::fmt;
 
@@ -133,7 +138,7 @@ pub fn node_label(program: &Program, node: &Node) -> String {
             Decorator::Repeat(n) => format!("repeat({n})"),
         },
         Node::Leaf { decl, args, .. } => call_text(&program.leaf(*decl).name.name, args),
-        Node::Subtree { tree, .. } => program.trees[*tree].name.name.clone(),
+        Node::Subtree { tree, args, .. } => call_text(&program.trees[*tree].name.name, args),
     }
 }
 

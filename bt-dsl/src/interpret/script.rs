@@ -7,6 +7,7 @@ use serde::Deserializer;
 use serde::de::{self, Deserialize, MapAccess, SeqAccess, Visitor};
 
 use super::Status;
+use super::uses::canonical;
 use crate::report::line_col;
 
 /// A script: for each leaf key, the statuses its uses return on their 1st, 2nd, ... tick.
@@ -219,36 +220,6 @@ fn parse_key(key: &str) -> Option<(String, String)> {
         Some(args) => (name.to_owned(), format!("{name}({args})")),
         None => (name.to_owned(), name.to_owned()),
     })
-}
-
-/// `text` without whitespace outside string and character literals, so that keys match
-/// call texts however they are spaced.
-pub(crate) fn canonical(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut quote = None;
-    let mut escaped = false;
-    for c in text.chars() {
-        match quote {
-            Some(q) => {
-                out.push(c);
-                if escaped {
-                    escaped = false;
-                } else if c == '\\' {
-                    escaped = true;
-                } else if c == q {
-                    quote = None;
-                }
-            }
-            None if c.is_whitespace() => {}
-            None => {
-                if c == '"' || c == '\'' {
-                    quote = Some(c);
-                }
-                out.push(c);
-            }
-        }
-    }
-    out
 }
 
 /// Where a string read from `json` starts (its opening quote), when it was read

@@ -2,12 +2,10 @@
 
 use std::collections::HashMap;
 
-use super::script::canonical;
-use super::{
-    Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text,
-};
+use super::uses::{canonical, leaf_uses};
+use super::{Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status};
 use crate::ast::LeafKind;
-use crate::ir::{Node, Program};
+use crate::ir::Program;
 use crate::names::did_you_mean;
 
 /// What happened during one tick of a scripted run.
@@ -25,18 +23,26 @@ pub struct TickRecord {
 
 impl TickRecord {
     /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]}`:
+    /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
         let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
+        let letters: Vec<String> = self
+            .ticked
+            .iter()
+            .map(|(_, s)| s.letter().to_string())
+            .collect();
+        let statuses: Vec<&str> = letters.iter().map(String::as_str).collect();
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
+            list(&statuses),
             list(&halted)
         )
     }
@@ -275,10 +281,17 @@ pub fn run_script(
     script: &Script,
     ticks: Ticks,
 ) -> Result<Vec<TickRecord>, Vec<ScriptError>> {
-    let Some(index) = program.trees.iter().position(|t| t.name.name == tree) else {
-        let mut message = format!("there is no tree `{tree}`");
-        if let Some(close) = did_you_mean(tree, program.trees.iter().map(|t| t.name.name.as_str()))
-        {
+    let Some(index) = program
+        .source_trees()
+        .find(|(_, t)| t.name.name == tree && !t.is_template())
+        .map(|(index, _)| index)
+    else {
+        let mut message = match program.tree(tree) {
+            Some(_) => format!("the tree `{tree}` has parameters: run a tree that uses it"),
+            None => format!("there is no tree `{tree}`"),
+        };
+        let names = program.source_trees().map(|(_, t)| t.name.name.as_str());
+        if let Some(close) = did_you_mean(tree, names).filter(|_| program.tree(tree).is_none()) {
             message.push_str(&format!("; did you mean `{close}`?"));
         }
         return Err(vec![ScriptError::new(
@@ -298,46 +311,6 @@ pub fn run_script(
         }
     }
     Ok(records)
-}
-
-/// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
-/// the order of first use: the declaration and the call text.
-pub(crate) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
-    fn walk(
-        program: &Program,
-        node: &Node,
-        seen_trees: &mut Vec<usize>,
-        out: &mut Vec<(usize, String)>,
-    ) {
-        match node {
-            Node::Leaf { decl, args, .. } => {
-                let text = call_text(&program.leaf(*decl).name.name, args);
-                if !out.iter().any(|(_, seen)| *seen == text) {
-                    out.push((*decl, text));
-                }
-            }
-            // Each tree is walked once: every use of it has the same leaf uses, and a
-            // hand-built program with a cycle still terminates.
-            Node::Subtree { tree, .. } => {
-                if !seen_trees.contains(tree) {
-                    seen_trees.push(*tree);
-                    walk(program, &program.trees[*tree].root, seen_trees, out);
-                }
-            }
-            _ => node
-                .children()
-                .iter()
-                .for_each(|child| walk(program, child, seen_trees, out)),
-        }
-    }
-    let mut out = Vec::new();
-    walk(
-        program,
-        &program.trees[tree].root,
-        &mut vec![tree],
-        &mut out,
-    );
-    out
 }
 
 fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {

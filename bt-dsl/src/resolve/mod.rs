@@ -27,22 +27,45 @@ pub struct Resolved {
 pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     let mut leaves = leaves(file, diagnostics);
     let (trees, kept) = tree_names(file, leaves.as_ref(), diagnostics);
-    let scope = nodes::Scope {
-        leaves: leaves.as_ref(),
-        trees: &trees,
-        unparsed: &file.unparsed_names,
+    // Every tree's parameters first: a use may come before the tree it uses.
+    let tree_params: Vec<_> = kept
+        .iter()
+        .map(|def| {
+            (
+                def.name.clone(),
+                params(&def.name, &def.params, diagnostics),
+            )
+        })
+        .collect();
+    let effects = {
+        let scope = nodes::Scope {
+            leaves: leaves.as_ref(),
+            trees: &trees,
+            unparsed: &file.unparsed_names,
+            tree_params: &tree_params,
+            params: &[],
+        };
+        properties::effects(file, &scope, diagnostics)
     };
-    let effects = properties::effects(file, &scope, diagnostics);
     let mut program_trees = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
-    for def in kept {
+    for (def, (_, params)) in kept.iter().zip(&tree_params) {
         check_visibility(def.vis.as_ref(), diagnostics);
+        let scope = nodes::Scope {
+            leaves: leaves.as_ref(),
+            trees: &trees,
+            unparsed: &file.unparsed_names,
+            tree_params: &tree_params,
+            params,
+        };
         let root = root(def, &scope, diagnostics);
         program_trees.push(ir::Tree {
             vis: def.vis.clone(),
             name: def.name.clone(),
+            params: params.clone(),
             root,
             span: def.span.clone(),
+            instance_of: None,
         });
     }
     if let Some(leaves) = &mut leaves {
@@ -59,6 +82,8 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         leaves: program.leaves.as_ref(),
         trees: &trees,
         unparsed: &file.unparsed_names,
+        tree_params: &tree_params,
+        params: &[],
     };
     let asserts = properties::asserts(file, &scope, &program, diagnostics);
     program.asserts = asserts;
@@ -121,7 +146,7 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
                 continue;
             }
             check_not_keyword(&decl.name, "a leaf", diagnostics);
-            let params = params(decl, diagnostics);
+            let params = params(&decl.name, &decl.params, diagnostics);
             by_name.insert(&decl.name.name, decls.len());
             decls.push(ir::LeafDecl {
                 kind: decl.kind,
@@ -162,16 +187,21 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
     })
 }
 
-fn params(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Vec<(Ident, ast::TypeText)> {
+/// The parameters of the leaf or tree `owner`, each checked.
+fn params(
+    owner: &Ident,
+    params: &[ast::Param],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<(Ident, ast::TypeText)> {
     let mut out: Vec<(Ident, ast::TypeText)> = Vec::new();
-    for param in &decl.params {
+    for param in params {
         if let Some((first, _)) = out.iter().find(|(name, _)| name.name == param.name.name) {
             diagnostics.push(
                 Diagnostic::new(
                     Code::DuplicateParam,
                     format!(
                         "`{}` has two parameters named `{}`",
-                        decl.name.name, param.name.name
+                        owner.name, param.name.name
                     ),
                     param.name.span.clone(),
                     "used again here",
@@ -310,8 +340,21 @@ fn check_visibility(vis: Option<&ast::Visibility>, diagnostics: &mut Vec<Diagnos
     }
 }
 
+/// Every name the generated code turns into a Rust identifier passes through here, so
+/// that code generation never meets a name it cannot write (see
+/// [`names::is_rust_identifier`]).
 fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
-    if names::RUST_KEYWORDS.contains(&name.name.as_str()) {
+    if name.name == "_" {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::RustKeyword,
+                format!("`_` cannot name {what}"),
+                name.span.clone(),
+                "not a name in Rust",
+            )
+            .with_help("the generated code uses this name as a Rust identifier: give it a word"),
+        );
+    } else if !names::is_rust_identifier(&name.name) {
         diagnostics.push(
             Diagnostic::new(
                 Code::RustKeyword,
