@@ -657,11 +657,11 @@ fn an_unknown_tree_gets_a_suggestion() {
 #[test]
 fn keys_are_matched_ignoring_whitespace_outside_literals() {
     assert_eq!(
-        script::canonical(" say( \"a  b\" , 'c' ) "),
+        super::canonical(" say( \"a  b\" , 'c' ) "),
         "say(\"a  b\",'c')"
     );
     assert_eq!(
-        script::canonical("say(\"a \\\" b\" , x)"),
+        super::canonical("say(\"a \\\" b\" , x)"),
         "say(\"a \\\" b\",x)"
     );
 }
@@ -869,7 +869,7 @@ mod properties {
             let program = program(&DECLS, vec![("T", root)]);
             let script = Script::parse(&json).unwrap();
             // A random tree need not use every leaf; keep only the keys it uses.
-            let uses = super::scripted::leaf_uses(&program, 0);
+            let uses = super::leaf_uses(&program, 0);
             let script = Script {
                 entries: script
                     .entries
