@@ -19,6 +19,7 @@ mod fsm;
 mod graph;
 mod import;
 mod input;
+mod lsp;
 mod run;
 mod verify;
 
@@ -50,6 +51,8 @@ enum Command {
     Fsm(fsm::FsmArgs),
     /// Proves or refutes the properties of a source's `assert` items.
     Verify(verify::VerifyArgs),
+    /// Serves editors over stdio as a language server (LSP).
+    Lsp(lsp::LspArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,5 +66,6 @@ fn main() -> ExitCode {
         Command::Import(args) => import::main(args),
         Command::Fsm(args) => fsm::main(args),
         Command::Verify(args) => verify::main(args),
+        Command::Lsp(args) => lsp::main(args),
     }
 }
