@@ -8,7 +8,8 @@
 //! module runs it directly; the [`explore`] module walks every state a tree can reach,
 //! for `btc fsm`, `btc verify` and the proofs of `bt!`. The `btc` binary and the `bt!`
 //! macro are thin front ends over these; [`ide`] answers an editor's questions for `btc
-//! lsp`. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//! lsp`. The [`xml`] module exchanges trees with BehaviorTree.CPP 4; [`graph`] draws them
+//! and [`view`] makes a page that steps through a trace of one.
 //!
 //! The default feature `cli` carries what only the `btc` tool needs: the formatter,
 //! graphs, XML exchange, the editor functions, scripts and reports in JSON, and
@@ -34,6 +35,8 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+#[cfg(feature = "cli")]
+pub mod view;
 #[cfg(feature = "cli")]
 pub mod xml;
 

@@ -3,7 +3,9 @@
 use std::collections::HashMap;
 
 use super::uses::{canonical, leaf_uses};
-use super::{Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status};
+use super::{
+    Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
+};
 use crate::ast::LeafKind;
 use crate::ir::Program;
 use crate::names::did_you_mean;
@@ -19,11 +21,14 @@ pub struct TickRecord {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
+    /// Every node's status in the tick, by node id, as [`NodeStatuses`] records it;
+    /// `None` when the run did not observe the nodes.
+    pub nodes: Option<String>,
 }
 
 impl TickRecord {
-    /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]}`:
+    /// The record as one line of JSON, `"nodes"` last and only when recorded:
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"nodes":"RRFR------"}`:
     /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
@@ -37,8 +42,13 @@ impl TickRecord {
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
+        let nodes = match &self.nodes {
+            // Only `S`, `F`, `R`, `H` and `-`: nothing to escape.
+            Some(nodes) => format!(r#","nodes":"{nodes}""#),
+            None => String::new(),
+        };
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}{nodes}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
@@ -222,6 +232,7 @@ impl ScriptedLeaves {
             status,
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
+            nodes: None,
         }
     }
 
@@ -302,10 +313,13 @@ pub fn run_script(
     };
     let mut leaves = ScriptedLeaves::new(program, index, script)?;
     let mut interpreter = Interpreter::new(program, index);
+    let mut nodes = NodeStatuses::new(program, index);
     let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        let status = interpreter.tick(&mut leaves);
-        records.push(leaves.take_record(tick, status));
+        let status = interpreter.tick_with(&mut leaves, &mut nodes);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(nodes.take());
+        records.push(record);
         if ticks.stops_after(status) {
             break;
         }

@@ -22,6 +22,7 @@ mod input;
 mod lsp;
 mod run;
 mod verify;
+mod view;
 
 /// The behavior-tree compiler.
 #[derive(Debug, Parser)]
@@ -53,6 +54,8 @@ enum Command {
     Verify(verify::VerifyArgs),
     /// Serves editors over stdio as a language server (LSP).
     Lsp(lsp::LspArgs),
+    /// Writes an HTML page that steps through a trace of a tree.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,5 +70,6 @@ fn main() -> ExitCode {
         Command::Fsm(args) => fsm::main(args),
         Command::Verify(args) => verify::main(args),
         Command::Lsp(args) => lsp::main(args),
+        Command::View(args) => view::main(args),
     }
 }
