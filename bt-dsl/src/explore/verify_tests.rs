@@ -278,6 +278,7 @@ fn brute_force_violates(program: &Program, ticks: usize, check: &Check) -> bool 
                 status,
                 ticked: std::mem::take(&mut leaves.ticked),
                 halted: std::mem::take(&mut leaves.halted),
+                nodes: None,
             });
         }
         let running = running_after(&records);
