@@ -17,6 +17,7 @@ mod script;
 #[cfg(feature = "cli")]
 mod scripted;
 mod trace;
+mod uses;
 
 #[cfg(all(test, feature = "cli"))]
 mod tests;
@@ -25,10 +26,9 @@ pub use nodes::NodeStatuses;
 #[cfg(feature = "cli")]
 pub use script::{Script, ScriptError, ScriptErrorKind};
 #[cfg(feature = "cli")]
-pub(crate) use scripted::leaf_uses;
-#[cfg(feature = "cli")]
 pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
+pub use uses::{canonical, leaf_uses};
 
 use std::fmt;
 
