@@ -41,8 +41,10 @@ pub(crate) fn symbols(index: &Index) -> Vec<Symbol> {
         .file
         .items
         .iter()
-        .map(|item| match item {
-            Item::Leaves(block) => Symbol {
+        .filter_map(|item| match item {
+            // Properties declare nothing.
+            Item::Assert(_) => None,
+            Item::Leaves(block) => Some(Symbol {
                 name: block.name.name.clone(),
                 kind: OutlineKind::Leaves,
                 detail: "leaves".to_owned(),
@@ -63,15 +65,15 @@ pub(crate) fn symbols(index: &Index) -> Vec<Symbol> {
                         children: Vec::new(),
                     })
                     .collect(),
-            },
-            Item::Tree(tree) => Symbol {
+            }),
+            Item::Tree(tree) => Some(Symbol {
                 name: tree.name.name.clone(),
                 kind: OutlineKind::Tree,
                 detail: tree_signature(tree),
                 span: tree.span.clone(),
                 selection: tree.name.span.clone(),
                 children: Vec::new(),
-            },
+            }),
         })
         .collect()
 }
