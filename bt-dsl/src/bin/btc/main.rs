@@ -21,6 +21,7 @@ mod import;
 mod input;
 mod lsp;
 mod run;
+mod verify;
 mod view;
 
 /// The behavior-tree compiler.
@@ -49,6 +50,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Prints the finite-state machine equivalent to a tree, or its counts.
     Fsm(fsm::FsmArgs),
+    /// Proves or refutes the properties of a source's `assert` items.
+    Verify(verify::VerifyArgs),
     /// Serves editors over stdio as a language server (LSP).
     Lsp(lsp::LspArgs),
     /// Writes an HTML page that steps through a trace of a tree.
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
         Command::Fsm(args) => fsm::main(args),
+        Command::Verify(args) => verify::main(args),
         Command::Lsp(args) => lsp::main(args),
         Command::View(args) => view::main(args),
     }
