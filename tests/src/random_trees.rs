@@ -256,7 +256,18 @@ impl Nodes {
 pub fn cases_from(seed: u64, count: usize, nodes: Nodes) -> Vec<CaseSpec> {
     let mut rng = Rng::new(seed);
     (0..count)
-        .map(|index| case(&mut rng, index, nodes))
+        .map(|index| {
+            let case_of_the_sequence = case(&mut rng, index, nodes, false);
+            // Every sixteenth case, another one, is replaced by one with a wide root, so
+            // that its children are ticked in chunks of methods (see `CHUNK_CHILDREN`
+            // there). It has a generator of its own, so the other cases stay the same.
+            if index % 16 == 7 {
+                let mut own = Rng::new(seed ^ ((index as u64) << 32));
+                case(&mut own, index, nodes, true)
+            } else {
+                case_of_the_sequence
+            }
+        })
         .collect()
 }
 
@@ -290,7 +301,7 @@ struct TreeGen<'r> {
     uses: Uses,
 }
 
-fn case(rng: &mut Rng, index: usize, nodes: Nodes) -> CaseSpec {
+fn case(rng: &mut Rng, index: usize, nodes: Nodes, wide: bool) -> CaseSpec {
     let tree = format!("Case{index}");
     // Most cases have subtrees; a subtree may use the ones before it.
     let subtree_count = [0, 1, 1, 2, 2, 3][rng.below(6)];
@@ -315,14 +326,12 @@ fn case(rng: &mut Rng, index: usize, nodes: Nodes) -> CaseSpec {
     }
     // Every sixteenth tree is large, so that the code generator splits some of its nodes
     // into methods of their own (see `SPLIT_NODES` in bt-dsl's codegen).
-    // Every sixteenth tree, another one, has a wide root, so that its children are
-    // ticked in chunks of methods (see `CHUNK_CHILDREN` there).
     let (depth, budget) = if index % 16 == 15 {
         (MAX_DEPTH + 3, 150 + rng.below(50))
     } else {
         (MAX_DEPTH, 6 + rng.below(12))
     };
-    let (body, used) = if index % 16 == 7 {
+    let (body, used) = if wide {
         let budget = 60 + rng.below(60);
         wide_tree_body(rng, &names, budget, nodes)
     } else {
@@ -386,7 +395,7 @@ fn tree_body(
     (body, generator.uses)
 }
 
-/// A root node of between 33 and 80 children, of at most 3 levels.
+/// A root node of between 65 and 104 children, of at most 3 levels.
 fn wide_tree_body(
     rng: &mut Rng,
     subtrees: &[(String, bool)],
@@ -423,7 +432,7 @@ impl TreeGen<'_> {
     fn control(&mut self, level: usize, depth: usize) -> String {
         // The root has two children or more.
         let n = if level == 1 && self.wide {
-            33 + self.rng.below(48)
+            65 + self.rng.below(40)
         } else if level == 1 {
             2 + self.rng.weighted(&[4, 4, 2])
         } else {

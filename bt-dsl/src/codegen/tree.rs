@@ -310,8 +310,10 @@ const SPLIT_NODES: usize = 64;
 /// build's time and memory grow faster than the number of children; in bounded methods
 /// both grow linearly. A chunk of a sequence or fallback is the same node on fewer
 /// children: it returns the deciding child's status, having halted what that child
-/// preempts, or the passing status when every child in it passed.
-const CHUNK_CHILDREN: usize = 32;
+/// preempts, or the passing status when every child in it passed. The bound is that of
+/// [`SPLIT_NODES`], so that nodes of up to 64 children (the fifty pairs of the tick
+/// benchmarks) stay one straight-line function, as fast as before.
+const CHUNK_CHILDREN: usize = SPLIT_NODES;
 
 /// The size of every node's subtree, children before parents (ids are pre-order).
 fn subtree_sizes(layout: &Layout<'_>) -> Vec<usize> {
@@ -875,7 +877,8 @@ mod tests {
             assert_eq!(chunks.last().unwrap().end, 3 + n);
             assert!(chunks.windows(2).all(|w| w[0].end == w[1].start), "{n}");
         }
-        assert_eq!(Generator::chunks(0..100).len(), 4);
-        assert_eq!(Generator::chunks(0..5000).len(), 5);
+        assert_eq!(Generator::chunks(0..100).len(), 2);
+        assert_eq!(Generator::chunks(0..5000).len(), 2);
+        assert_eq!(Generator::chunks(0..5000)[0], 0..4096);
     }
 }

@@ -115,13 +115,13 @@ mod tests {
     }
 
     #[test]
-    fn a_fallback_of_1100_failing_children_reaches_the_last() {
+    fn a_fallback_of_4200_failing_children_reaches_the_last() {
         let mut robot = Robot {
             pushes: 0,
             steps: 0,
         };
         assert_eq!(Wider::new().tick(&mut robot), Status::Success);
         assert_eq!(robot.steps, 1);
-        assert_eq!(Wider::INFO.nodes.len(), 1 + 1101);
+        assert_eq!(Wider::INFO.nodes.len(), 1 + 4201);
     }
 }
