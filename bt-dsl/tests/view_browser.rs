@@ -197,6 +197,23 @@ fn tick_4_of_the_worked_example_shows_the_halt_of_pick_object() {
         // Not colour alone: the marks carry the status as a symbol and a word.
         assert!(dom.contains("■ halted"));
     }
+    // Hovering pick_object names it, its kind, its arguments and where it is written.
+    let opened = open(&url(&page, "press=next,next,next&hover=6"), "hover", None);
+    no_errors(&opened);
+    let tooltip = &opened.dom[opened.dom.find("id=\"bt-tooltip\"").unwrap()..];
+    let tooltip = &tooltip[..tooltip.find("</div></div>").unwrap_or(tooltip.len())];
+    assert!(
+        tag(&opened.dom, "id=\"bt-tooltip\"").contains("display: block"),
+        "{tooltip}"
+    );
+    for part in [
+        "<strong>pick_object</strong> (action)",
+        "no arguments",
+        "examples/trees/pick_and_place.bt:20:34",
+        "this tick: halted",
+    ] {
+        assert!(tooltip.contains(part), "{part} not in {tooltip}");
+    }
     // Tick 5 is different: the page follows the trace, not a fixed picture.
     let opened = open(&url(&page, "tick=5"), "tick5", None);
     assert_eq!(text(&opened.dom, "id=\"bt-tick\""), "5");
