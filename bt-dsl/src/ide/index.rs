@@ -67,6 +67,8 @@ pub(crate) struct KeywordUse {
 /// The names and keywords of a source, in source order.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Index {
+    /// The source.
+    pub source: String,
     /// The parsed source.
     pub file: File,
     /// Every name written, declarations and uses.
@@ -80,6 +82,7 @@ impl Index {
     pub fn new(source: &str) -> Index {
         let (file, _) = crate::parse::parse(source, crate::MAX_DEPTH);
         let mut index = Index {
+            source: source.to_owned(),
             file,
             ..Index::default()
         };
@@ -103,6 +106,7 @@ impl Index {
                     index.keyword(tree.keyword.clone(), "tree");
                     index.declare(tree.name.span.clone(), SymbolKind::Tree, &tree.name.name);
                 }
+                Item::Assert(assert) => index.keyword(assert.keyword.clone(), "assert"),
             }
         }
         for (owner, tree) in trees(&file).enumerate() {
@@ -230,7 +234,7 @@ impl Index {
     pub fn leaf_decls(&self) -> impl Iterator<Item = &LeafDecl> {
         self.file.items.iter().flat_map(|item| match item {
             Item::Leaves(block) => block.decls.as_slice(),
-            Item::Tree(_) => &[],
+            Item::Tree(_) | Item::Assert(_) => &[],
         })
     }
 
@@ -249,7 +253,7 @@ struct Scope<'a> {
 fn trees(file: &File) -> impl Iterator<Item = &TreeDef> {
     file.items.iter().filter_map(|item| match item {
         Item::Tree(tree) => Some(tree),
-        Item::Leaves(_) => None,
+        Item::Leaves(_) | Item::Assert(_) => None,
     })
 }
 

@@ -2,13 +2,12 @@
 
 use std::collections::HashMap;
 
-use super::script::canonical;
+use super::uses::{canonical, leaf_uses};
 use super::{
     Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
-    call_text,
 };
 use crate::ast::LeafKind;
-use crate::ir::{Node, Program};
+use crate::ir::Program;
 use crate::names::did_you_mean;
 
 /// What happened during one tick of a scripted run.
@@ -326,46 +325,6 @@ pub fn run_script(
         }
     }
     Ok(records)
-}
-
-/// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
-/// the order of first use: the declaration and the call text.
-pub(crate) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
-    fn walk(
-        program: &Program,
-        node: &Node,
-        seen_trees: &mut Vec<usize>,
-        out: &mut Vec<(usize, String)>,
-    ) {
-        match node {
-            Node::Leaf { decl, args, .. } => {
-                let text = call_text(&program.leaf(*decl).name.name, args);
-                if !out.iter().any(|(_, seen)| *seen == text) {
-                    out.push((*decl, text));
-                }
-            }
-            // Each tree is walked once: every use of it has the same leaf uses, and a
-            // hand-built program with a cycle still terminates.
-            Node::Subtree { tree, .. } => {
-                if !seen_trees.contains(tree) {
-                    seen_trees.push(*tree);
-                    walk(program, &program.trees[*tree].root, seen_trees, out);
-                }
-            }
-            _ => node
-                .children()
-                .iter()
-                .for_each(|child| walk(program, child, seen_trees, out)),
-        }
-    }
-    let mut out = Vec::new();
-    walk(
-        program,
-        &program.trees[tree].root,
-        &mut vec![tree],
-        &mut out,
-    );
-    out
 }
 
 fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {

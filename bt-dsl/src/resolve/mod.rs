@@ -6,6 +6,7 @@
 
 mod args;
 mod nodes;
+mod properties;
 
 use std::collections::HashMap;
 
@@ -24,7 +25,7 @@ pub struct Resolved {
 
 /// Resolves `file`, reporting into `diagnostics`.
 pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
-    let leaves = leaves(file, diagnostics);
+    let mut leaves = leaves(file, diagnostics);
     let (trees, kept) = tree_names(file, leaves.as_ref(), diagnostics);
     // Every tree's parameters first: a use may come before the tree it uses.
     let tree_params: Vec<_> = kept
@@ -36,6 +37,16 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             )
         })
         .collect();
+    let effects = {
+        let scope = nodes::Scope {
+            leaves: leaves.as_ref(),
+            trees: &trees,
+            unparsed: &file.unparsed_names,
+            tree_params: &tree_params,
+            params: &[],
+        };
+        properties::effects(file, &scope, diagnostics)
+    };
     let mut program_trees = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
     for (def, (_, params)) in kept.iter().zip(&tree_params) {
@@ -57,12 +68,26 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             instance_of: None,
         });
     }
-    Resolved {
-        program: Program {
-            leaves,
-            trees: program_trees,
-        },
+    if let Some(leaves) = &mut leaves {
+        for (decl, effects) in leaves.decls.iter_mut().zip(effects) {
+            decl.ensures = effects;
+        }
     }
+    let mut program = Program {
+        leaves,
+        trees: program_trees,
+        asserts: Vec::new(),
+    };
+    let scope = nodes::Scope {
+        leaves: program.leaves.as_ref(),
+        trees: &trees,
+        unparsed: &file.unparsed_names,
+        tree_params: &tree_params,
+        params: &[],
+    };
+    let asserts = properties::asserts(file, &scope, &program, diagnostics);
+    program.asserts = asserts;
+    Resolved { program }
 }
 
 fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
@@ -70,7 +95,7 @@ fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
         .iter()
         .filter_map(|item| match item {
             Item::Tree(tree) => Some(tree),
-            Item::Leaves(_) => None,
+            Item::Leaves(_) | Item::Assert(_) => None,
         })
         .collect()
 }
@@ -80,7 +105,7 @@ fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
 fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> {
     let mut blocks = file.items.iter().filter_map(|item| match item {
         Item::Leaves(block) => Some(block),
-        Item::Tree(_) => None,
+        Item::Tree(_) | Item::Assert(_) => None,
     });
     let first = blocks.next()?;
     check_visibility(first.vis.as_ref(), diagnostics);
@@ -127,6 +152,7 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
                 kind: decl.kind,
                 name: decl.name.clone(),
                 params,
+                ensures: Vec::new(),
                 span: decl.span.clone(),
             });
         }
