@@ -140,12 +140,7 @@ pub fn mismatch(program: &Program, tree: usize, records: &[Value]) -> Option<Str
                 let leaf = leaf.as_str().unwrap_or("?");
                 if !uses.iter().any(|used| used == leaf) {
                     return Some(format!(
-                        "this trace is not of tree `{name}`: in tick {tick}, `{leaf}` is {}, and `{name}` has no such leaf",
-                        match field {
-                            "ticked" => "ticked",
-                            "halted" => "halted",
-                            _ => "started",
-                        }
+                        "this trace is not of tree `{name}`: in tick {tick}, `{leaf}` is {field}, and `{name}` has no such leaf"
                     ));
                 }
             }
