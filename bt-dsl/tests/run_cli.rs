@@ -205,7 +205,7 @@ fn leaves_without_a_key() {
     assert_eq!(lines.len(), 3, "{stderr}");
     assert_eq!(
         lines[0],
-        "error: tests/fixtures/run/uncovered.json: tree `PickAndPlace` uses `approach_object`, which no key of the script covers: add `\"approach_object\"`"
+        "error: tests/fixtures/run/uncovered.json: tree `PickAndPlace` uses `approach_object`, which no key of the script covers: add \"approach_object\": [\"S\"], or a default \"*\": [\"S\"]"
     );
     assert!(
         lines[1].contains("`pick_object`") && lines[2].contains("`place_object`"),
@@ -258,4 +258,63 @@ fn ticks_must_be_positive() {
     ]);
     assert_eq!(code, 2);
     assert!(stderr.contains("--ticks"), "{stderr}");
+}
+
+#[test]
+fn a_default_covers_the_leaves_without_a_key() {
+    let script = std::env::temp_dir().join(format!("bt-default-{}.json", std::process::id()));
+    std::fs::write(
+        &script,
+        r#"{"object_close": "F", "object_picked": "F", "object_placed": "F", "*": ["R", "S"]}"#,
+    )
+    .unwrap();
+    let (code, stdout, stderr) = btc_run(&[
+        PICK,
+        "--tree",
+        "PickAndPlace",
+        "--script",
+        script.to_str().unwrap(),
+        "--json",
+        "--ticks",
+        "2",
+    ]);
+    std::fs::remove_file(&script).unwrap();
+    assert_eq!((code, stderr.as_str()), (0, ""));
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert!(
+        lines[0].starts_with(
+            r#"{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]"#
+        ),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn every_script_error_is_reported_in_one_run_with_valid_json_suggestions() {
+    let dir = std::env::temp_dir().join(format!("bt-all-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tree = dir.join("t.bt");
+    std::fs::write(
+        &tree,
+        "leaves L { condition log action pick action upload_logs(url: &'static str) }\n\
+         tree T { sequence { log pick upload_logs(\"http://fleet.local/logs\") upload_logs(\"x\") } }\n",
+    )
+    .unwrap();
+    let script = dir.join("s.json");
+    std::fs::write(&script, r#"{"log":"S","bogus":"S","pick":"X"}"#).unwrap();
+    let (code, _, stderr) =
+        btc_run(&[tree.to_str().unwrap(), "--script", script.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(code, 2);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 3, "{stderr}");
+    assert!(lines[0].contains("`X` is not a status"), "{stderr}");
+    assert!(lines[1].contains("there is no leaf `bogus`"), "{stderr}");
+    // One error for the leaf, not one per use, and a suggestion that is valid JSON.
+    assert!(
+        lines[2].ends_with(
+            r#"uses `upload_logs` (`upload_logs("http://fleet.local/logs")`, `upload_logs("x")`), which no key of the script covers: add "upload_logs": ["S"], or a default "*": ["S"]"#
+        ),
+        "{stderr}"
+    );
 }

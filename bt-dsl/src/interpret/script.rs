@@ -21,6 +21,7 @@ use crate::report::line_col;
 /// - A bare name (`grasp`) covers every use of that leaf; a name with arguments
 ///   (`grasp(Hand::Left)`) covers the uses written with exactly those arguments, and takes
 ///   precedence. Whitespace in keys is ignored outside string and character literals.
+/// - `"*"` covers every use that no other key covers (`{"door_open": "F", "*": "S"}`).
 /// - All the uses one key covers share one position in its list.
 ///
 /// [`Script::parse`] checks what can be checked without a tree; [`super::ScriptedLeaves::new`]
@@ -45,7 +46,15 @@ pub(super) struct Entry {
     pub(super) statuses: Vec<(Status, Option<(usize, usize)>)>,
 }
 
+/// The key whose statuses every leaf use without a key of its own returns.
+pub(super) const DEFAULT_KEY: &str = "*";
+
 impl Entry {
+    /// Whether this is the default, `"*"`.
+    pub(super) fn is_default(&self) -> bool {
+        self.name == DEFAULT_KEY
+    }
+
     /// Whether the key names one use (`grasp(Hand::Left)`) rather than a leaf.
     pub(super) fn has_args(&self) -> bool {
         self.canonical != self.name
@@ -116,11 +125,25 @@ impl std::error::Error for ScriptError {}
 impl Script {
     /// Reads a script from JSON text, reporting every error it can find without a tree.
     pub fn parse(json: &str) -> Result<Script, Vec<ScriptError>> {
+        match Script::parse_all(json) {
+            (Some(script), errors) if errors.is_empty() => Ok(script),
+            (_, errors) => Err(errors),
+        }
+    }
+
+    /// Reads what can be read of a script: the entries without errors, so that the
+    /// tree can still check them, and every error found. `None` when the text is not a
+    /// JSON object of statuses.
+    pub(super) fn parse_all(json: &str) -> (Option<Script>, Vec<ScriptError>) {
         let mut deserializer = serde_json::Deserializer::from_str(json);
         let raw = deserializer
             .deserialize_map(RawVisitor)
             .and_then(|raw| deserializer.end().map(|()| raw))
-            .map_err(|error| vec![json_error(&error)])?;
+            .map_err(|error| vec![json_error(&error)]);
+        let raw = match raw {
+            Ok(raw) => raw,
+            Err(errors) => return (None, errors),
+        };
         let mut errors = Vec::new();
         let mut entries: Vec<Entry> = Vec::new();
         for (key, statuses) in raw {
@@ -176,11 +199,7 @@ impl Script {
                 statuses: parsed,
             });
         }
-        if errors.is_empty() {
-            Ok(Script { entries })
-        } else {
-            Err(errors)
-        }
+        (Some(Script { entries }), errors)
     }
 
     /// The keys, in the order written.
@@ -199,8 +218,12 @@ fn parse_status(text: &str) -> Option<Status> {
     }
 }
 
-/// `name` or `name(args)`: the name, the canonical key and whether it has arguments.
+/// `name` or `name(args)`: the name, the canonical key and whether it has arguments;
+/// `*`, the default, is its own name and key.
 fn parse_key(key: &str) -> Option<(String, String)> {
+    if key.trim() == DEFAULT_KEY {
+        return Some((DEFAULT_KEY.to_owned(), DEFAULT_KEY.to_owned()));
+    }
     let (name, args) = match key.split_once('(') {
         Some((name, rest)) => (
             name.trim(),

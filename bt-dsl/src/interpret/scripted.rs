@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 
+use super::script::Entry;
 use super::uses::{canonical, leaf_uses};
 use super::{
     Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
@@ -84,6 +85,19 @@ impl Ticks {
     }
 }
 
+/// `R` in the list of `entry`, which covers a condition (`what` says how): an error at each.
+fn running_condition(entry: &Entry, what: &str, errors: &mut Vec<ScriptError>) {
+    for (status, at) in &entry.statuses {
+        if *status == Status::Running {
+            errors.push(ScriptError::new(
+                ScriptErrorKind::RunningCondition,
+                format!("{what}, which cannot be Running: use S or F"),
+                *at,
+            ));
+        }
+    }
+}
+
 /// Leaves that return what a [`Script`] says and record what was ticked and halted.
 #[derive(Debug, Clone)]
 pub struct ScriptedLeaves {
@@ -106,11 +120,35 @@ impl ScriptedLeaves {
     /// # Panics
     /// When `tree` is not an index into `program.trees`.
     pub fn new(program: &Program, tree: usize, script: &Script) -> Result<Self, Vec<ScriptError>> {
+        Self::check(program, tree, script, Vec::new())
+    }
+
+    /// Leaves for tree number `tree` of `program`, following the script in `json`: every
+    /// error of the script, those found reading it and those found against the tree, in
+    /// one list.
+    ///
+    /// # Panics
+    /// When `tree` is not an index into `program.trees`.
+    pub fn from_json(program: &Program, tree: usize, json: &str) -> Result<Self, Vec<ScriptError>> {
+        match Script::parse_all(json) {
+            (Some(script), errors) => Self::check(program, tree, &script, errors),
+            (None, errors) => Err(errors),
+        }
+    }
+
+    fn check(
+        program: &Program,
+        tree: usize,
+        script: &Script,
+        mut errors: Vec<ScriptError>,
+    ) -> Result<Self, Vec<ScriptError>> {
         let uses = leaf_uses(program, tree);
-        let mut errors = Vec::new();
         let tree_name = &program.trees[tree].name.name;
 
         for entry in &script.entries {
+            if entry.is_default() {
+                continue;
+            }
             let Some(&(decl, _)) = uses
                 .iter()
                 .find(|(decl, _)| program.leaf(*decl).name.name == entry.name)
@@ -161,22 +199,17 @@ impl ScriptedLeaves {
                 ));
             }
             if program.leaf(decl).kind == LeafKind::Condition {
-                for (status, at) in &entry.statuses {
-                    if *status == Status::Running {
-                        errors.push(ScriptError::new(
-                            ScriptErrorKind::RunningCondition,
-                            format!(
-                                "`{}` is a condition, which cannot be Running: use S or F",
-                                entry.name
-                            ),
-                            *at,
-                        ));
-                    }
-                }
+                let what = format!("`{}` is a condition", entry.name);
+                running_condition(entry, &what, &mut errors);
             }
         }
 
+        let default = script.entries.iter().position(Entry::is_default);
+        let mut default_covers_condition = false;
         let mut covered = HashMap::new();
+        // The uses no key covers, by leaf name in order of first use: one error per key
+        // to add, however many uses it would cover.
+        let mut uncovered: Vec<(&str, Vec<&str>)> = Vec::new();
         for (decl, text) in &uses {
             let name = &program.leaf(*decl).name.name;
             let key = canonical(text);
@@ -190,23 +223,52 @@ impl ScriptedLeaves {
                     .iter()
                     .position(|entry| !entry.has_args() && entry.name == *name)
             };
-            match specific.or_else(bare) {
+            match specific.or_else(bare).or(default) {
                 Some(entry) => {
+                    if Some(entry) == default && program.leaf(*decl).kind == LeafKind::Condition {
+                        default_covers_condition = true;
+                    }
                     covered.insert(key, entry);
                 }
-                None => {
-                    let hint = if text == name {
-                        format!("`\"{name}\"`")
-                    } else {
-                        format!("`\"{name}\"` or `\"{text}\"`")
-                    };
-                    errors.push(ScriptError::new(
-                        ScriptErrorKind::UncoveredLeaf,
-                        format!("tree `{tree_name}` uses `{text}`, which no key of the script covers: add {hint}"),
-                        None,
-                    ));
-                }
+                None => match uncovered.iter_mut().find(|(n, _)| n == name) {
+                    Some((_, texts)) => texts.push(text),
+                    None => uncovered.push((name, vec![text])),
+                },
             }
+        }
+        if let Some(entry) = default.filter(|_| default_covers_condition) {
+            let what = "`*` covers a condition";
+            running_condition(&script.entries[entry], what, &mut errors);
+        }
+        for (name, texts) in uncovered {
+            let json = |key: &str| serde_json::to_string(key).unwrap_or_else(|_| key.to_owned());
+            let (uses_text, hint) = match texts.as_slice() {
+                [text] if text == &name => {
+                    (format!("`{name}`"), format!("{}: [\"S\"]", json(name)))
+                }
+                [text] => (
+                    format!("`{text}`"),
+                    format!("{}: [\"S\"] or {}: [\"S\"]", json(name), json(text)),
+                ),
+                _ => (
+                    format!(
+                        "`{name}` ({})",
+                        texts
+                            .iter()
+                            .map(|t| format!("`{t}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                    format!("{}: [\"S\"]", json(name)),
+                ),
+            };
+            errors.push(ScriptError::new(
+                ScriptErrorKind::UncoveredLeaf,
+                format!(
+                    "tree `{tree_name}` uses {uses_text}, which no key of the script covers: add {hint}, or a default \"*\": [\"S\"]"
+                ),
+                None,
+            ));
         }
 
         if !errors.is_empty() {

@@ -612,12 +612,12 @@ fn every_use_needs_a_key() {
         [
             (
                 ScriptErrorKind::UncoveredLeaf,
-                "tree `Grasp` uses `grasp(Hand::Right)`, which no key of the script covers: add `\"grasp\"` or `\"grasp(Hand::Right)\"`"
+                "tree `Grasp` uses `grasp(Hand::Right)`, which no key of the script covers: add \"grasp\": [\"S\"] or \"grasp(Hand::Right)\": [\"S\"], or a default \"*\": [\"S\"]"
                     .to_owned()
             ),
             (
                 ScriptErrorKind::UncoveredLeaf,
-                "tree `Grasp` uses `ready`, which no key of the script covers: add `\"ready\"`".to_owned()
+                "tree `Grasp` uses `ready`, which no key of the script covers: add \"ready\": [\"S\"], or a default \"*\": [\"S\"]".to_owned()
             ),
         ]
     );

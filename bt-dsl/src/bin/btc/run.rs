@@ -8,9 +8,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bt_dsl::interpret::{
-    Interpreter, NodeStatuses, Script, ScriptError, ScriptedLeaves, Ticks, Trace,
-};
+use bt_dsl::interpret::{Interpreter, NodeStatuses, ScriptError, ScriptedLeaves, Ticks, Trace};
 use bt_dsl::ir::Program;
 
 use crate::input;
@@ -90,8 +88,8 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
             .collect();
         Failure::Usage(lines.join("\nerror: "))
     };
-    let script = Script::parse(&script_file.text).map_err(script_errors)?;
-    let mut leaves = ScriptedLeaves::new(&program, tree, &script).map_err(script_errors)?;
+    let mut leaves =
+        ScriptedLeaves::from_json(&program, tree, &script_file.text).map_err(script_errors)?;
 
     let ticks = match (args.ticks, args.until_done) {
         (Some(k), false) => Ticks::Exactly(k as usize),
