@@ -139,6 +139,30 @@ pub fn syntax_error(error: &pest::error::Error<Rule>, source: &str, base: usize)
             diagnostic.with_help("every `{ .. }` of a control node holds one or more nodes");
     } else if word.starts_with('"') || word.starts_with('\'') {
         diagnostic = diagnostic.with_help("is a quote left open?");
+    } else if let Some(hint) = hint(word, &words) {
+        diagnostic = diagnostic.with_help(hint);
     }
     diagnostic
+}
+
+/// Help for the mistakes that syntax from other languages leads to, by the token found
+/// and what was expected instead.
+fn hint(found: &str, expected: &[&str]) -> Option<&'static str> {
+    let node_expected = expected.contains(&NODE);
+    let in_arguments = expected.iter().any(|w| matches!(*w, "`)`" | "`,`"));
+    Some(match found {
+        "," if node_expected || expected.contains(&"`}`") => {
+            "children are separated by spaces, not commas: `sequence { a b }`"
+        }
+        "!" if node_expected => "to negate a condition, use `invert`: `invert door_open`",
+        "{" if node_expected => {
+            "a `{ .. }` block follows a control node only; a decorator takes one node, so \
+             wrap several in `sequence`: `retry(2) sequence { a b }`"
+        }
+        "+" | "-" | "*" | "/" | "%" if in_arguments => {
+            "arguments are literals or paths, not expressions: write the value (`25`), or \
+             a path to a constant"
+        }
+        _ => return None,
+    })
 }
