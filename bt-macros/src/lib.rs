@@ -104,13 +104,14 @@ fn runtime_path(input: TokenStream) -> (TokenStream, TokenStream) {
     }
 }
 
-/// Compiles `source`: the generated code, or the errors and a skeleton.
+/// Compiles `source` and proves its `assert` items: the generated code, or the errors
+/// (a refuted property among them, at the property) and a skeleton.
 fn expand(
     source: &str,
     spans: &dyn SpanMap,
     errors: impl Fn(&[Diagnostic]) -> TokenStream,
 ) -> TokenStream {
-    let compilation = bt_dsl::compile(source);
+    let compilation = bt_dsl::compile_and_prove(source);
     match compilation.program {
         Some(program) if !compilation.has_errors() => codegen::generate(&program, source, spans),
         _ => {
