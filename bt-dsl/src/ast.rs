@@ -32,6 +32,21 @@ pub enum Item {
     Leaves(LeavesBlock),
     /// `tree Name { ... }`
     Tree(TreeDef),
+    /// `import "file.bt"`
+    Import(Import),
+}
+
+/// `import "file.bt"`: the trees and leaves block of another file, as if written here.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Import {
+    /// The span of the `import` keyword.
+    pub keyword: Span,
+    /// The path, the string literal's value; `None` when the literal is not one Rust accepts.
+    pub path: Option<String>,
+    /// Where the string literal is written.
+    pub path_span: Span,
+    /// The whole item.
+    pub span: Span,
 }
 
 /// A Rust visibility as written: `pub`, `pub(crate)`, `pub(in crate::a)`.

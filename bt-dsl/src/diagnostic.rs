@@ -92,6 +92,10 @@ codes! {
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
     /// A lower-case name in the arguments of a tree with parameters that names none of them.
     UnknownParam = "E0150", Error, "unknown tree parameter";
+    /// An `import` whose file cannot be read.
+    ImportMissing = "E0151", Error, "imported file cannot be read";
+    /// A file that imports itself, directly or through other files.
+    ImportCycle = "E0152", Error, "import cycle";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).

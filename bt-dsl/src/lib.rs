@@ -30,6 +30,7 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+pub mod sources;
 #[cfg(feature = "cli")]
 pub mod xml;
 
@@ -68,10 +69,24 @@ impl Compilation {
 }
 
 /// Parses, resolves and checks `source`, collecting every diagnostic on the way.
+///
+/// A source given as text has no directory, so an `import` in it is an error
+/// ([`Code::ImportMissing`]); [`sources::compile_file`] compiles a file with its imports.
 pub fn compile(source: &str) -> Compilation {
-    let (file, mut diagnostics) = parse::parse(source, MAX_DEPTH);
-    let resolved = resolve::resolve(&file, &mut diagnostics);
-    check::check(&file, &resolved, &mut diagnostics);
+    sources::compile_file(
+        "<source>",
+        std::path::Path::new(""),
+        source,
+        &mut sources::NoFiles,
+    )
+    .0
+}
+
+/// Resolves and checks the parsed `file` (the items of a source and of the files it
+/// imports), after the diagnostics of parsing it.
+fn compile_parsed(file: &ast::File, mut diagnostics: Vec<Diagnostic>) -> Compilation {
+    let resolved = resolve::resolve(file, &mut diagnostics);
+    check::check(file, &resolved, &mut diagnostics);
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     Compilation {

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use bt_dsl::Code;
 use bt_dsl::report::{self, Style};
+use bt_dsl::sources::{self, Sources};
 
 fn fixtures() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/diagnostics");
@@ -67,10 +68,15 @@ fn fixtures_render_as_in_their_snapshots() {
     for path in paths {
         let source = std::fs::read_to_string(&path).expect("a readable fixture");
         let name = name(&path);
-        let diagnostics = if is_xml(&path) {
-            bt_dsl::xml::import(&source, "Leaves").diagnostics
+        let file_name = path.file_name().expect("a file name").to_string_lossy();
+        // A fixture may import files beside it; each diagnostic is shown in its file.
+        let (diagnostics, sources) = if is_xml(&path) {
+            let diagnostics = bt_dsl::xml::import(&source, "Leaves").diagnostics;
+            (diagnostics, Sources::new(&file_name, &path, &source))
         } else {
-            bt_dsl::compile(&source).diagnostics
+            let (compilation, sources) =
+                sources::compile_file(&file_name, &path, &source, &mut sources::FileSystem);
+            (compilation.diagnostics, sources)
         };
         let produced: BTreeSet<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();
         for code in expected(&path, &source) {
@@ -79,10 +85,13 @@ fn fixtures_render_as_in_their_snapshots() {
                 "{name}: expected {code}, got {produced:?}"
             );
         }
-        let file_name = path.file_name().expect("a file name").to_string_lossy();
         let rendered: Vec<String> = diagnostics
             .iter()
-            .map(|d| report::render(d, &file_name, &source, Style::Plain))
+            .map(|d| {
+                let (file, local) = sources.localize(d);
+                let name = &sources.files[file].name;
+                report::render(&local, name, sources.file_text(file), Style::Plain)
+            })
             .collect();
         insta::assert_snapshot!(name, rendered.join("\n"));
     }

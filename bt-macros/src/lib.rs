@@ -1,9 +1,11 @@
 //! The `bt!` and `bt_file!` macros: a shim over `bt-dsl`, which does the work.
 //!
-//! Both compile their source with [`bt_dsl::compile`] and generate code with
+//! Both compile their source, with the files it imports, with
+//! [`bt_dsl::sources::compile_file`] and generate code with
 //! [`bt_dsl::codegen::generate`]. Errors become `compile_error!`s at the tokens they are
 //! about, next to a skeleton of the items so that the code using them still
 //! type-checks. Warnings are not reported by the macros: `btc check` shows them.
+//! Every file read is `include_str!`ed, so that cargo rebuilds when one changes.
 //!
 //! The runtime's `bt!` and `bt_file!` call these with their own `$crate` and a `;` before
 //! the input, and the generated code reaches the runtime through that path.
@@ -13,9 +15,10 @@ mod spans;
 
 use std::path::PathBuf;
 
-use bt_dsl::Diagnostic;
-use bt_dsl::codegen::{self, CallSite, SpanMap};
+use bt_dsl::codegen::{self, SpanMap};
 use bt_dsl::report::render_plain;
+use bt_dsl::sources::{self, FileSystem, Imported, Sources};
+use bt_dsl::{Compilation, Diagnostic};
 use proc_macro2::{Span, TokenStream, TokenTree};
 use quote::{quote, quote_spanned};
 
@@ -34,17 +37,35 @@ use spans::Rendered;
 pub fn bt(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     let (runtime, input) = runtime_path(input.into());
     let rendered = Rendered::new(input);
+    // Imports are relative to the crate's manifest directory, as `bt_file!` paths are:
+    // the macro's input is a file there with no name of its own.
+    let root = manifest_dir().join("bt!");
+    let (compilation, sources) =
+        sources::compile_file("bt!", &root, &rendered.text, &mut FileSystem);
     let errors = |diagnostics: &[Diagnostic]| {
         diagnostics
             .iter()
             .filter(|d| d.is_error())
             .map(|d| {
-                let (first, last) = rendered.ends(&d.span());
-                compile_error(&inline_message(d, &rendered), first, last)
+                let (first, last) = rendered.ends(&sources.root_span(&d.span()));
+                let (file, local) = sources.localize(d);
+                let message = match file {
+                    0 => inline_message(d, &rendered),
+                    _ => render_plain(&local, &sources.files[file].name, sources.file_text(file)),
+                };
+                compile_error(&message, first, last)
             })
             .collect::<TokenStream>()
     };
-    codegen::with_runtime(runtime, || expand(&rendered.text, &rendered, errors)).into()
+    let spans = Imported {
+        root: &rendered,
+        sources: &sources,
+    };
+    codegen::with_runtime(runtime, || expand(compilation, &sources, &spans, errors)).into()
+}
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default())
 }
 
 /// Compiles behavior trees from a file, given relative to the calling crate's
@@ -62,8 +83,7 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     };
     let span = literal.span();
     let relative = literal.value();
-    let path =
-        PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default()).join(&relative);
+    let path = manifest_dir().join(&relative);
     let source = match std::fs::read_to_string(&path) {
         Ok(source) => source,
         Err(error) => {
@@ -71,20 +91,23 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
             return compile_error(&message, span, span).into();
         }
     };
-    let tracked = path.to_string_lossy().into_owned();
+    let (compilation, sources) = sources::compile_file(&relative, &path, &source, &mut FileSystem);
     let errors = |diagnostics: &[Diagnostic]| {
         diagnostics
             .iter()
             .filter(|d| d.is_error())
-            .map(|d| compile_error(&render_plain(d, &relative, &source), span, span))
+            .map(|d| {
+                let (file, local) = sources.localize(d);
+                let name = &sources.files[file].name;
+                compile_error(
+                    &render_plain(&local, name, sources.file_text(file)),
+                    span,
+                    span,
+                )
+            })
             .collect::<TokenStream>()
     };
-    let code = codegen::with_runtime(runtime, || expand(&source, &CallSite, errors));
-    quote! {
-        const _: &::core::primitive::str = ::core::include_str!(#tracked);
-        #code
-    }
-    .into()
+    codegen::with_runtime(runtime, || expand(compilation, &sources, &sources, errors)).into()
 }
 
 /// The runtime's path before the first top-level `;` of `input` (the runtime's macros
@@ -104,14 +127,16 @@ fn runtime_path(input: TokenStream) -> (TokenStream, TokenStream) {
     }
 }
 
-/// Compiles `source`: the generated code, or the errors and a skeleton.
+/// The generated code of `compilation`, or its errors and a skeleton; after it, an
+/// `include_str!` of every file imported, so that cargo rebuilds when one changes.
 fn expand(
-    source: &str,
+    compilation: Compilation,
+    sources: &Sources,
     spans: &dyn SpanMap,
     errors: impl Fn(&[Diagnostic]) -> TokenStream,
 ) -> TokenStream {
-    let compilation = bt_dsl::compile(source);
-    match compilation.program {
+    let source = &sources.text;
+    let code = match compilation.program {
         Some(program) if !compilation.has_errors() => codegen::generate(&program, source, spans),
         _ => {
             let (file, _) = bt_dsl::parse::parse(source, bt_dsl::MAX_DEPTH);
@@ -119,6 +144,16 @@ fn expand(
             let skeleton = codegen::skeleton(&file, spans);
             quote! { #errors #skeleton }
         }
+    };
+    // The root of `bt!` is the macro's input, not a file: only files are tracked.
+    let tracked = sources
+        .files
+        .iter()
+        .filter(|file| file.imported_at.is_some() || file.path.is_file())
+        .map(|file| file.path.to_string_lossy().into_owned());
+    quote! {
+        #(const _: &::core::primitive::str = ::core::include_str!(#tracked);)*
+        #code
     }
 }
 

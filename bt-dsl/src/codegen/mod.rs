@@ -151,7 +151,15 @@ pub(crate) fn allowed_lints() -> TokenStream {
 /// The generated code for `program`, formatted as Rust source (what `btc emit` prints).
 #[cfg(feature = "cli")]
 pub fn emit(program: &Program, source: &str) -> String {
-    let tokens = generate(program, source, &CallSite);
+    emit_with(program, source, &CallSite)
+}
+
+/// The generated code for `program`, formatted as [`emit`] does, with `spans` telling
+/// where each node is written (for a program read from several files, see
+/// [`crate::sources::Sources`]).
+#[cfg(feature = "cli")]
+pub fn emit_with(program: &Program, source: &str, spans: &dyn SpanMap) -> String {
+    let tokens = generate(program, source, spans);
     match syn::parse2::<syn::File>(tokens.clone()) {
         Ok(file) => prettyplease::unparse(&file),
         Err(_) => tokens.to_string(),

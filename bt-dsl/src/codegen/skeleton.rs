@@ -24,7 +24,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
     let rt = runtime();
     let block = file.items.iter().find_map(|item| match item {
         Item::Leaves(block) => Some(block),
-        Item::Tree(_) => None,
+        Item::Tree(_) | Item::Import(_) => None,
     });
     let trait_name = block.map(|block| block.name.name.as_str());
     let mut seen = HashSet::new();

@@ -288,10 +288,12 @@ impl Printer<'_> {
 
     fn file(&mut self, file: &File) {
         let mut blank = Blank::No;
-        for item in &file.items {
+        for (index, item) in file.items.iter().enumerate() {
+            let next = file.items.get(index + 1);
             let (vis, keyword) = match item {
                 Item::Leaves(leaves) => (&leaves.vis, &leaves.keyword),
                 Item::Tree(tree) => (&tree.vis, &tree.keyword),
+                Item::Import(import) => (&None, &import.keyword),
             };
             let start = vis.as_ref().map_or(keyword.start, |vis| vis.span.start);
             self.break_before(start, blank, true);
@@ -301,8 +303,17 @@ impl Printer<'_> {
             match item {
                 Item::Leaves(leaves) => self.leaves(leaves),
                 Item::Tree(tree) => self.tree(tree),
+                Item::Import(import) => {
+                    self.token(import.keyword.start, "import", false);
+                    let path = self.source[import.path_span.clone()].to_owned();
+                    self.atom(&import.path_span, &path, true);
+                }
             }
-            blank = Blank::Force;
+            // Imports stand together, one per line.
+            blank = match (item, next) {
+                (Item::Import(_), Some(Item::Import(_))) => Blank::Keep,
+                _ => Blank::Force,
+            };
         }
         self.break_before(usize::MAX, blank, false);
     }

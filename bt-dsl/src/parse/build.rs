@@ -50,6 +50,7 @@ impl Builder<'_> {
                 Rule::visibility => vis = Some(self.visibility(inner)),
                 Rule::leaves_block => return Some(Item::Leaves(self.leaves_block(vis, inner))),
                 Rule::tree_def => return self.tree_def(vis, inner).map(Item::Tree),
+                Rule::import => return Some(Item::Import(self.import(inner))),
                 _ => {}
             }
         }
@@ -159,6 +160,21 @@ impl Builder<'_> {
                 text,
                 span: ty_span,
             },
+            span,
+        }
+    }
+
+    fn import(&mut self, pair: Pair<'_, Rule>) -> Import {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let keyword = self.span(&inner.next().expect("kw_import"));
+        let literal = inner.next().expect("string_lit");
+        Import {
+            keyword,
+            path: syn::parse_str::<syn::LitStr>(literal.as_str())
+                .ok()
+                .map(|lit| lit.value()),
+            path_span: self.span(&literal),
             span,
         }
     }

@@ -29,9 +29,10 @@ fn expected_words(rule: Rule) -> Option<&'static str> {
         Rule::star => "`*`",
         Rule::ident => "a name",
         Rule::kw_pub | Rule::visibility => "`pub`",
-        Rule::item => "an item — `tree Name { .. }` or `leaves Name { .. }`",
+        Rule::item => "an item — `tree Name { .. }`, `leaves Name { .. }` or `import \"file.bt\"`",
         Rule::kw_leaves | Rule::leaves_block => "`leaves`",
         Rule::kw_tree | Rule::tree_def => "`tree`",
+        Rule::kw_import | Rule::import => "`import`",
         Rule::leaf_decl | Rule::leaf_kind | Rule::kw_condition | Rule::kw_action => {
             "a declaration — `condition name` or `action name`"
         }
@@ -64,7 +65,8 @@ fn expected_keywords(rule: Rule) -> &'static [&'static str] {
         Rule::kw_leaves | Rule::leaves_block => &["leaves"],
         Rule::kw_tree | Rule::tree_def => &["tree"],
         Rule::kw_pub | Rule::visibility => &["pub"],
-        Rule::item => &["tree", "leaves", "pub"],
+        Rule::item => &["tree", "leaves", "pub", "import"],
+        Rule::kw_import | Rule::import => &["import"],
         Rule::leaf_decl | Rule::leaf_kind => &["condition", "action"],
         Rule::kw_condition => &["condition"],
         Rule::kw_action => &["action"],

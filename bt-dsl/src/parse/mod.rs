@@ -33,9 +33,24 @@ pub const MAX_TYPE_DEPTH: usize = 32;
 /// Parses `source`. Items that fail to parse are reported and left out; the others are
 /// returned, so later passes can still check them.
 pub fn parse(source: &str, max_depth: usize) -> (File, Vec<Diagnostic>) {
+    parse_range(source, 0..source.len(), max_depth)
+}
+
+/// Parses the part `range` of `source`, as [`parse`] does; spans are offsets into
+/// `source`. A source that imports files holds them all, one after the other (see
+/// [`crate::sources`]), and each is parsed on its own.
+pub fn parse_range(
+    source: &str,
+    range: std::ops::Range<usize>,
+    max_depth: usize,
+) -> (File, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let mut file = File::default();
-    for chunk in split::split(source, max_depth) {
+    let base = range.start;
+    for mut chunk in split::split(&source[range], max_depth) {
+        chunk.span = chunk.span.start + base..chunk.span.end + base;
+        chunk.too_deep_at = chunk.too_deep_at.map(|at| at + base);
+        chunk.unclosed_comment = chunk.unclosed_comment.map(|at| at + base);
         let mut span = chunk.span.clone();
         if let Some(at) = chunk.unclosed_comment {
             // The item before the comment, if any, is still parsed and checked.

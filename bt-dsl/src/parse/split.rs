@@ -153,6 +153,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 let begins_item = match word {
                     "pub" => true,
                     "tree" | "leaves" => vis != Vis::Complete,
+                    "import" => true,
                     _ => false,
                 };
                 if begins_item {

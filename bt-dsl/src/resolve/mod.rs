@@ -70,7 +70,7 @@ fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
         .iter()
         .filter_map(|item| match item {
             Item::Tree(tree) => Some(tree),
-            Item::Leaves(_) => None,
+            Item::Leaves(_) | Item::Import(_) => None,
         })
         .collect()
 }
@@ -80,7 +80,7 @@ fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
 fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> {
     let mut blocks = file.items.iter().filter_map(|item| match item {
         Item::Leaves(block) => Some(block),
-        Item::Tree(_) => None,
+        Item::Tree(_) | Item::Import(_) => None,
     });
     let first = blocks.next()?;
     check_visibility(first.vis.as_ref(), diagnostics);

@@ -29,7 +29,11 @@ pub struct EmitArgs {
 
 /// Runs `btc emit`.
 pub fn main(args: EmitArgs) -> ExitCode {
-    let input::Compiled { source, program } = match input::compile(&args.file, args.color.style()) {
+    let input::Compiled {
+        source,
+        sources,
+        program,
+    } = match input::compile(&args.file, args.color.style()) {
         Ok(compiled) => compiled,
         Err(input::Failure::Errors(errors)) => {
             Sink::stderr().line(&format!(
@@ -63,7 +67,11 @@ pub fn main(args: EmitArgs) -> ExitCode {
             }
         },
     };
-    Sink::stdout().text(&bt_dsl::codegen::emit(&program, &source.text));
+    Sink::stdout().text(&bt_dsl::codegen::emit_with(
+        &program,
+        &sources.text,
+        &sources,
+    ));
     input::exit(input::OK)
 }
 

@@ -40,7 +40,9 @@ pub struct FsmArgs {
 /// Runs `btc fsm`: the FSM on standard output; exit 1 when the file has errors, 2 when
 /// it cannot be read, the tree cannot be chosen or the exploration limit is reached.
 pub fn main(args: FsmArgs) -> ExitCode {
-    let input::Compiled { source, program } = match input::compile(&args.file, args.color.style()) {
+    let input::Compiled {
+        source, program, ..
+    } = match input::compile(&args.file, args.color.style()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };

@@ -11,6 +11,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use bt_dsl::report::{self, Style};
+use bt_dsl::sources::{FileSystem, Sources};
 use bt_dsl::{Compilation, Diagnostic};
 
 /// Nothing is wrong.
@@ -82,14 +83,20 @@ pub fn describe(error: &std::io::Error) -> String {
 pub struct Loaded {
     /// The source.
     pub source: Source,
+    /// The source and the files it imports; the compilation's spans are offsets into
+    /// their text.
+    pub sources: Sources,
     /// What compiling it gave.
     pub compilation: Compilation,
 }
 
 /// A source read and compiled without errors.
 pub struct Compiled {
-    /// The source.
+    /// The source, with the text of the files it imports after its own: the text the
+    /// program's spans are offsets into.
     pub source: Source,
+    /// The source and the files it imports.
+    pub sources: Sources,
     /// The checked program.
     pub program: bt_dsl::ir::Program,
 }
@@ -128,16 +135,24 @@ pub fn open(path: &Path) -> Result<Source, Failure> {
     })
 }
 
-/// Reads `path` (or standard input for `-`) as [`open`] does and compiles it, handing
-/// every diagnostic to `report` in source order.
+/// Reads `path` (or standard input for `-`) as [`open`] does and compiles it with the
+/// files it imports, handing every diagnostic to `report` in source order, with the
+/// file it is about and offsets into that file.
 pub fn load(path: &Path, mut report: impl FnMut(&Diagnostic, &Source)) -> Result<Loaded, Failure> {
     let source = open(path)?;
-    let compilation = bt_dsl::compile(&source.text);
+    let (compilation, sources) =
+        bt_dsl::sources::compile_file(&source.name, path, &source.text, &mut FileSystem);
     for diagnostic in &compilation.diagnostics {
-        report(diagnostic, &source);
+        let (file, local) = sources.localize(diagnostic);
+        let at_fault = Source {
+            name: sources.files[file].name.clone(),
+            text: sources.file_text(file).to_owned(),
+        };
+        report(&local, &at_fault);
     }
     Ok(Loaded {
         source,
+        sources,
         compilation,
     })
 }
@@ -147,13 +162,19 @@ pub fn load(path: &Path, mut report: impl FnMut(&Diagnostic, &Source)) -> Result
 pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
     let mut err = Sink::stderr();
     let Loaded {
-        source,
+        mut source,
+        sources,
         compilation,
     } = load(path, |diagnostic, source| {
         err.text(&human(diagnostic, source, style));
     })?;
+    source.text.clone_from(&sources.text);
     match compilation.program {
-        Some(program) => Ok(Compiled { source, program }),
+        Some(program) => Ok(Compiled {
+            source,
+            sources,
+            program,
+        }),
         None => Err(Failure::Errors(
             compilation
                 .diagnostics

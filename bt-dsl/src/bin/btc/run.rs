@@ -75,7 +75,9 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
             "FILE and --script cannot both be `-` (standard input)".to_owned(),
         ));
     }
-    let input::Compiled { source, program } = input::compile(&args.file, args.color.style())?;
+    let input::Compiled {
+        source, program, ..
+    } = input::compile(&args.file, args.color.style())?;
     let tree = pick_tree(&program, args.tree.as_deref(), &source.name).map_err(Failure::Usage)?;
 
     let script_file = input::open(&args.script)?;
