@@ -6,11 +6,12 @@
 //! [`lower`] trees with parameters into instances. The
 //! [`codegen`] module turns a checked program into Rust tokens; the [`interpret`]
 //! module runs it directly. The `btc` binary and the `bt!` macro are thin front ends
-//! over these. The [`xml`] module exchanges trees with BehaviorTree.CPP 4.
+//! over these; [`ide`] answers an editor's questions for `btc lsp`. The [`xml`] module
+//! exchanges trees with BehaviorTree.CPP 4.
 //!
 //! The default feature `cli` carries what only the `btc` tool needs: the formatter,
-//! graphs, XML exchange, scripts and reports in JSON, and formatted `emit` output. The `bt!`
-//! macro uses the crate without it, so a crate using the macro compiles only the
+//! graphs, XML exchange, the editor functions, scripts and reports in JSON, and
+//! formatted `emit` output. The `bt!` macro uses the crate without it, so a crate using the macro compiles only the
 //! parser, the checker, the code generator and plain-text reports.
 #![warn(missing_docs)]
 
@@ -23,6 +24,8 @@ pub mod explore;
 pub mod format;
 #[cfg(feature = "cli")]
 pub mod graph;
+#[cfg(feature = "cli")]
+pub mod ide;
 pub mod interpret;
 pub mod ir;
 pub mod lower;

@@ -2,7 +2,8 @@
 //! (colour-free), one snapshot per fixture; and every diagnostic code has a fixture.
 //!
 //! A fixture is a `.bt` source, compiled, or a BehaviorTree.CPP `.xml` document,
-//! imported. Its first line names the codes it must produce: `// expect: E0101`,
+//! imported; a `.bt` fixture whose name has `-export-` in it is exported too, and
+//! shows the warnings of `btc export`. Its first line names the codes it must produce: `// expect: E0101`,
 //! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
 //! (`cargo insta review`).
 
@@ -74,8 +75,15 @@ fn fixtures_render_as_in_their_snapshots() {
             let diagnostics = bt_dsl::xml::import(&source, "Leaves").diagnostics;
             (diagnostics, Sources::new(&file_name, &path, &source))
         } else {
-            let (compilation, sources) =
+            let (mut compilation, sources) =
                 sources::compile_file(&file_name, &path, &source, &mut sources::FileSystem);
+            if name.contains("-export-")
+                && let Some(program) = &compilation.program
+            {
+                compilation
+                    .diagnostics
+                    .extend(bt_dsl::xml::differences(program));
+            }
             (compilation.diagnostics, sources)
         };
         let produced: BTreeSet<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();

@@ -47,6 +47,8 @@ fn the_macro_leaves_the_command_line_dependencies_out() {
         "roxmltree",
         "prettyplease",
         "miette",
+        "lsp-server",
+        "lsp-types",
     ] {
         assert!(
             !packages.iter().any(|p| p == cli_only),

@@ -19,6 +19,7 @@ mod fsm;
 mod graph;
 mod import;
 mod input;
+mod lsp;
 mod run;
 
 /// The behavior-tree compiler.
@@ -47,6 +48,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Prints the finite-state machine equivalent to a tree, or its counts.
     Fsm(fsm::FsmArgs),
+    /// Serves editors over stdio as a language server (LSP).
+    Lsp(lsp::LspArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,5 +62,6 @@ fn main() -> ExitCode {
         Command::Export(args) => export::main(args),
         Command::Import(args) => import::main(args),
         Command::Fsm(args) => fsm::main(args),
+        Command::Lsp(args) => lsp::main(args),
     }
 }
