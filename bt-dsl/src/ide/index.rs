@@ -103,6 +103,7 @@ impl Index {
                     index.keyword(tree.keyword.clone(), "tree");
                     index.declare(tree.name.span.clone(), SymbolKind::Tree, &tree.name.name);
                 }
+                Item::Import(import) => index.keyword(import.keyword.clone(), "import"),
             }
         }
         for (owner, tree) in trees(&file).enumerate() {
@@ -230,7 +231,7 @@ impl Index {
     pub fn leaf_decls(&self) -> impl Iterator<Item = &LeafDecl> {
         self.file.items.iter().flat_map(|item| match item {
             Item::Leaves(block) => block.decls.as_slice(),
-            Item::Tree(_) => &[],
+            Item::Tree(_) | Item::Import(_) => &[],
         })
     }
 
@@ -249,7 +250,7 @@ struct Scope<'a> {
 fn trees(file: &File) -> impl Iterator<Item = &TreeDef> {
     file.items.iter().filter_map(|item| match item {
         Item::Tree(tree) => Some(tree),
-        Item::Leaves(_) => None,
+        Item::Leaves(_) | Item::Import(_) => None,
     })
 }
 

@@ -40,8 +40,9 @@ pub fn symbols(source: &str) -> Vec<Symbol> {
     let (file, _) = crate::parse::parse(source, crate::MAX_DEPTH);
     file.items
         .iter()
-        .map(|item| match item {
-            Item::Leaves(block) => Symbol {
+        .filter_map(|item| match item {
+            Item::Import(_) => None,
+            Item::Leaves(block) => Some(Symbol {
                 name: block.name.name.clone(),
                 kind: OutlineKind::Leaves,
                 detail: "leaves".to_owned(),
@@ -62,15 +63,15 @@ pub fn symbols(source: &str) -> Vec<Symbol> {
                         children: Vec::new(),
                     })
                     .collect(),
-            },
-            Item::Tree(tree) => Symbol {
+            }),
+            Item::Tree(tree) => Some(Symbol {
                 name: tree.name.name.clone(),
                 kind: OutlineKind::Tree,
                 detail: tree_signature(tree),
                 span: tree.span.clone(),
                 selection: tree.name.span.clone(),
                 children: Vec::new(),
-            },
+            }),
         })
         .collect()
 }

@@ -25,7 +25,9 @@ pub struct ExportArgs {
 /// when it cannot be read or has no such tree.
 pub fn main(args: ExportArgs) -> ExitCode {
     let style = args.color.style();
-    let input::Compiled { source, program } = match input::compile(&args.file, style) {
+    let input::Compiled {
+        source, program, ..
+    } = match input::compile(&args.file, style) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
