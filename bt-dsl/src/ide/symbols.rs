@@ -41,6 +41,8 @@ pub fn symbols(source: &str) -> Vec<Symbol> {
     file.items
         .iter()
         .filter_map(|item| match item {
+            // Properties declare nothing.
+            Item::Assert(_) => None,
             Item::Import(_) => None,
             Item::Leaves(block) => Some(Symbol {
                 name: block.name.name.clone(),
