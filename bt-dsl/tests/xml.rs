@@ -278,3 +278,35 @@ fn a_tag_span_covers_the_prefixed_name() {
         .collect();
     assert!(spans.contains(&"<ab:\u{e9}\u{e9}"), "{spans:?}");
 }
+
+/// A tree with parameters is exported once, its parameters read as ports (`{place}`);
+/// each use is a `<SubTree>` with its ports set to the literal, or passed on.
+#[test]
+fn export_tree_parameters_as_subtree_ports() {
+    let program = program(
+        "leaves Robot { condition at(place: Place) action navigate(goal: Place) }\n\
+         tree GoTo(place: Place) { fallback { at(place) navigate(place) } }\n\
+         tree Visit(first: Place) { sequence { GoTo(first) GoTo(Place::Door) } }\n\
+         tree Main { sequence { GoTo(Place::Kitchen) Visit(Place::Desk) GoTo(Place::Kitchen) } }",
+    );
+    let out = xml::export(&program, Some("Main")).expect("exports");
+    assert_eq!(
+        out.matches(r#"<BehaviorTree ID="GoTo">"#).count(),
+        1,
+        "{out}"
+    );
+    for line in [
+        r#"<at place="{place}"/>"#,
+        r#"<navigate goal="{place}"/>"#,
+        r#"<SubTree ID="GoTo" place="{first}"/>"#,
+        r#"<SubTree ID="GoTo" place="Place::Door"/>"#,
+        r#"<SubTree ID="Visit" first="Place::Desk"/>"#,
+    ] {
+        assert!(out.contains(line), "{line} missing in\n{out}");
+    }
+    assert_eq!(
+        out.matches(r#"<SubTree ID="GoTo" place="Place::Kitchen"/>"#)
+            .count(),
+        2
+    );
+}

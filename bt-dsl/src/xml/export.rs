@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
-use crate::ast::{ArgKind, LeafKind};
-use crate::ir::{Decorator, Node, Program};
+use crate::ast::{Arg, ArgKind, Ident, LeafKind, TypeText};
+use crate::ir::{Decorator, Node, Program, Tree};
 
 use super::escape;
 use crate::select::{SelectError, main_tree};
@@ -19,9 +19,10 @@ pub fn export(program: &Program, requested: Option<&str>) -> Result<String, Sele
         r#"<root BTCPP_format="4" main_tree_to_execute="{}">"#,
         escape(&program.trees[main].name.name)
     );
-    for tree in &program.trees {
+    // The trees as written: a tree with parameters once, its parameters read as ports.
+    for (_, tree) in program.source_trees() {
         let _ = writeln!(out, r#"  <BehaviorTree ID="{}">"#, escape(&tree.name.name));
-        node(&mut out, program, &tree.root, 2);
+        node(&mut out, program, tree, &tree.root, 2);
         out.push_str("  </BehaviorTree>\n");
     }
     out.push_str("  <TreeNodesModel>\n");
@@ -54,7 +55,8 @@ fn element_of(kind: LeafKind) -> &'static str {
     }
 }
 
-fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
+/// Writes `node`, a node of `owner`.
+fn node(out: &mut String, program: &Program, owner: &Tree, node: &Node, depth: usize) {
     let indent = "  ".repeat(depth);
     let (element, attributes, children): (&str, String, &[Node]) = match node {
         Node::Sequence {
@@ -102,20 +104,23 @@ fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
             // `<Action ID=".."/>` under its reactive nodes, which look the child's tag up
             // as a node type.
             let decl = program.leaf(*decl);
-            let mut attributes = String::new();
-            for ((param, _), arg) in decl.params.iter().zip(args) {
-                let _ = write!(
-                    attributes,
-                    r#" {}="{}""#,
-                    param.name,
-                    escape(&port_value(&arg.kind, &arg.text))
-                );
-            }
+            let attributes = ports(owner, &decl.params, args);
             (decl.name.name.as_str(), attributes, &[])
         }
-        Node::Subtree { tree, .. } => {
-            let name = &program.trees[*tree].name.name;
-            ("SubTree", format!(r#" ID="{}""#, escape(name)), &[])
+        Node::Subtree { tree, args, .. } => {
+            // A use with arguments is a SubTree with its ports set: to the literal, or to
+            // `{p}`, the port of the tree around it that a parameter passes on.
+            let used = &program.trees[*tree];
+            let params = match used.instance_of {
+                Some(template) => &program.trees[template].params,
+                None => &used.params,
+            };
+            let attributes = format!(
+                r#" ID="{}"{}"#,
+                escape(&used.name.name),
+                ports(owner, params, args)
+            );
+            ("SubTree", attributes, &[])
         }
     };
     if children.is_empty() {
@@ -124,9 +129,23 @@ fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
     }
     let _ = writeln!(out, "{indent}<{element}{attributes}>");
     for child in children {
-        self::node(out, program, child, depth + 1);
+        self::node(out, program, owner, child, depth + 1);
     }
     let _ = writeln!(out, "{indent}</{element}>");
+}
+
+/// ` name="value"` for each parameter and its argument; an argument that is a parameter of
+/// `owner` is `{name}`, the port of the subtree it is passed into.
+fn ports(owner: &Tree, params: &[(Ident, TypeText)], args: &[Arg]) -> String {
+    let mut attributes = String::new();
+    for ((param, _), arg) in params.iter().zip(args) {
+        let value = match owner.param(arg) {
+            Some(index) => format!("{{{}}}", owner.params[index].0.name),
+            None => port_value(&arg.kind, &arg.text),
+        };
+        let _ = write!(attributes, r#" {}="{}""#, param.name, escape(&value));
+    }
+    attributes
 }
 
 /// An argument as BehaviorTree.CPP reads a port: string and character literals by
