@@ -36,6 +36,7 @@ pub mod parse;
 pub mod report;
 pub mod resolve;
 pub mod select;
+pub mod sources;
 #[cfg(feature = "cli")]
 pub mod view;
 #[cfg(feature = "cli")]
@@ -79,7 +80,13 @@ impl Compilation {
 /// items by exploring the trees they name ([`explore::verify::prove`]): what `bt!` and
 /// `bt_file!` do. A refuted property is an error, so the program is then `None`.
 pub fn compile_and_prove(source: &str) -> Compilation {
-    let mut compilation = compile(source);
+    with_proofs(compile(source))
+}
+
+/// `compilation` with the properties of its `assert` items proved, as
+/// [`compile_and_prove`] does (for a compilation of a file with its imports, from
+/// [`sources::compile_file`]).
+pub fn with_proofs(mut compilation: Compilation) -> Compilation {
     if let Some(program) = &compilation.program {
         let proofs = explore::verify::prove(program);
         if proofs.iter().any(Diagnostic::is_error) {
@@ -94,10 +101,24 @@ pub fn compile_and_prove(source: &str) -> Compilation {
 }
 
 /// Parses, resolves and checks `source`, collecting every diagnostic on the way.
+///
+/// A source given as text has no directory, so an `import` in it is an error
+/// ([`Code::ImportMissing`]); [`sources::compile_file`] compiles a file with its imports.
 pub fn compile(source: &str) -> Compilation {
-    let (file, mut diagnostics) = parse::parse(source, MAX_DEPTH);
-    let resolved = resolve::resolve(&file, &mut diagnostics);
-    check::check(&file, &resolved, &mut diagnostics);
+    sources::compile_file(
+        "<source>",
+        std::path::Path::new(""),
+        source,
+        &mut sources::NoFiles,
+    )
+    .0
+}
+
+/// Resolves and checks the parsed `file` (the items of a source and of the files it
+/// imports), after the diagnostics of parsing it.
+fn compile_parsed(file: &ast::File, mut diagnostics: Vec<Diagnostic>) -> Compilation {
+    let resolved = resolve::resolve(file, &mut diagnostics);
+    check::check(file, &resolved, &mut diagnostics);
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     Compilation {

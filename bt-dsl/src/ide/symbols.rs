@@ -44,6 +44,7 @@ pub(crate) fn symbols(index: &Index) -> Vec<Symbol> {
         .filter_map(|item| match item {
             // Properties declare nothing.
             Item::Assert(_) => None,
+            Item::Import(_) => None,
             Item::Leaves(block) => Some(Symbol {
                 name: block.name.name.clone(),
                 kind: OutlineKind::Leaves,

@@ -154,6 +154,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                     "pub" => true,
                     "tree" | "leaves" => vis != Vis::Complete,
                     "assert" => true,
+                    "import" => true,
                     _ => false,
                 };
                 if begins_item {

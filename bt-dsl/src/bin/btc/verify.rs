@@ -39,7 +39,9 @@ pub struct VerifyArgs {
 /// Runs `btc verify`.
 pub fn main(args: VerifyArgs) -> ExitCode {
     let style = args.color.style();
-    let input::Compiled { source, program } = match input::compile(&args.file, style) {
+    let input::Compiled {
+        source, program, ..
+    } = match input::compile(&args.file, style) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };

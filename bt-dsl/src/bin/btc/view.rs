@@ -36,7 +36,9 @@ pub fn main(args: ViewArgs) -> ExitCode {
         eprintln!("error: FILE and --trace cannot both be `-` (standard input)");
         return input::exit(input::TROUBLE);
     }
-    let input::Compiled { source, program } = match input::compile(&args.file, args.color.style()) {
+    let input::Compiled {
+        source, program, ..
+    } = match input::compile(&args.file, args.color.style()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
