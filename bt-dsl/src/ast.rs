@@ -54,6 +54,8 @@ pub struct LeavesBlock {
     pub name: Ident,
     /// The declarations, in source order.
     pub decls: Vec<LeafDecl>,
+    /// The `clock name` declarations, in source order: at most one when well formed.
+    pub clocks: Vec<Ident>,
     /// The whole block.
     pub span: Span,
 }
@@ -76,6 +78,8 @@ pub struct LeafDecl {
     pub name: Ident,
     /// The typed parameters.
     pub params: Vec<Param>,
+    /// The type after `state`, for an action whose every use keeps a value of it.
+    pub state: Option<TypeText>,
     /// The whole declaration.
     pub span: Span,
 }
@@ -166,6 +170,10 @@ pub enum DecoratorKind {
     Retry,
     /// `repeat(n)`
     Repeat,
+    /// `timeout(D)`
+    Timeout,
+    /// `delay(D)`
+    Delay,
 }
 
 impl DecoratorKind {
@@ -177,6 +185,8 @@ impl DecoratorKind {
             DecoratorKind::ForceFailure => "force_failure",
             DecoratorKind::Retry => "retry",
             DecoratorKind::Repeat => "repeat",
+            DecoratorKind::Timeout => "timeout",
+            DecoratorKind::Delay => "delay",
         }
     }
 
@@ -188,6 +198,8 @@ impl DecoratorKind {
             "force_failure" => DecoratorKind::ForceFailure,
             "retry" => DecoratorKind::Retry,
             "repeat" => DecoratorKind::Repeat,
+            "timeout" => DecoratorKind::Timeout,
+            "delay" => DecoratorKind::Delay,
             _ => return None,
         })
     }

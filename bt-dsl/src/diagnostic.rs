@@ -90,6 +90,14 @@ codes! {
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
+    /// A `timeout` or `delay` in a source whose leaves block declares no `clock`.
+    MissingClock = "E0140", Error, "timing node without a clock";
+    /// A duration that is not a literal such as `250ms`, is negative, or is too large.
+    BadDuration = "E0141", Error, "invalid duration";
+    /// A second `clock` in a leaves block.
+    SecondClock = "E0142", Error, "more than one clock";
+    /// `state Type` on a condition, which is never Running and so never starts.
+    ConditionState = "E0143", Error, "state on a condition";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).

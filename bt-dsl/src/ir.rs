@@ -2,6 +2,8 @@
 //!
 //! The code generator and the interpreter both read this, never the AST.
 
+use std::time::Duration;
+
 use crate::ast::{Arg, Ident, LeafKind, Span, TypeText, Visibility};
 
 /// A program that passed every check.
@@ -17,6 +19,28 @@ impl Program {
     /// The tree called `name`.
     pub fn tree(&self, name: &str) -> Option<&Tree> {
         self.trees.iter().find(|tree| tree.name.name == name)
+    }
+
+    /// Whether tree number `index`, or a tree it uses, has a `timeout` or `delay`: then
+    /// its ticks may read the clock.
+    pub fn reads_clock(&self, index: usize) -> bool {
+        let mut seen = vec![false; self.trees.len()];
+        let mut pending = vec![index];
+        while let Some(tree) = pending.pop() {
+            if std::mem::replace(&mut seen[tree], true) {
+                continue;
+            }
+            let mut nodes = vec![&self.trees[tree].root];
+            while let Some(node) = nodes.pop() {
+                match node {
+                    Node::Decorator { kind, .. } if kind.is_timing() => return true,
+                    Node::Subtree { tree, .. } => pending.push(*tree),
+                    _ => {}
+                }
+                nodes.extend(node.children());
+            }
+        }
+        false
     }
 
     /// The declaration of leaf number `index`.
@@ -42,6 +66,8 @@ pub struct Leaves {
     pub name: Ident,
     /// The declarations; [`Node::Leaf`] indexes into this.
     pub decls: Vec<LeafDecl>,
+    /// The `clock name` method that `timeout` and `delay` read, if declared.
+    pub clock: Option<Ident>,
 }
 
 /// One declared leaf.
@@ -53,6 +79,9 @@ pub struct LeafDecl {
     pub name: Ident,
     /// The parameters: names and Rust types.
     pub params: Vec<(Ident, TypeText)>,
+    /// For an action declared with `state Type`: the type of the value each use keeps,
+    /// set to `Type::default()` at every start of the use.
+    pub state: Option<TypeText>,
     /// The whole declaration.
     pub span: Span,
 }
@@ -91,8 +120,12 @@ pub enum Node {
         /// The node as written.
         span: Span,
     },
-    /// `parallel(threshold) { .. }`, with `1 <= threshold <= children.len()`.
+    /// `parallel(threshold) { .. }` (`memory: false`) or `parallel*(threshold) { .. }`
+    /// (`memory: true`), with `1 <= threshold <= children.len()`.
     Parallel {
+        /// The memory form: a child that finished is not ticked again until the
+        /// parallel finishes or is halted; its result still counts.
+        memory: bool,
         /// How many children must succeed.
         threshold: usize,
         /// One or more children.
@@ -140,9 +173,39 @@ pub enum Decorator {
     Retry(u32),
     /// Up to `n` successful runs, one per tick.
     Repeat(u32),
+    /// `timeout(D)`: Failure, with the child halted, once `D` has passed since the start.
+    Timeout(Duration),
+    /// `delay(D)`: Running for `D` from the start, then the child.
+    Delay(Duration),
+}
+
+impl Decorator {
+    /// The decorator as written, with its count or duration: `retry(3)`, `timeout(2s)`.
+    pub fn text(self) -> String {
+        let duration = crate::resolve::duration::text;
+        match self {
+            Decorator::Invert => "invert".to_owned(),
+            Decorator::ForceSuccess => "force_success".to_owned(),
+            Decorator::ForceFailure => "force_failure".to_owned(),
+            Decorator::Retry(n) => format!("retry({n})"),
+            Decorator::Repeat(n) => format!("repeat({n})"),
+            Decorator::Timeout(d) => format!("timeout({})", duration(d)),
+            Decorator::Delay(d) => format!("delay({})", duration(d)),
+        }
+    }
+
+    /// Whether the decorator reads the clock: `timeout` and `delay`.
+    pub const fn is_timing(self) -> bool {
+        matches!(self, Decorator::Timeout(_) | Decorator::Delay(_))
+    }
 }
 
 impl Node {
+    /// The control keyword of a parallel node as written: `parallel(2)`, `parallel*(2)`.
+    pub fn parallel_text(memory: bool, threshold: usize) -> String {
+        format!("parallel{}({threshold})", if memory { "*" } else { "" })
+    }
+
     /// The span of the node as written.
     pub fn span(&self) -> &Span {
         match self {

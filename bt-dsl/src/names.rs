@@ -11,6 +11,8 @@ pub const DECORATOR_KEYWORDS: &[&str] = &[
     "force_failure",
     "retry",
     "repeat",
+    "timeout",
+    "delay",
 ];
 
 /// Words that cannot name a leaf or a tree.
@@ -28,6 +30,8 @@ pub const RESERVED: &[&str] = &[
     "force_failure",
     "retry",
     "repeat",
+    "timeout",
+    "delay",
     "true",
     "false",
 ];
@@ -72,6 +76,9 @@ const FOREIGN: &[(&str, &str)] = &[
     ("repeater", "repeat"),
     ("repeat", "repeat"),
     ("loop", "repeat"),
+    ("timeout", "timeout"),
+    ("delay", "delay"),
+    ("wait", "delay"),
 ];
 
 /// Our word for a keyword of another library or a differently-cased one of ours

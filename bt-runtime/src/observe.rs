@@ -105,6 +105,12 @@ pub enum NodeKind {
     Retry,
     /// `repeat(n)`
     Repeat,
+    /// `parallel*(M)`
+    ParallelWithMemory,
+    /// `timeout(D)`
+    Timeout,
+    /// `delay(D)`
+    Delay,
     /// A use of a declared condition.
     Condition,
     /// A use of a declared action.

@@ -90,6 +90,15 @@ pub fn statuses(node: &Node, program: &Program, trees: &[Option<Statuses>]) -> S
                     running: c.running || (c.success && *n > 1),
                     ..c
                 },
+                // Only a child that was Running can time out.
+                Decorator::Timeout(_) => Statuses {
+                    failure: c.failure || c.running,
+                    ..c
+                },
+                Decorator::Delay(d) => Statuses {
+                    running: c.running || !d.is_zero(),
+                    ..c
+                },
             }
         }
     }

@@ -54,14 +54,28 @@ fn describe(program: &Program, node: &Node) -> (&'static str, String) {
         Node::Sequence { memory: true, .. } => ("SequenceWithMemory", "sequence*".into()),
         Node::Fallback { memory: false, .. } => ("Fallback", "fallback".into()),
         Node::Fallback { memory: true, .. } => ("FallbackWithMemory", "fallback*".into()),
-        Node::Parallel { threshold, .. } => ("Parallel", format!("parallel({threshold})")),
-        Node::Decorator { kind, .. } => match kind {
-            Decorator::Invert => ("Invert", "invert".into()),
-            Decorator::ForceSuccess => ("ForceSuccess", "force_success".into()),
-            Decorator::ForceFailure => ("ForceFailure", "force_failure".into()),
-            Decorator::Retry(n) => ("Retry", format!("retry({n})")),
-            Decorator::Repeat(n) => ("Repeat", format!("repeat({n})")),
-        },
+        Node::Parallel {
+            memory: false,
+            threshold,
+            ..
+        } => ("Parallel", Node::parallel_text(false, *threshold)),
+        Node::Parallel {
+            memory: true,
+            threshold,
+            ..
+        } => ("ParallelWithMemory", Node::parallel_text(true, *threshold)),
+        Node::Decorator { kind, .. } => (
+            match kind {
+                Decorator::Invert => "Invert",
+                Decorator::ForceSuccess => "ForceSuccess",
+                Decorator::ForceFailure => "ForceFailure",
+                Decorator::Retry(_) => "Retry",
+                Decorator::Repeat(_) => "Repeat",
+                Decorator::Timeout(_) => "Timeout",
+                Decorator::Delay(_) => "Delay",
+            },
+            kind.text(),
+        ),
         Node::Leaf { decl, args, .. } => {
             let decl = program.leaf(*decl);
             let kind = match decl.kind {

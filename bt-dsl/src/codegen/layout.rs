@@ -1,8 +1,9 @@
 //! Where a tree keeps its state: node ids, element ids, regions and counters.
 //!
 //! An *element* is a node that can be the one Running thing of its region after a tick:
-//! an action use, a subtree use, a parallel node, or a retry/repeat waiting for its next
-//! attempt. Conditions never are, and sequences, fallbacks and the other decorators are
+//! an action use, a subtree use, a parallel node, a retry/repeat waiting for its next
+//! attempt, or a delay waiting for its time (a timeout is an element too, so that its
+//! range is never empty and gives its deadline field a number, but it is never stored). Conditions never are, and sequences, fallbacks and the other decorators are
 //! Running only through a descendant. A *region* is the root of the tree or one child of
 //! a parallel; inside one region at most one element is Running after any tick, so the
 //! whole state of a region is one id.
@@ -70,9 +71,10 @@ impl<'p> Layout<'p> {
         let element = match node {
             Node::Leaf { decl, .. } => program.leaf(*decl).kind == LeafKind::Action,
             Node::Subtree { .. } | Node::Parallel { .. } => true,
-            Node::Decorator { kind, .. } => {
-                matches!(kind, Decorator::Retry(_) | Decorator::Repeat(_))
-            }
+            Node::Decorator { kind, .. } => matches!(
+                kind,
+                Decorator::Retry(_) | Decorator::Repeat(_) | Decorator::Timeout(_) | Decorator::Delay(_)
+            ),
             Node::Sequence { .. } | Node::Fallback { .. } => false,
         };
         let element = element.then(|| {
@@ -128,6 +130,39 @@ impl<'p> Layout<'p> {
                 kind: Decorator::Retry(n) | Decorator::Repeat(n),
                 ..
             } => Some((slot.element.expect("retry and repeat are elements"), *n)),
+            _ => None,
+        })
+    }
+
+    /// The timing nodes, with their element ids: each keeps a deadline.
+    pub fn timers(&self) -> impl Iterator<Item = u32> + '_ {
+        self.nodes.iter().filter_map(|slot| match slot.node {
+            Node::Decorator { kind, .. } if kind.is_timing() => slot.element,
+            _ => None,
+        })
+    }
+
+    /// The `parallel*` nodes, with their element ids and numbers of children: each
+    /// keeps the results of the children that finished.
+    pub fn memory_parallels(&self) -> impl Iterator<Item = (u32, usize)> + '_ {
+        self.nodes.iter().filter_map(|slot| match slot.node {
+            Node::Parallel {
+                memory: true,
+                children,
+                ..
+            } => Some((slot.element?, children.len())),
+            _ => None,
+        })
+    }
+
+    /// The uses of actions declared with a state, with their element ids and the state
+    /// types.
+    pub fn states<'a>(
+        &'a self,
+        program: &'a Program,
+    ) -> impl Iterator<Item = (u32, &'a crate::ast::TypeText)> + 'a {
+        self.nodes.iter().filter_map(|slot| match slot.node {
+            Node::Leaf { decl, .. } => Some((slot.element?, program.leaf(*decl).state.as_ref()?)),
             _ => None,
         })
     }

@@ -1,4 +1,5 @@
-//! The leaves trait: one method per condition, two per action (tick and halt).
+//! The leaves trait: one method per condition, three per action (tick, and the start
+//! and halt hooks, which default to nothing), and the clock if one is declared.
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -13,6 +14,8 @@ pub(crate) struct LeafSig<'a> {
     pub kind: LeafKind,
     pub name: &'a ast::Ident,
     pub params: Vec<(&'a ast::Ident, &'a ast::TypeText)>,
+    /// The per-use state type, for an action declared with `state Type`.
+    pub state: Option<&'a ast::TypeText>,
 }
 
 /// The trait `name` with the methods of `leaves`. Leaves whose parameter types are not
@@ -22,12 +25,21 @@ pub(crate) fn leaves_trait(
     vis: Option<&ast::Visibility>,
     name: &ast::Ident,
     leaves: &[LeafSig<'_>],
+    clock: Option<&ast::Ident>,
     trees: &[&str],
     spans: &dyn SpanMap,
 ) -> TokenStream {
     let vis = visibility(vis, spans);
     let trait_name = ident(&name.name, spans.span(&name.span));
     let methods = leaves.iter().filter_map(|leaf| method(leaf, spans));
+    let clock = clock.map(|clock| {
+        let name = ident(&clock.name, spans.span(&clock.span));
+        quote! {
+            /// The clock that `timeout` and `delay` read: monotonic, from any fixed origin.
+            /// A tree reads it at most once per tick, when it reaches its first timing node.
+            fn #name(&mut self) -> ::core::time::Duration;
+        }
+    });
     let used_by = match trees {
         [] => String::new(),
         trees => format!(
@@ -44,6 +56,7 @@ pub(crate) fn leaves_trait(
         #[doc = #doc]
         #vis trait #trait_name {
             #(#methods)*
+            #clock
         }
     }
 }
@@ -65,7 +78,18 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
             }
         }
         LeafKind::Action => {
+            if let Some(ty) = leaf.state {
+                let ty = user_text(&ty.text, &ty.span, spans)?;
+                params.insert(0, quote! { state: &mut #ty });
+            }
             let doc = format!(" The action `{}`: one step of it.", leaf.name.name);
+            let start = format_ident!("start_{}", leaf.name.name, span = name.span());
+            let start_doc = format!(
+                " Starts the action `{}`, called right before its first tick in a run of \
+                 one use: when the use was not Running after the previous tick. The default \
+                 does nothing.",
+                leaf.name.name
+            );
             let halt = format_ident!("halt_{}", leaf.name.name, span = name.span());
             let halt_doc = format!(
                 " Stops the action `{}`, called once when a tree no longer ticks it while it \
@@ -77,6 +101,9 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
             quote! {
                 #[doc = #doc]
                 fn #name(&mut self, #(#params),*) -> ::bt_runtime::Status;
+                #[doc = #start_doc]
+                #allow
+                fn #start(&mut self, #(#params),*) {}
                 #[doc = #halt_doc]
                 #allow
                 fn #halt(&mut self, #(#params),*) {}

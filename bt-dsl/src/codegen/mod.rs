@@ -114,9 +114,17 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
                 kind: decl.kind,
                 name: &decl.name,
                 params: decl.params.iter().map(|(name, ty)| (name, ty)).collect(),
+                state: decl.state.as_ref(),
             })
             .collect();
-        leaves::leaves_trait(block.vis.as_ref(), &block.name, &sigs, &trees, spans)
+        leaves::leaves_trait(
+            block.vis.as_ref(),
+            &block.name,
+            &sigs,
+            block.clock.as_ref(),
+            &trees,
+            spans,
+        )
     });
     let trees = (0..program.trees.len()).map(|index| tree::tree(program, index, source, spans));
     quote! {

@@ -41,10 +41,12 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                 kind: decl.kind,
                 name: &decl.name,
                 params: decl.params.iter().map(|p| (&p.name, &p.ty)).collect(),
+                state: decl.state.as_ref(),
             })
             .collect();
         let names: Vec<&str> = trees.iter().map(|tree| tree.name.name.as_str()).collect();
-        leaves_trait(block.vis.as_ref(), &block.name, &sigs, &names, spans)
+        let clock = block.clocks.first();
+        leaves_trait(block.vis.as_ref(), &block.name, &sigs, clock, &names, spans)
     });
     let bound = match block {
         Some(block) => {

@@ -30,7 +30,13 @@ pub(crate) fn tree(
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
     let Names { gl, go, vl, vo } = names(program);
+    let clock = program
+        .reads_clock(index)
+        .then(|| program.leaves.as_ref().and_then(|leaves| leaves.clock.as_ref()))
+        .flatten()
+        .map(|clock| ident(&clock.name, spans.span(&clock.span)));
     let generator = Generator {
+        clock: clock.clone(),
         program,
         layout: &layout,
         spans,
@@ -62,6 +68,24 @@ pub(crate) fn tree(
         fields.push(quote! { #field: #ty });
         inits.push(quote! { #field: #ty::new() });
     }
+    for element in layout.timers() {
+        let field = internal("__bt_d", element);
+        fields.push(quote! { #field: ::core::time::Duration });
+        inits.push(quote! { #field: ::core::time::Duration::ZERO });
+    }
+    for (element, children) in layout.memory_parallels() {
+        let field = internal("__bt_m", element);
+        let n = int(children as u64);
+        fields.push(quote! { #field: [::core::option::Option<::bt_runtime::Status>; #n] });
+        inits.push(quote! { #field: [::core::option::Option::None; #n] });
+    }
+    for (element, ty) in layout.states(program) {
+        let field = internal("__bt_u", element);
+        let ty = user_text(&ty.text, &ty.span, spans).unwrap_or_else(|| quote! { () });
+        // `None` until the use first starts: `new` is a `const fn`, `Default` is not.
+        fields.push(quote! { #field: ::core::option::Option<#ty> });
+        inits.push(quote! { #field: ::core::option::Option::None });
+    }
     if fields.is_empty() {
         // Keeps the struct impossible to build except through `new`.
         fields.push(quote! { __bt_private: () });
@@ -91,6 +115,25 @@ pub(crate) fn tree(
         (body, generator.halt_fn(&bound, &id_ty, (&gl, &go)))
     };
     let node_fns = generator.methods.take();
+    // A tree that reads the clock keeps the time of the tick in `__bt_now`, shared with
+    // the subtrees it ticks, so that the clock is read at most once per tick.
+    let (tick_body, tick_at) = match &clock {
+        None => (tick_body, TokenStream::new()),
+        Some(_) => (
+            quote! { self.__bt_tick_at(#vl, #vo, &mut ::core::option::Option::None) },
+            quote! {
+                /// Ticks the tree once, with the time of the tick once it has been read.
+                fn __bt_tick_at<#gl: #bound, #go: ::bt_runtime::Observer>(
+                    &mut self,
+                    #vl: &mut #gl,
+                    #vo: &mut #go,
+                    __bt_now: &mut ::core::option::Option<::core::time::Duration>,
+                ) -> ::bt_runtime::Status {
+                    #tick_body
+                }
+            },
+        ),
+    };
 
     let vis = visibility(tree.vis.as_ref(), spans);
     let info = tree_info(program, &tree.name.name, &layout, source, spans);
@@ -148,6 +191,8 @@ pub(crate) fn tree(
                 }
 
                 #halt_fn
+
+                #tick_at
 
                 #(#node_fns)*
             }
@@ -262,11 +307,25 @@ fn collect_args(node: &Node, out: &mut String) {
     }
 }
 
+/// A `Duration` constant: `Duration::from_millis(250)`, or from whole nanoseconds.
+fn duration(value: std::time::Duration) -> TokenStream {
+    let nanos = value.as_nanos();
+    if nanos % 1_000_000 == 0 && nanos / 1_000_000 <= u128::from(u64::MAX) {
+        let millis = int((nanos / 1_000_000) as u64);
+        quote! { ::core::time::Duration::from_millis(#millis) }
+    } else {
+        let (secs, sub) = (int(value.as_secs()), int(value.subsec_nanos()));
+        quote! { ::core::time::Duration::new(#secs, #sub) }
+    }
+}
+
 fn uint(ty: UInt) -> proc_macro2::Ident {
     proc_macro2::Ident::new(ty.name(), proc_macro2::Span::call_site())
 }
 
 struct Generator<'a> {
+    /// The clock method, when this tree or a tree it uses has a timing node.
+    clock: Option<proc_macro2::Ident>,
     program: &'a Program,
     layout: &'a Layout<'a>,
     spans: &'a dyn SpanMap,
@@ -324,13 +383,19 @@ impl Generator<'_> {
         let (bound, id_ty, gl, go) = &self.signature;
         let method = internal("__bt_node", id);
         // The node reads the saved Running element of its region, if the region has one.
-        let (param, arg) = match self.layout.regions[self.layout.nodes[id].region] {
+        let (mut param, mut arg) = match self.layout.regions[self.layout.nodes[id].region] {
             true => {
                 let prev = self.prev(id);
                 (quote! { , #prev: #id_ty }, quote! { , #prev })
             }
             false => (TokenStream::new(), TokenStream::new()),
         };
+        if self.clock.is_some() {
+            param.extend(
+                quote! { , __bt_now: &mut ::core::option::Option<::core::time::Duration> },
+            );
+            arg.extend(quote! { , __bt_now });
+        }
         let doc = format!(" Ticks node {id}, which is too large to inline into its parent.");
         self.methods.borrow_mut().push(quote! {
             #[doc = #doc]
@@ -361,26 +426,26 @@ impl Generator<'_> {
                     LeafKind::Condition => quote! {
                         let __bt_s = ::bt_runtime::Status::from_bool(#vl.#method(#(#args),*));
                     },
-                    LeafKind::Action => {
-                        let store = self.store(id);
-                        quote! {
-                            let __bt_s = #vl.#method(#(#args),*);
-                            #store
-                        }
-                    }
+                    LeafKind::Action => self.action(id, decl_info, method, &args),
                 }
             }
-            Node::Subtree { .. } => {
+            Node::Subtree { tree, .. } => {
                 let field = internal("__bt_s", slot.element.expect("subtree uses are elements"));
                 let store = self.store(id);
+                let tick = match self.program.reads_clock(*tree) {
+                    true => quote! { self.#field.__bt_tick_at(#vl, #vo, __bt_now) },
+                    false => quote! { self.#field.tick_with(#vl, #vo) },
+                };
                 quote! {
-                    let __bt_s = self.#field.tick_with(#vl, #vo);
+                    let __bt_s = #tick;
                     #store
                 }
             }
             Node::Sequence { memory, .. } => self.sequence(id, *memory, SUCCESS),
             Node::Fallback { memory, .. } => self.sequence(id, *memory, FAILURE),
-            Node::Parallel { threshold, .. } => self.parallel(id, *threshold),
+            Node::Parallel {
+                memory, threshold, ..
+            } => self.parallel(id, *memory, *threshold),
             Node::Decorator { kind, .. } => self.decorator(id, *kind),
         };
         let node = int(id as u64);
@@ -397,6 +462,127 @@ impl Generator<'_> {
                     .expect("the parser accepts only literals and paths as arguments")
             })
             .collect()
+    }
+
+    /// An action use: on a start (the use was not its region's Running element after
+    /// the previous tick) its state, if it has one, becomes `Default::default()` and its
+    /// start hook is called; then the action is ticked.
+    fn action(
+        &self,
+        id: usize,
+        decl: &crate::ir::LeafDecl,
+        method: proc_macro2::Ident,
+        args: &[TokenStream],
+    ) -> TokenStream {
+        let (vl, _) = &self.locals;
+        let slot = &self.layout.nodes[id];
+        let element = slot.element.expect("action uses are elements");
+        let start = ident(&format!("start_{}", decl.name.name), method.span());
+        let store = self.store(id);
+        let prev = self.prev(id);
+        let element_lit = int(element);
+        let Some(ty) = &decl.state else {
+            return quote! {
+                if #prev != #element_lit {
+                    #vl.#start(#(#args),*);
+                }
+                let __bt_s = #vl.#method(#(#args),*);
+                #store
+            };
+        };
+        let ty = user_text(&ty.text, &ty.span, self.spans).unwrap_or_else(|| quote! { () });
+        let field = internal("__bt_u", element);
+        // A resume finds the state its start stored; `get_or_insert_with` says so without
+        // a panic path.
+        quote! {
+            let __bt_st = if #prev != #element_lit {
+                let __bt_st = self.#field.insert(<#ty as ::core::default::Default>::default());
+                #vl.#start(__bt_st, #(#args),*);
+                __bt_st
+            } else {
+                self.#field.get_or_insert_with(<#ty as ::core::default::Default>::default)
+            };
+            let __bt_s = #vl.#method(__bt_st, #(#args),*);
+            #store
+        }
+    }
+
+    /// The time of this tick: read from the clock by the first timing node reached.
+    fn now(&self) -> TokenStream {
+        let (vl, _) = &self.locals;
+        let clock = self
+            .clock
+            .as_ref()
+            .expect("a tree with a timing node reads the clock");
+        quote! {
+            let __bt_t = *__bt_now.get_or_insert_with(|| #vl.#clock());
+        }
+    }
+
+    /// `timeout(limit)`: the deadline is set at a start; a resume past it halts the
+    /// child's Running element and fails without ticking the child.
+    fn timeout(&self, id: usize, limit: std::time::Duration) -> TokenStream {
+        let (vl, vo) = &self.locals;
+        let slot = &self.layout.nodes[id];
+        let field = internal("__bt_d", slot.element.expect("timing nodes are elements"));
+        let running_before = self.in_range(id, slot.range.expect("an element's range holds it"));
+        let prev = self.prev(id);
+        let now = self.now();
+        let limit = duration(limit);
+        let child = self.node(slot.children[0]);
+        quote! {
+            #now
+            let __bt_expired = if !(#running_before) {
+                self.#field = __bt_t.saturating_add(#limit);
+                false
+            } else {
+                __bt_t >= self.#field
+            };
+            let __bt_s = if __bt_expired {
+                self.__bt_halt(#vl, #vo, #prev);
+                ::bt_runtime::Status::Failure
+            } else {
+                #child
+                __bt_s
+            };
+        }
+    }
+
+    /// `delay(wait)`: the deadline is set at a start; until it passes the delay is its
+    /// region's Running element, and from then on it ticks the child.
+    fn delay(&self, id: usize, wait: std::time::Duration) -> TokenStream {
+        let slot = &self.layout.nodes[id];
+        let element = slot.element.expect("timing nodes are elements");
+        let field = internal("__bt_d", element);
+        let store = internal("__bt_r", slot.region);
+        let prev = self.prev(id);
+        let now = self.now();
+        let wait = duration(wait);
+        let element = int(element);
+        // Once the child is Running the wait is over, whatever the clock says now.
+        let child_running = match self.layout.children_range(id, 0) {
+            Some(range) => self.in_range(id, range),
+            None => quote! { false },
+        };
+        let child = self.node(slot.children[0]);
+        quote! {
+            #now
+            let __bt_wait = if #child_running {
+                false
+            } else {
+                if #prev != #element {
+                    self.#field = __bt_t.saturating_add(#wait);
+                }
+                __bt_t < self.#field
+            };
+            let __bt_s = if __bt_wait {
+                self.#store = #element;
+                ::bt_runtime::Status::Running
+            } else {
+                #child
+                __bt_s
+            };
+        }
     }
 
     /// Records element `id` as its region's Running element when `__bt_s` is Running.
@@ -493,19 +679,52 @@ impl Generator<'_> {
         }
     }
 
-    fn parallel(&self, id: usize, threshold: usize) -> TokenStream {
+    /// `parallel(M)`; with `memory`, `parallel*(M)`, whose children that finished keep
+    /// their result in `__bt_m` and are not ticked again while the parallel runs.
+    fn parallel(&self, id: usize, memory: bool, threshold: usize) -> TokenStream {
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
+        let element = slot.element.expect("parallel nodes are elements");
+        let results = internal("__bt_m", element);
         let mut body = TokenStream::new();
-        for (&child, &region) in slot.children.iter().zip(&slot.child_regions) {
+        if memory {
+            // The results belong to a run that is over unless this node was Running.
+            let n = int(slot.children.len() as u64);
+            let running_before = self.in_range(id, (element, element));
+            body.extend(quote! {
+                if !(#running_before) {
+                    self.#results = [::core::option::Option::None; #n];
+                }
+            });
+        }
+        for (i, (&child, &region)) in slot.children.iter().zip(&slot.child_regions).enumerate() {
+            let mut code = TokenStream::new();
             if self.layout.regions[region] {
                 let (prev, field) = (internal("__bt_p", region), internal("__bt_r", region));
-                body.extend(quote! {
+                code.extend(quote! {
                     let #prev = self.#field;
                     self.#field = 0;
                 });
             }
-            let code = self.node(child);
+            code.extend(self.node(child));
+            let code = match memory {
+                false => code,
+                true => {
+                    let i = int(i as u64);
+                    quote! {
+                        let __bt_s = match self.#results[#i] {
+                            ::core::option::Option::Some(__bt_s) => __bt_s,
+                            ::core::option::Option::None => {
+                                #code
+                                if __bt_s != ::bt_runtime::Status::Running {
+                                    self.#results[#i] = ::core::option::Option::Some(__bt_s);
+                                }
+                                __bt_s
+                            }
+                        };
+                    }
+                }
+            };
             body.extend(quote! {
                 #code
                 match __bt_s {
@@ -515,7 +734,7 @@ impl Generator<'_> {
                 }
             });
         }
-        let element = int(slot.element.expect("parallel nodes are elements"));
+        let element = int(element);
         let halt = slot
             .child_regions
             .iter()
@@ -546,9 +765,12 @@ impl Generator<'_> {
 
     fn decorator(&self, id: usize, kind: Decorator) -> TokenStream {
         let slot = &self.layout.nodes[id];
-        let child = self.node(slot.children[0]);
+        let child = || self.node(slot.children[0]);
         let (counted, again, n) = match kind {
+            Decorator::Timeout(limit) => return self.timeout(id, limit),
+            Decorator::Delay(wait) => return self.delay(id, wait),
             Decorator::Invert => {
+                let child = child();
                 return quote! {
                     #child
                     let __bt_s = match __bt_s {
@@ -559,6 +781,7 @@ impl Generator<'_> {
                 };
             }
             Decorator::ForceSuccess | Decorator::ForceFailure => {
+                let child = child();
                 let to = status(if kind == Decorator::ForceSuccess {
                     SUCCESS
                 } else {
@@ -575,6 +798,7 @@ impl Generator<'_> {
             Decorator::Retry(n) => (status(FAILURE), status(FAILURE), n),
             Decorator::Repeat(n) => (status(SUCCESS), status(SUCCESS), n),
         };
+        let child = child();
         let element = slot.element.expect("retry and repeat are elements");
         let counter = internal("__bt_c", element);
         let store = internal("__bt_r", slot.region);

@@ -17,7 +17,7 @@
 use std::fmt;
 
 use crate::ast::LeafKind;
-use crate::ir::{Decorator, Node, Program, Tree};
+use crate::ir::{Node, Program, Tree};
 
 /// Why no diagram could be drawn.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -129,17 +129,11 @@ fn label(program: &Program, node: &Node) -> (String, Shape) {
     match node {
         Node::Sequence { memory, .. } => (format!("→{}", star(*memory)), Shape::Control),
         Node::Fallback { memory, .. } => (format!("?{}", star(*memory)), Shape::Control),
-        Node::Parallel { threshold, .. } => (format!("⇉ {threshold}"), Shape::Control),
-        Node::Decorator { kind, .. } => {
-            let text = match kind {
-                Decorator::Invert => "invert".to_owned(),
-                Decorator::ForceSuccess => "force_success".to_owned(),
-                Decorator::ForceFailure => "force_failure".to_owned(),
-                Decorator::Retry(n) => format!("retry({n})"),
-                Decorator::Repeat(n) => format!("repeat({n})"),
-            };
-            (text, Shape::Decorator)
-        }
+        Node::Parallel {
+            memory, threshold, ..
+        } => (format!("⇉{} {threshold}", star(*memory)), Shape::Control),
+        // Timing nodes are decorators too: the paper's diamond, with the duration.
+        Node::Decorator { kind, .. } => (kind.text(), Shape::Decorator),
         Node::Leaf { decl, args, .. } => {
             let decl = program.leaf(*decl);
             let mut text = decl.name.name.clone();

@@ -22,6 +22,7 @@ pub use scripted::{ScriptedLeaves, TickRecord, Ticks, run_script};
 pub use trace::Trace;
 
 use std::fmt;
+use std::time::Duration;
 
 use crate::ast::{Arg, LeafKind};
 use crate::ir::{Decorator, LeafDecl, Node, Program};
@@ -87,6 +88,9 @@ pub struct LeafCall<'a> {
     /// The use in the IR. Every use of a subtree shares the subtree's nodes, so this
     /// identifies a use only within one tree.
     pub node: &'a Node,
+    /// The use among every leaf use of the tree being run, each copy of a subtree
+    /// counted apart, numbered from 0 in depth-first order: what owns a per-use state.
+    pub instance: usize,
 }
 
 impl LeafCall<'_> {
@@ -122,14 +126,10 @@ pub fn node_label(program: &Program, node: &Node) -> String {
     match node {
         Node::Sequence { memory, .. } => if *memory { "sequence*" } else { "sequence" }.to_owned(),
         Node::Fallback { memory, .. } => if *memory { "fallback*" } else { "fallback" }.to_owned(),
-        Node::Parallel { threshold, .. } => format!("parallel({threshold})"),
-        Node::Decorator { kind, .. } => match kind {
-            Decorator::Invert => "invert".to_owned(),
-            Decorator::ForceSuccess => "force_success".to_owned(),
-            Decorator::ForceFailure => "force_failure".to_owned(),
-            Decorator::Retry(n) => format!("retry({n})"),
-            Decorator::Repeat(n) => format!("repeat({n})"),
-        },
+        Node::Parallel {
+            memory, threshold, ..
+        } => Node::parallel_text(*memory, *threshold),
+        Node::Decorator { kind, .. } => kind.text(),
         Node::Leaf { decl, args, .. } => call_text(&program.leaf(*decl).name.name, args),
         Node::Subtree { tree, .. } => program.trees[*tree].name.name.clone(),
     }
@@ -150,6 +150,20 @@ pub trait Leaves {
     /// finished since. Called at most once per Running stretch.
     fn halt(&mut self, leaf: LeafCall<'_>) {
         let _ = leaf;
+    }
+
+    /// Starts the action `leaf`: called right before [`Leaves::action`] when the use was
+    /// not Running after the previous tick. A per-use state is `Default::default()`
+    /// again from here on.
+    fn start(&mut self, leaf: LeafCall<'_>) {
+        let _ = leaf;
+    }
+
+    /// Reads the clock of the leaves block: at most once per tick, when the first
+    /// `timeout` or `delay` is reached. Trees without timing nodes never call it; the
+    /// default, for them, is a clock that stands still at zero.
+    fn now(&mut self) -> Duration {
+        Duration::ZERO
     }
 }
 
@@ -191,23 +205,41 @@ struct NodeState {
     /// `sequence*` / `fallback*`: the child to resume at. `retry(n)`: failed attempts.
     /// `repeat(n)`: successful runs. Unused elsewhere. Zero whenever the node is not Running.
     counter: u32,
+    /// `timeout` / `delay`: when the time runs out, set at each start.
+    deadline: Duration,
+    /// A child of `parallel*`: the result it finished with, while the parallel runs.
+    finished: Option<Status>,
+    /// A leaf use: its [`LeafCall::instance`].
+    instance: usize,
     /// The children's states, in order.
     children: Vec<NodeState>,
 }
 
 impl NodeState {
-    fn new(program: &Program, node: &Node) -> NodeState {
+    /// The state of `node`, numbering its leaf uses from `*instances` on.
+    fn new(program: &Program, node: &Node, instances: &mut usize) -> NodeState {
+        let instance = *instances;
+        if let Node::Leaf { .. } = node {
+            *instances += 1;
+        }
         let children = match node {
-            Node::Subtree { tree, .. } => vec![NodeState::new(program, &program.trees[*tree].root)],
+            Node::Subtree { tree, .. } => vec![NodeState::new(
+                program,
+                &program.trees[*tree].root,
+                instances,
+            )],
             _ => node
                 .children()
                 .iter()
-                .map(|child| NodeState::new(program, child))
+                .map(|child| NodeState::new(program, child, instances))
                 .collect(),
         };
         NodeState {
             running: false,
             counter: 0,
+            deadline: Duration::ZERO,
+            finished: None,
+            instance,
             children,
         }
     }
@@ -227,7 +259,7 @@ impl<'p> Interpreter<'p> {
     /// # Panics
     /// When `tree` is not an index into `program.trees`.
     pub fn new(program: &'p Program, tree: usize) -> Self {
-        let state = NodeState::new(program, &program.trees[tree].root);
+        let state = NodeState::new(program, &program.trees[tree].root, &mut 0);
         Interpreter {
             program,
             tree,
@@ -261,6 +293,7 @@ impl<'p> Interpreter<'p> {
             program: self.program,
             leaves,
             observer,
+            now: None,
         };
         run.tick(&self.program.trees[self.tree].root, &mut self.state, 0)
     }
@@ -277,6 +310,7 @@ impl<'p> Interpreter<'p> {
             program: self.program,
             leaves,
             observer,
+            now: None,
         };
         run.halt(&self.program.trees[self.tree].root, &mut self.state, 0);
     }
@@ -287,17 +321,26 @@ struct Run<'a, L, O> {
     program: &'a Program,
     leaves: &'a mut L,
     observer: &'a mut O,
+    /// The time this tick read from the clock, once a timing node needed it.
+    now: Option<Duration>,
 }
 
 impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
     fn tick(&mut self, node: &'a Node, state: &mut NodeState, depth: usize) -> Status {
         self.observer.enter(node, depth);
+        // A start: the node was not Running after the previous tick.
+        let started = !state.running;
         let status = match node {
             Node::Leaf { decl, args, .. } => {
-                let call = self.call(node, *decl, args);
+                let call = self.call(node, *decl, args, state);
                 match call.kind() {
                     LeafKind::Condition => Status::from_bool(self.leaves.condition(call)),
-                    LeafKind::Action => self.leaves.action(call),
+                    LeafKind::Action => {
+                        if started {
+                            self.leaves.start(call);
+                        }
+                        self.leaves.action(call)
+                    }
                 }
             }
             Node::Sequence {
@@ -307,10 +350,43 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                 memory, children, ..
             } => self.sequence(children, *memory, Status::Failure, state, depth),
             Node::Parallel {
+                memory,
                 threshold,
                 children,
                 ..
-            } => self.parallel(children, *threshold, state, depth),
+            } => self.parallel(children, *memory, *threshold, state, depth),
+            Node::Decorator {
+                kind: Decorator::Timeout(limit),
+                child,
+                ..
+            } => {
+                let now = self.now();
+                if started {
+                    state.deadline = now.saturating_add(*limit);
+                } else if now >= state.deadline {
+                    self.halt(child, &mut state.children[0], depth + 1);
+                    state.running = false;
+                    self.observer.exit(node, depth, Status::Failure);
+                    return Status::Failure;
+                }
+                self.tick(child, &mut state.children[0], depth + 1)
+            }
+            Node::Decorator {
+                kind: Decorator::Delay(wait),
+                child,
+                ..
+            } => {
+                let now = self.now();
+                if started {
+                    state.deadline = now.saturating_add(*wait);
+                }
+                // Once the child runs, the delay is over for this run of it.
+                if state.children[0].running || now >= state.deadline {
+                    self.tick(child, &mut state.children[0], depth + 1)
+                } else {
+                    Status::Running
+                }
+            }
             Node::Decorator { kind, child, .. } => {
                 let status = self.tick(child, &mut state.children[0], depth + 1);
                 match (kind, status) {
@@ -321,6 +397,7 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                     (Decorator::ForceFailure, _) => Status::Failure,
                     (Decorator::Retry(n), status) => again(status, Status::Failure, *n, state),
                     (Decorator::Repeat(n), status) => again(status, Status::Success, *n, state),
+                    (Decorator::Timeout(_) | Decorator::Delay(_), status) => status,
                 }
             }
             Node::Subtree { tree, .. } => self.tick(
@@ -369,16 +446,26 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
         go_on
     }
 
+    /// `parallel(M)`; with `memory`, `parallel*(M)`: a child that finished keeps its
+    /// result, and is not ticked, until the parallel finishes or is halted.
     fn parallel(
         &mut self,
         children: &'a [Node],
+        memory: bool,
         threshold: usize,
         state: &mut NodeState,
         depth: usize,
     ) -> Status {
         let (mut succeeded, mut failed) = (0, 0);
         for (child, child_state) in children.iter().zip(&mut state.children) {
-            match self.tick(child, child_state, depth + 1) {
+            let status = match child_state.finished {
+                Some(status) => status,
+                None => self.tick(child, child_state, depth + 1),
+            };
+            if memory && status.is_finished() {
+                child_state.finished = Some(status);
+            }
+            match status {
                 Status::Success => succeeded += 1,
                 Status::Failure => failed += 1,
                 Status::Running => {}
@@ -396,9 +483,18 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                 if child_state.running {
                     self.halt(child, child_state, depth + 1);
                 }
+                child_state.finished = None;
             }
         }
         status
+    }
+
+    /// The time of this tick: the clock is read by the first timing node that needs it.
+    fn now(&mut self) -> Duration {
+        match self.now {
+            Some(now) => now,
+            None => *self.now.insert(self.leaves.now()),
+        }
     }
 
     /// Halts `node`: its Running descendants, depth first and left to right, then resets
@@ -408,7 +504,7 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
         match node {
             Node::Leaf { decl, args, .. } => {
                 if state.running {
-                    let call = self.call(node, *decl, args);
+                    let call = self.call(node, *decl, args, state);
                     self.leaves.halt(call);
                 }
             }
@@ -422,6 +518,7 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
             _ => {
                 for (child, child_state) in node.children().iter().zip(&mut state.children) {
                     self.halt(child, child_state, depth + 1);
+                    child_state.finished = None;
                 }
             }
         }
@@ -432,12 +529,19 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
         }
     }
 
-    fn call(&self, node: &'a Node, decl: usize, args: &'a [Arg]) -> LeafCall<'a> {
+    fn call(
+        &self,
+        node: &'a Node,
+        decl: usize,
+        args: &'a [Arg],
+        state: &NodeState,
+    ) -> LeafCall<'a> {
         LeafCall {
             decl: self.program.leaf(decl),
             index: decl,
             args,
             node,
+            instance: state.instance,
         }
     }
 }

@@ -36,6 +36,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
                 kind,
                 name: ident(name),
                 params,
+                state: None,
                 span: 0..0,
             }
         })
@@ -45,6 +46,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
             vis: None,
             name: ident("Robot"),
             decls,
+            clock: None,
         }),
         trees: trees
             .into_iter()
@@ -113,6 +115,7 @@ fn fb_mem(children: Vec<Node>) -> Node {
 
 fn par(threshold: usize, children: Vec<Node>) -> Node {
     Node::Parallel {
+        memory: false,
         threshold,
         children,
         span: 0..0,

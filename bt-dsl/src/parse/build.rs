@@ -93,15 +93,24 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let keyword = self.span(&inner.next().expect("kw_leaves"));
         let name = self.ident(inner.next().expect("ident"));
-        let decls = inner
-            .filter(|p| p.as_rule() == Rule::leaf_decl)
-            .map(|p| self.leaf_decl(p))
-            .collect();
+        let mut decls = Vec::new();
+        let mut clocks = Vec::new();
+        for part in inner {
+            match part.as_rule() {
+                Rule::leaf_decl => decls.push(self.leaf_decl(part)),
+                Rule::clock_decl => {
+                    let name = part.into_inner().nth(1).expect("ident");
+                    clocks.push(self.ident(name));
+                }
+                _ => {}
+            }
+        }
         LeavesBlock {
             vis,
             keyword,
             name,
             decls,
+            clocks,
             span,
         }
     }
@@ -114,20 +123,29 @@ impl Builder<'_> {
             _ => LeafKind::Action,
         };
         let name = self.ident(inner.next().expect("ident"));
-        let params = inner
-            .next()
-            .map(|params| {
-                params
-                    .into_inner()
-                    .filter(|p| p.as_rule() == Rule::param)
-                    .map(|p| self.param(p))
-                    .collect()
-            })
-            .unwrap_or_default();
+        let mut params = Vec::new();
+        let mut state = None;
+        for part in inner {
+            match part.as_rule() {
+                Rule::params => {
+                    params = part
+                        .into_inner()
+                        .filter(|p| p.as_rule() == Rule::param)
+                        .map(|p| self.param(p))
+                        .collect();
+                }
+                Rule::leaf_state => {
+                    let ty = part.into_inner().nth(1).expect("type");
+                    state = Some(self.type_text(ty));
+                }
+                _ => {}
+            }
+        }
         LeafDecl {
             kind,
             name,
             params,
+            state,
             span,
         }
     }
@@ -137,6 +155,15 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let name = self.ident(inner.next().expect("ident"));
         let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
+        Param {
+            name,
+            ty: self.type_text(ty),
+            span,
+        }
+    }
+
+    /// A Rust type as text, normalised; `_` when it nests too deeply (reported).
+    fn type_text(&mut self, ty: Pair<'_, Rule>) -> TypeText {
         let ty_span = self.span(&ty);
         let text = if type_depth(&ty) > MAX_TYPE_DEPTH {
             self.diagnostics.push(
@@ -153,13 +180,9 @@ impl Builder<'_> {
         } else {
             normalise_type(&strip_comments(ty.as_str()))
         };
-        Param {
-            name,
-            ty: TypeText {
-                text,
-                span: ty_span,
-            },
-            span,
+        TypeText {
+            text,
+            span: ty_span,
         }
     }
 

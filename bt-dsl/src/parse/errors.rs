@@ -35,6 +35,8 @@ fn expected_words(rule: Rule) -> Option<&'static str> {
         Rule::leaf_decl | Rule::leaf_kind | Rule::kw_condition | Rule::kw_action => {
             "a declaration — `condition name` or `action name`"
         }
+        Rule::clock_decl | Rule::kw_clock => "`clock name`",
+        Rule::leaf_state | Rule::kw_state => "`state Type`",
         Rule::param => "a parameter — `name: Type`",
         Rule::type_
         | Rule::ref_type
@@ -65,7 +67,9 @@ fn expected_keywords(rule: Rule) -> &'static [&'static str] {
         Rule::kw_tree | Rule::tree_def => &["tree"],
         Rule::kw_pub | Rule::visibility => &["pub"],
         Rule::item => &["tree", "leaves", "pub"],
-        Rule::leaf_decl | Rule::leaf_kind => &["condition", "action"],
+        Rule::leaf_decl | Rule::leaf_kind => &["condition", "action", "clock"],
+        Rule::clock_decl | Rule::kw_clock => &["clock"],
+        Rule::leaf_state | Rule::kw_state => &["state"],
         Rule::kw_condition => &["condition"],
         Rule::kw_action => &["action"],
         _ => &[],

@@ -5,6 +5,7 @@
 //! reported and left out of its parent, so the checks after it still see the rest.
 
 mod args;
+pub mod duration;
 mod nodes;
 
 use std::collections::HashMap;
@@ -108,43 +109,102 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
             }
             check_not_keyword(&decl.name, "a leaf", diagnostics);
             let params = params(decl, diagnostics);
+            let state = state(decl, diagnostics);
             by_name.insert(&decl.name.name, decls.len());
             decls.push(ir::LeafDecl {
                 kind: decl.kind,
                 name: decl.name.clone(),
                 params,
+                state,
                 span: decl.span.clone(),
             });
         }
     }
-    // An action's halt hook is a method of the same trait: a leaf with its name would
-    // be a second method of that name.
+    // An action's start and halt hooks are methods of the same trait: a leaf with one
+    // of their names would be a second method of that name.
     for decl in &decls {
-        let hook = format!("halt_{}", decl.name.name);
-        if let (ast::LeafKind::Action, Some(&clash)) = (decl.kind, by_name.get(hook.as_str())) {
-            diagnostics.push(
-                Diagnostic::new(
-                    Code::DuplicateLeaf,
-                    format!(
-                        "the leaf `{hook}` has the name of the halt hook of `{}`",
-                        decl.name.name
-                    ),
-                    decls[clash].name.span.clone(),
-                    "declared here",
-                )
-                .with_label(
-                    decl.name.span.clone(),
-                    format!("an action, whose halt hook is `{hook}`"),
-                )
-                .with_help(format!("rename `{hook}`")),
-            );
+        if decl.kind != ast::LeafKind::Action {
+            continue;
+        }
+        for which in ["start", "halt"] {
+            let hook = format!("{which}_{}", decl.name.name);
+            if let Some(&clash) = by_name.get(hook.as_str()) {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::DuplicateLeaf,
+                        format!(
+                            "the leaf `{hook}` has the name of the {which} hook of `{}`",
+                            decl.name.name
+                        ),
+                        decls[clash].name.span.clone(),
+                        "declared here",
+                    )
+                    .with_label(
+                        decl.name.span.clone(),
+                        format!("an action, whose {which} hook is `{hook}`"),
+                    )
+                    .with_help(format!("rename `{hook}`")),
+                );
+            }
         }
     }
+    let clock = clock(first, &decls, diagnostics);
     Some(ir::Leaves {
         vis: first.vis.clone(),
         name: first.name.clone(),
         decls,
+        clock,
     })
+}
+
+/// The clock of the leaves block: at most one, and a method of the trait like the
+/// leaves, so its name must not be one of theirs.
+fn clock(
+    block: &ast::LeavesBlock,
+    decls: &[ir::LeafDecl],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Ident> {
+    let first = block.clocks.first()?;
+    for again in &block.clocks[1..] {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::SecondClock,
+                "a leaves block can declare only one clock",
+                again.span.clone(),
+                "second clock",
+            )
+            .with_label(first.span.clone(), "the first is here")
+            .with_help("every timing node reads the one clock; remove this declaration"),
+        );
+    }
+    check_not_keyword(first, "a clock", diagnostics);
+    let hooks = |decl: &ir::LeafDecl| {
+        let name = decl.name.name.clone();
+        match decl.kind {
+            ast::LeafKind::Action => vec![
+                format!("start_{name}"),
+                format!("halt_{name}"),
+                name,
+            ],
+            ast::LeafKind::Condition => vec![name],
+        }
+    };
+    if let Some(decl) = decls
+        .iter()
+        .find(|decl| hooks(decl).contains(&first.name))
+    {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::DuplicateLeaf,
+                format!("the clock `{}` has the name of a method of `{}`", first.name, decl.name.name),
+                first.span.clone(),
+                "the clock",
+            )
+            .with_label(decl.name.span.clone(), "the leaf")
+            .with_help("the clock is a method of the leaves trait too: rename it, for example `now`"),
+        );
+    }
+    Some(first.clone())
 }
 
 fn params(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Vec<(Ident, ast::TypeText)> {
@@ -180,6 +240,40 @@ fn params(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Vec<(Ident
         out.push((param.name.clone(), param.ty.clone()));
     }
     out
+}
+
+/// The per-use state type of an action: a Rust type. A condition returns at once, so it
+/// never starts a run that a state would last for.
+fn state(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Option<ast::TypeText> {
+    let ty = decl.state.as_ref()?;
+    if decl.kind == ast::LeafKind::Condition {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::ConditionState,
+                format!("the condition `{}` cannot have a state", decl.name.name),
+                ty.span.clone(),
+                "a state",
+            )
+            .with_help(format!(
+                "a condition is never Running, so each tick is a fresh start: declare `action {}` if it takes time",
+                decl.name.name
+            )),
+        );
+        return None;
+    }
+    if let Err(error) = syn::parse_str::<syn::Type>(&ty.text) {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::InvalidType,
+                format!("`{}` is not a Rust type", ty.text),
+                ty.span.clone(),
+                error.to_string(),
+            )
+            .with_help("the state is a Rust type in scope where the trees are generated, with `Default`"),
+        );
+        return None;
+    }
+    Some(ty.clone())
 }
 
 /// The trees that are not duplicates, and each one's index among them by name.

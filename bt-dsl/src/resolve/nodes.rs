@@ -88,22 +88,10 @@ impl Scope<'_> {
                 })
             }
             "parallel" => {
-                if let Some(star) = &control.star {
-                    diagnostics.push(
-                        Diagnostic::new(
-                            Code::UnknownKeyword,
-                            "`parallel*` does not exist",
-                            star.clone(),
-                            "remove this",
-                        )
-                        .with_help(
-                            "a parallel ticks every child on every tick, so it has no memory form",
-                        ),
-                    );
-                }
                 let children = self.children(control, diagnostics);
                 let threshold = self.threshold(control, control.children.len(), diagnostics)?;
                 (!children.is_empty()).then_some(ir::Node::Parallel {
+                    memory,
                     threshold,
                     children,
                     span,
@@ -151,7 +139,7 @@ impl Scope<'_> {
         });
         match ours {
             Some(ours) => diagnostic.with_help(format!("did you mean `{ours}`?")),
-            None => diagnostic.with_help("the control nodes are `sequence`, `fallback`, `sequence*`, `fallback*` and `parallel(M)`"),
+            None => diagnostic.with_help("the control nodes are `sequence`, `fallback`, `sequence*`, `fallback*`, `parallel(M)` and `parallel*(M)`"),
         }
     }
 
@@ -228,6 +216,13 @@ impl Scope<'_> {
     ) -> Option<ir::Node> {
         let word = decorator.kind.keyword();
         let kind = match decorator.kind {
+            ast::DecoratorKind::Timeout | ast::DecoratorKind::Delay => {
+                let duration = self.duration(decorator, diagnostics);
+                match decorator.kind {
+                    ast::DecoratorKind::Timeout => duration.map(Decorator::Timeout),
+                    _ => duration.map(Decorator::Delay),
+                }
+            }
             ast::DecoratorKind::Retry | ast::DecoratorKind::Repeat => {
                 let count = count(decorator, diagnostics);
                 match decorator.kind {
@@ -261,6 +256,7 @@ impl Scope<'_> {
                     "a decorator applies to the one node after it: `{word}{} object_close`",
                     match decorator.kind {
                         ast::DecoratorKind::Retry | ast::DecoratorKind::Repeat => "(3)",
+                        ast::DecoratorKind::Timeout | ast::DecoratorKind::Delay => "(2s)",
                         _ => "",
                     }
                 )),
@@ -273,6 +269,80 @@ impl Scope<'_> {
             child: Box::new(child),
             span,
         })
+    }
+
+    /// The duration of a `timeout` or `delay`, which needs the leaves' clock.
+    fn duration(
+        &self,
+        decorator: &ast::Decorator,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<std::time::Duration> {
+        let word = decorator.kind.keyword();
+        if self.leaves.is_none_or(|leaves| leaves.clock.is_none()) {
+            let help = match self.leaves {
+                Some(leaves) => format!(
+                    "declare the clock in `leaves {}`: `clock now`, a method returning the time as a `Duration`",
+                    leaves.name.name
+                ),
+                None => "declare a clock in a leaves block: `leaves Robot { clock now }`".to_owned(),
+            };
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::MissingClock,
+                    format!("`{word}` needs a clock, and the leaves declare none"),
+                    decorator.keyword.clone(),
+                    "reads the clock",
+                )
+                .with_help(help),
+            );
+        }
+        let help = "a duration is a number and a unit: `250ms`, `2s`, `1.5s`, `100us`, `2min`";
+        let Some(args) = &decorator.args else {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::BadDuration,
+                    format!("`{word}` needs a duration"),
+                    decorator.keyword.clone(),
+                    format!("write `{word}(2s)`"),
+                )
+                .with_help(help),
+            );
+            return None;
+        };
+        let [arg] = args.items.as_slice() else {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::BadDuration,
+                    format!("`{word}` takes one duration"),
+                    args.span.clone(),
+                    "expected one duration",
+                )
+                .with_help(help),
+            );
+            return None;
+        };
+        use super::duration::DurationError;
+        let (message, label) = match super::duration::parse(arg) {
+            Ok(duration) => return Some(duration),
+            Err(DurationError::NotADuration) => (
+                format!("`{}` is not a duration", arg.text),
+                "expected a number and a unit",
+            ),
+            Err(DurationError::Negative) => (
+                format!("the duration of `{word}` cannot be negative"),
+                "negative",
+            ),
+            Err(DurationError::TooLarge) => (
+                format!("`{}` is too long for a `Duration`", arg.text),
+                "at most 18446744073709551615s",
+            ),
+            Err(DurationError::NotWhole) => (
+                format!("`{}` is not a whole number of nanoseconds", arg.text),
+                "write the digits out, in a finer unit if needed",
+            ),
+        };
+        diagnostics.push(Diagnostic::new(Code::BadDuration, message, arg.span.clone(), label).with_help(help));
+        None
     }
 
     fn use_(

@@ -161,6 +161,8 @@ fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
                 Decorator::ForceFailure => ("ForceFailure", String::new()),
                 Decorator::Retry(n) => ("RetryUntilSuccessful", format!(r#" num_attempts="{n}""#)),
                 Decorator::Repeat(n) => ("Repeat", format!(r#" num_cycles="{n}""#)),
+                Decorator::Timeout(d) => ("Timeout", format!(r#" msec="{}""#, millis(*d))),
+                Decorator::Delay(d) => ("Delay", format!(r#" delay_msec="{}""#, millis(*d))),
             };
             (element, attributes, std::slice::from_ref(&**child))
         }
@@ -191,6 +193,12 @@ fn node(out: &mut String, program: &Program, node: &Node, depth: usize) {
         self::node(out, program, child, depth + 1);
     }
     let _ = writeln!(out, "{indent}</{element}>");
+}
+
+/// A duration in BehaviorTree.CPP's whole milliseconds, rounded up: a sub-millisecond
+/// part never makes a timeout or delay shorter than written.
+fn millis(duration: std::time::Duration) -> u128 {
+    duration.as_nanos().div_ceil(1_000_000)
 }
 
 /// An argument as BehaviorTree.CPP reads a port: string and character literals by
