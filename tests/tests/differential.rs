@@ -83,13 +83,16 @@ fn cover(
         Node::Sequence { memory: true, .. } => "sequence*",
         Node::Fallback { memory: false, .. } => "fallback",
         Node::Fallback { memory: true, .. } => "fallback*",
-        Node::Parallel { .. } => "parallel",
+        Node::Parallel { memory: false, .. } => "parallel",
+        Node::Parallel { memory: true, .. } => "parallel*",
         Node::Decorator { kind, .. } => match kind {
             Decorator::Invert => "invert",
             Decorator::ForceSuccess => "force_success",
             Decorator::ForceFailure => "force_failure",
             Decorator::Retry(_) => "retry",
             Decorator::Repeat(_) => "repeat",
+            Decorator::Timeout(_) => "timeout",
+            Decorator::Delay(_) => "delay",
         },
         Node::Leaf { decl, args, .. } => {
             let decl = program.leaf(*decl);

@@ -848,7 +848,19 @@ impl Generator<'_> {
                         }
                         let halt =
                             ident(&format!("halt_{}", decl.name.name), self.spans.span(span));
-                        let args = self.args(args);
+                        let mut args = self.args(args);
+                        if let Some(ty) = &decl.state {
+                            // A use is halted only while Running, so after its start.
+                            let ty = user_text(&ty.text, &ty.span, self.spans)
+                                .unwrap_or_else(|| quote! { () });
+                            let field = internal("__bt_u", slot.element?);
+                            args.insert(
+                                0,
+                                quote! {
+                                    self.#field.get_or_insert_with(<#ty as ::core::default::Default>::default)
+                                },
+                            );
+                        }
                         let node = int(node as u64);
                         quote! {
                             #vl.#halt(#(#args),*);
