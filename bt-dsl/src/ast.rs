@@ -55,7 +55,7 @@ pub struct LeavesBlock {
     /// The declarations, in source order.
     pub decls: Vec<LeafDecl>,
     /// The `clock name` declarations, in source order: at most one when well formed.
-    pub clocks: Vec<Ident>,
+    pub clocks: Vec<ClockDecl>,
     /// The whole block.
     pub span: Span,
 }
@@ -81,6 +81,15 @@ pub struct LeafDecl {
     /// The type after `state`, for an action whose every use keeps a value of it.
     pub state: Option<TypeText>,
     /// The whole declaration.
+    pub span: Span,
+}
+
+/// `clock name`: the method that timing nodes read the time from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClockDecl {
+    /// The method's name.
+    pub name: Ident,
+    /// The whole declaration, `clock` included.
     pub span: Span,
 }
 

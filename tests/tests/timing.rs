@@ -74,7 +74,8 @@ impl Robot for Log {
         self.log.push(format!("start drive({to})"));
     }
     fn halt_drive(&mut self, state: &mut Trip, to: u8) {
-        self.log.push(format!("halt drive({to}) after {}", state.ticks));
+        self.log
+            .push(format!("halt drive({to}) after {}", state.ticks));
     }
     fn beep(&mut self) -> Status {
         let status = self.next();
@@ -217,6 +218,11 @@ fn a_halted_timeout_forgets_its_deadline_and_its_child_starts_again() {
     assert_eq!(tree.tick(&mut leaves), Running);
     assert_eq!(
         leaves.take(),
-        ["clear false", "now 5000ms", "start drive(4)", "drive(4) #1 R"]
+        [
+            "clear false",
+            "now 5000ms",
+            "start drive(4)",
+            "drive(4) #1 R"
+        ]
     );
 }

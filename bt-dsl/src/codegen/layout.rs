@@ -73,7 +73,10 @@ impl<'p> Layout<'p> {
             Node::Subtree { .. } | Node::Parallel { .. } => true,
             Node::Decorator { kind, .. } => matches!(
                 kind,
-                Decorator::Retry(_) | Decorator::Repeat(_) | Decorator::Timeout(_) | Decorator::Delay(_)
+                Decorator::Retry(_)
+                    | Decorator::Repeat(_)
+                    | Decorator::Timeout(_)
+                    | Decorator::Delay(_)
             ),
             Node::Sequence { .. } | Node::Fallback { .. } => false,
         };

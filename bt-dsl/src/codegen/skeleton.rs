@@ -45,7 +45,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
             })
             .collect();
         let names: Vec<&str> = trees.iter().map(|tree| tree.name.name.as_str()).collect();
-        let clock = block.clocks.first();
+        let clock = block.clocks.first().map(|clock| &clock.name);
         leaves_trait(block.vis.as_ref(), &block.name, &sigs, clock, &names, spans)
     });
     let bound = match block {

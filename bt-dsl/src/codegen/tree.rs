@@ -32,7 +32,12 @@ pub(crate) fn tree(
     let Names { gl, go, vl, vo } = names(program);
     let clock = program
         .reads_clock(index)
-        .then(|| program.leaves.as_ref().and_then(|leaves| leaves.clock.as_ref()))
+        .then(|| {
+            program
+                .leaves
+                .as_ref()
+                .and_then(|leaves| leaves.clock.as_ref())
+        })
         .flatten()
         .map(|clock| ident(&clock.name, spans.span(&clock.span)));
     let generator = Generator {
@@ -391,9 +396,8 @@ impl Generator<'_> {
             false => (TokenStream::new(), TokenStream::new()),
         };
         if self.clock.is_some() {
-            param.extend(
-                quote! { , __bt_now: &mut ::core::option::Option<::core::time::Duration> },
-            );
+            param
+                .extend(quote! { , __bt_now: &mut ::core::option::Option<::core::time::Duration> });
             arg.extend(quote! { , __bt_now });
         }
         let doc = format!(" Ticks node {id}, which is too large to inline into its parent.");

@@ -72,6 +72,14 @@ pub enum ExploreError {
         /// The limit that was reached.
         limit: usize,
     },
+    /// A node the explorer has no transfer function for yet (`timeout`, `delay`,
+    /// `parallel*`): exploring it as something else would give wrong counts.
+    Unsupported {
+        /// The tree explored.
+        tree: String,
+        /// The node, as written: `timeout(2s)`, `parallel*(2)`.
+        node: String,
+    },
 }
 
 impl fmt::Display for ExploreError {
@@ -85,6 +93,10 @@ impl fmt::Display for ExploreError {
                 f,
                 "a node of tree `{tree}` has more than {limit} distinct outcomes from one state: \
                  the exploration stopped there"
+            ),
+            ExploreError::Unsupported { tree, node } => write!(
+                f,
+                "tree `{tree}` has a `{node}`, which the explorer cannot explore yet"
             ),
         }
     }

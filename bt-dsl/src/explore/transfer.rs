@@ -77,7 +77,15 @@ impl<'f, 'p> Transfer<'f, 'p> {
             }
             FlatKind::Subtree => self.tick(node.children[0], state)?,
             FlatKind::Sequence { memory, go_on } => self.sequence(id, memory, go_on, state)?,
-            FlatKind::Parallel { threshold } => self.parallel(id, threshold, state)?,
+            FlatKind::Parallel { threshold } => {
+                if let crate::ir::Node::Parallel { memory: true, .. } = node.node {
+                    return Err(self.unsupported(crate::ir::Node::parallel_text(true, threshold)));
+                }
+                self.parallel(id, threshold, state)?
+            }
+            FlatKind::Decorator(kind) if kind.is_timing() => {
+                return Err(self.unsupported(kind.text()));
+            }
             FlatKind::Decorator(kind) => self.decorator(id, kind, state)?,
         };
         let merged = merge(outcomes);
@@ -222,10 +230,19 @@ impl<'f, 'p> Transfer<'f, 'p> {
                 (Decorator::ForceFailure, _) => (Status::Failure, Vec::new()),
                 (Decorator::Retry(n), status) => again(id, status, Status::Failure, n, count),
                 (Decorator::Repeat(n), status) => again(id, status, Status::Success, n, count),
+                // Refused in `tick` before they get here.
+                (Decorator::Timeout(_) | Decorator::Delay(_), status) => (status, Vec::new()),
             };
             outs.push(outcome(status, next, out.guard));
         }
         Ok(outs)
+    }
+
+    fn unsupported(&self, node: String) -> ExploreError {
+        ExploreError::Unsupported {
+            tree: self.tree.to_owned(),
+            node,
+        }
     }
 
     /// Whether node `id` is Running in `state`: whether anything below it holds state.

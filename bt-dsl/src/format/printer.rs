@@ -313,15 +313,32 @@ impl Printer<'_> {
         let open = self.next_token(leaves.name.span.end);
         let close = self.real_end(&leaves.span) - 1;
         self.token(open, "{", true);
-        if leaves.decls.is_empty() && self.no_comments_before(close) {
+        if leaves.decls.is_empty() && leaves.clocks.is_empty() && self.no_comments_before(close) {
             self.token(close, "}", false);
             return;
         }
         self.indent += 1;
         let mut blank = Blank::No;
-        for decl in &leaves.decls {
-            self.break_before(decl.span.start, blank, true);
-            self.decl(decl);
+        // Declarations and clocks, in source order.
+        let mut decls = leaves.decls.iter().peekable();
+        let mut clocks = leaves.clocks.iter().peekable();
+        loop {
+            let clock_first = match (decls.peek(), clocks.peek()) {
+                (Some(decl), Some(clock)) => clock.span.start < decl.span.start,
+                (None, Some(_)) => true,
+                (Some(_), None) => false,
+                (None, None) => break,
+            };
+            if clock_first {
+                let clock = clocks.next().expect("peeked");
+                self.break_before(clock.span.start, blank, true);
+                self.token(clock.span.start, "clock", false);
+                self.token(clock.name.span.start, &clock.name.name, true);
+            } else {
+                let decl = decls.next().expect("peeked");
+                self.break_before(decl.span.start, blank, true);
+                self.decl(decl);
+            }
             blank = Blank::Keep;
         }
         self.break_before(close, blank, false);
@@ -342,11 +359,29 @@ impl Printer<'_> {
         };
         self.token(decl.span.start, kind, false);
         self.token(decl.name.span.start, &decl.name.name, true);
-        if decl.params.is_empty() {
-            return;
+        if !decl.params.is_empty() {
+            self.params(decl);
         }
+        if let Some(state) = &decl.state {
+            self.token(self.next_token(self.params_end(decl)), "state", true);
+            self.atom(&state.span, &state.text, true);
+        }
+    }
+
+    /// Where the name and parameters of `decl` end.
+    fn params_end(&self, decl: &LeafDecl) -> usize {
+        decl.params.last().map_or(decl.name.span.end, |param| {
+            let mut close = self.next_token(param.span.end);
+            if self.source[close..].starts_with(',') {
+                close = self.next_token(close + 1);
+            }
+            close + 1
+        })
+    }
+
+    fn params(&mut self, decl: &LeafDecl) {
         let open = self.next_token(decl.name.span.end);
-        let close = self.real_end(&decl.span) - 1;
+        let close = self.params_end(decl) - 1;
         let mark = self.mark();
         self.token(open, "(", false);
         for (i, param) in decl.params.iter().enumerate() {

@@ -99,8 +99,12 @@ impl Builder<'_> {
             match part.as_rule() {
                 Rule::leaf_decl => decls.push(self.leaf_decl(part)),
                 Rule::clock_decl => {
+                    let span = self.span(&part);
                     let name = part.into_inner().nth(1).expect("ident");
-                    clocks.push(self.ident(name));
+                    clocks.push(ClockDecl {
+                        name: self.ident(name),
+                        span,
+                    });
                 }
                 _ => {}
             }

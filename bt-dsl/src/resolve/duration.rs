@@ -135,7 +135,10 @@ mod tests {
             parse(&lit("18446744073709551616s")),
             Err(DurationError::TooLarge)
         );
-        assert_eq!(parse(&lit("6000000000000000h")), Err(DurationError::TooLarge));
+        assert_eq!(
+            parse(&lit("6000000000000000h")),
+            Err(DurationError::TooLarge)
+        );
     }
 
     #[test]

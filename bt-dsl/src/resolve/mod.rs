@@ -164,8 +164,8 @@ fn clock(
     decls: &[ir::LeafDecl],
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<Ident> {
-    let first = block.clocks.first()?;
-    for again in &block.clocks[1..] {
+    let first = &block.clocks.first()?.name;
+    for again in block.clocks[1..].iter().map(|clock| &clock.name) {
         diagnostics.push(
             Diagnostic::new(
                 Code::SecondClock,
@@ -181,27 +181,25 @@ fn clock(
     let hooks = |decl: &ir::LeafDecl| {
         let name = decl.name.name.clone();
         match decl.kind {
-            ast::LeafKind::Action => vec![
-                format!("start_{name}"),
-                format!("halt_{name}"),
-                name,
-            ],
+            ast::LeafKind::Action => vec![format!("start_{name}"), format!("halt_{name}"), name],
             ast::LeafKind::Condition => vec![name],
         }
     };
-    if let Some(decl) = decls
-        .iter()
-        .find(|decl| hooks(decl).contains(&first.name))
-    {
+    if let Some(decl) = decls.iter().find(|decl| hooks(decl).contains(&first.name)) {
         diagnostics.push(
             Diagnostic::new(
                 Code::DuplicateLeaf,
-                format!("the clock `{}` has the name of a method of `{}`", first.name, decl.name.name),
+                format!(
+                    "the clock `{}` has the name of a method of `{}`",
+                    first.name, decl.name.name
+                ),
                 first.span.clone(),
                 "the clock",
             )
             .with_label(decl.name.span.clone(), "the leaf")
-            .with_help("the clock is a method of the leaves trait too: rename it, for example `now`"),
+            .with_help(
+                "the clock is a method of the leaves trait too: rename it, for example `now`",
+            ),
         );
     }
     Some(first.clone())
@@ -269,7 +267,9 @@ fn state(decl: &ast::LeafDecl, diagnostics: &mut Vec<Diagnostic>) -> Option<ast:
                 ty.span.clone(),
                 error.to_string(),
             )
-            .with_help("the state is a Rust type in scope where the trees are generated, with `Default`"),
+            .with_help(
+                "the state is a Rust type in scope where the trees are generated, with `Default`",
+            ),
         );
         return None;
     }

@@ -284,7 +284,9 @@ impl Scope<'_> {
                     "declare the clock in `leaves {}`: `clock now`, a method returning the time as a `Duration`",
                     leaves.name.name
                 ),
-                None => "declare a clock in a leaves block: `leaves Robot { clock now }`".to_owned(),
+                None => {
+                    "declare a clock in a leaves block: `leaves Robot { clock now }`".to_owned()
+                }
             };
             diagnostics.push(
                 Diagnostic::new(
@@ -341,7 +343,9 @@ impl Scope<'_> {
                 "write the digits out, in a finer unit if needed",
             ),
         };
-        diagnostics.push(Diagnostic::new(Code::BadDuration, message, arg.span.clone(), label).with_help(help));
+        diagnostics.push(
+            Diagnostic::new(Code::BadDuration, message, arg.span.clone(), label).with_help(help),
+        );
         None
     }
 
