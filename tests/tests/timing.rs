@@ -152,8 +152,10 @@ fn delay_of_zero_ticks_its_child_on_the_start_tick() {
 #[test]
 fn each_copy_of_a_subtree_has_its_own_state() {
     let mut tree = Twice::new();
-    let mut leaves = Log::default();
-    leaves.answers = vec![Running, Success, Running, Success];
+    let mut leaves = Log {
+        answers: vec![Running, Success, Running, Success],
+        ..Log::default()
+    };
     let mut all = Vec::new();
     for _ in 0..4 {
         tree.tick(&mut leaves);
@@ -178,8 +180,10 @@ fn each_copy_of_a_subtree_has_its_own_state() {
 #[test]
 fn parallel_with_memory_does_each_child_once_and_reads_no_clock() {
     let mut tree = Both::new();
-    let mut leaves = Log::default();
-    leaves.answers = vec![Success, Running, Running];
+    let mut leaves = Log {
+        answers: vec![Success, Running, Running],
+        ..Log::default()
+    };
     assert_eq!(tree.tick(&mut leaves), Running);
     assert_eq!(
         leaves.take(),
@@ -204,8 +208,10 @@ fn parallel_with_memory_does_each_child_once_and_reads_no_clock() {
 #[test]
 fn a_halted_timeout_forgets_its_deadline_and_its_child_starts_again() {
     let mut tree = Reactive::new();
-    let mut leaves = Log::default();
-    leaves.clear = vec![false, true, false];
+    let mut leaves = Log {
+        clear: vec![false, true, false],
+        ..Log::default()
+    };
     assert_eq!(tree.tick(&mut leaves), Running);
     assert_eq!(
         leaves.take(),

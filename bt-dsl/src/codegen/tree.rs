@@ -315,7 +315,7 @@ fn collect_args(node: &Node, out: &mut String) {
 /// A `Duration` constant: `Duration::from_millis(250)`, or from whole nanoseconds.
 fn duration(value: std::time::Duration) -> TokenStream {
     let nanos = value.as_nanos();
-    if nanos % 1_000_000 == 0 && nanos / 1_000_000 <= u128::from(u64::MAX) {
+    if nanos.is_multiple_of(1_000_000) && nanos / 1_000_000 <= u128::from(u64::MAX) {
         let millis = int((nanos / 1_000_000) as u64);
         quote! { ::core::time::Duration::from_millis(#millis) }
     } else {

@@ -61,7 +61,7 @@ pub fn parse(arg: &Arg) -> Result<Duration, DurationError> {
     let mut scale = unit;
     for digit in fraction.bytes() {
         let digit = u128::from(digit - b'0');
-        if scale % 10 != 0 {
+        if !scale.is_multiple_of(10) {
             if digit != 0 {
                 return Err(DurationError::NotWhole);
             }
@@ -80,7 +80,7 @@ pub fn text(duration: Duration) -> String {
     let (name, unit) = UNITS
         .iter()
         .rev()
-        .find(|(_, unit)| nanos % unit == 0 && (nanos != 0 || *unit == 1_000_000))
+        .find(|(_, unit)| nanos.is_multiple_of(*unit) && (nanos != 0 || *unit == 1_000_000))
         .copied()
         .unwrap_or(("ns", 1));
     format!("{}{name}", nanos / unit)
