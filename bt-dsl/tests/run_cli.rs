@@ -39,13 +39,13 @@ fn json_output_of_the_worked_example() {
     ]);
     assert_eq!((code, stderr.as_str()), (0, ""));
     let expected = [
-        r#"{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}"#,
-        r#"{"tick":2,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"halted":[]}"#,
-        r#"{"tick":3,"status":"R","ticked":["object_close","object_picked","pick_object"],"halted":[]}"#,
-        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"]}"#,
-        r#"{"tick":5,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"halted":[]}"#,
-        r#"{"tick":6,"status":"R","ticked":["object_close","object_picked","pick_object","object_placed","place_object"],"halted":[]}"#,
-        r#"{"tick":7,"status":"S","ticked":["object_close","object_picked","object_placed","place_object"],"halted":[]}"#,
+        r#"{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[],"started":["approach_object"]}"#,
+        r#"{"tick":2,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"halted":[],"started":["pick_object"]}"#,
+        r#"{"tick":3,"status":"R","ticked":["object_close","object_picked","pick_object"],"halted":[],"started":[]}"#,
+        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"],"started":["approach_object"]}"#,
+        r#"{"tick":5,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"halted":[],"started":["pick_object"]}"#,
+        r#"{"tick":6,"status":"R","ticked":["object_close","object_picked","pick_object","object_placed","place_object"],"halted":[],"started":["place_object"]}"#,
+        r#"{"tick":7,"status":"S","ticked":["object_close","object_picked","object_placed","place_object"],"halted":[],"started":[]}"#,
     ];
     assert_eq!(stdout.lines().collect::<Vec<_>>(), expected);
 }
@@ -66,8 +66,8 @@ fn leaves_with_arguments_are_keyed_and_printed_with_them() {
     assert_eq!(
         stdout.lines().collect::<Vec<_>>(),
         [
-            r#"{"tick":1,"status":"R","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"halted":[]}"#,
-            r#"{"tick":2,"status":"S","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"halted":[]}"#,
+            r#"{"tick":1,"status":"R","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"halted":[],"started":["grasp(Hand::Right)","grasp(Hand::Left)"]}"#,
+            r#"{"tick":2,"status":"S","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"halted":[],"started":["grasp(Hand::Right)"]}"#,
         ]
     );
 }

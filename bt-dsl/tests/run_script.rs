@@ -1,6 +1,6 @@
 //! The Rust testing API on a compiled file: the worked example of the language reference.
 
-use bt_dsl::interpret::{Script, Status, Ticks, run_script};
+use bt_dsl::interpret::{Script, ScriptErrorKind, Status, Ticks, run_script};
 
 #[test]
 fn the_worked_example_from_source() {
@@ -92,5 +92,56 @@ fn the_worked_example_from_source() {
                 S
             ),
         ]
+    );
+}
+
+/// A tree with a timeout and a delay, dry-run against a scripted clock: the clock is read
+/// from the script, each start is recorded, and a missing or misplaced clock is an error.
+#[test]
+fn scripts_give_the_clock_and_records_name_the_starts() {
+    let source = "leaves Dock { action approach state u32  action plug  clock now }
+                  tree Charge { sequence* { timeout(1s) approach  delay(500ms) plug } }";
+    let program = bt_dsl::compile(source).program.expect("it compiles");
+    let run = |json: &str| {
+        let script = Script::parse(json).expect("the script parses");
+        run_script(&program, "Charge", &script, Ticks::Exactly(5))
+    };
+    // A step of 400 ms: ticks at 0, 400, 800, 1200 and 1600 ms.
+    let records =
+        run(r#"{"approach": ["R", "R", "S"], "plug": "S", "now": "400ms"}"#).expect("it fits");
+    let lines: Vec<String> = records.iter().map(|r| r.to_json()).collect();
+    assert_eq!(
+        lines,
+        [
+            r#"{"tick":1,"status":"R","ticked":["approach"],"halted":[],"started":["approach"]}"#,
+            r#"{"tick":2,"status":"R","ticked":["approach"],"halted":[],"started":[]}"#,
+            // 800 ms: the timeout (deadline 1000 ms) has not expired; the delay starts.
+            r#"{"tick":3,"status":"R","ticked":["approach"],"halted":[],"started":[]}"#,
+            // 1200 ms: the delay waits until 1300 ms.
+            r#"{"tick":4,"status":"R","ticked":[],"halted":[],"started":[]}"#,
+            r#"{"tick":5,"status":"S","ticked":["plug"],"halted":[],"started":["plug"]}"#,
+        ]
+    );
+    // A list of times, the last repeating: the timeout expires at tick 2 and halts.
+    let records = run(r#"{"approach": "R", "plug": "S", "now": ["0s", "1s"]}"#).expect("it fits");
+    assert_eq!(records[1].status, Status::Failure);
+    assert_eq!(records[1].halted, ["approach"]);
+    assert_eq!(records[1].ticked, Vec::<(String, Status)>::new());
+    assert_eq!(records[2].started, ["approach"]);
+
+    let kinds = |json: &str| -> Vec<ScriptErrorKind> {
+        run(json)
+            .expect_err("the script does not fit")
+            .iter()
+            .map(|e| e.kind)
+            .collect()
+    };
+    assert_eq!(
+        kinds(r#"{"approach": "R", "plug": "S"}"#),
+        [ScriptErrorKind::MissingClock]
+    );
+    assert_eq!(
+        kinds(r#"{"approach": "R", "plug": "1s", "now": "S"}"#),
+        [ScriptErrorKind::BadClock, ScriptErrorKind::BadClock]
     );
 }

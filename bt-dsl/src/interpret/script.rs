@@ -2,6 +2,7 @@
 
 use std::borrow::Cow;
 use std::fmt;
+use std::time::Duration;
 
 use serde::Deserializer;
 use serde::de::{self, Deserialize, MapAccess, SeqAccess, Visitor};
@@ -21,6 +22,9 @@ use crate::report::line_col;
 ///   (`grasp(Hand::Left)`) covers the uses written with exactly those arguments, and takes
 ///   precedence. Whitespace in keys is ignored outside string and character literals.
 /// - All the uses one key covers share one position in its list.
+/// - The clock of the leaves block, when the tree has timing nodes, is given under its
+///   name as a step (`"now": "100ms"`: tick k sees (k-1) x 100 ms) or a list of per-tick
+///   times (`"now": ["0s", "0.5s", "3s"]`, the last repeating).
 ///
 /// [`Script::parse`] checks what can be checked without a tree; [`super::ScriptedLeaves::new`]
 /// checks the script against the tree it drives.
@@ -42,6 +46,29 @@ pub(super) struct Entry {
     pub(super) at: Option<(usize, usize)>,
     /// The statuses, with the line and column of each.
     pub(super) statuses: Vec<(Status, Option<(usize, usize)>)>,
+    /// The times, when every value is a duration: the entry of a clock.
+    pub(super) times: Option<Times>,
+}
+
+/// The times a script gives a clock.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) enum Times {
+    /// `"now": "100ms"`: tick k sees (k-1) times this.
+    Step(Duration),
+    /// `"now": ["0s", "0.5s"]`: tick k sees item k, or the last one.
+    List(Vec<Duration>),
+}
+
+impl Times {
+    /// The time of tick `tick`, counted from 1.
+    pub(super) fn at(&self, tick: usize) -> Duration {
+        match self {
+            Times::Step(step) => {
+                step.saturating_mul(u32::try_from(tick.saturating_sub(1)).unwrap_or(u32::MAX))
+            }
+            Times::List(list) => list[tick.saturating_sub(1).min(list.len() - 1)],
+        }
+    }
 }
 
 impl Entry {
@@ -74,6 +101,10 @@ pub enum ScriptErrorKind {
     UnknownUse,
     /// A tree name that is not in the program.
     UnknownTree,
+    /// A tree with timing nodes, and no key giving the clock's times.
+    MissingClock,
+    /// Times for a key that is not the clock, or statuses for the clock.
+    BadClock,
 }
 
 /// One error in a script, with the line and column in the JSON text where it has one.
@@ -122,7 +153,7 @@ impl Script {
             .map_err(|error| vec![json_error(&error)])?;
         let mut errors = Vec::new();
         let mut entries: Vec<Entry> = Vec::new();
-        for (key, statuses) in raw {
+        for (key, (statuses, is_list)) in raw {
             let at = position(json, &key);
             let Some((name, canonical)) = parse_key(&key) else {
                 errors.push(ScriptError::new(
@@ -153,6 +184,24 @@ impl Script {
                     at,
                 ));
             }
+            let times: Option<Vec<Duration>> = statuses
+                .iter()
+                .map(|text| crate::resolve::duration::parse_text(text).ok())
+                .collect();
+            if let Some(times) = times.filter(|times| !times.is_empty()) {
+                entries.push(Entry {
+                    key: key.to_string(),
+                    canonical,
+                    name,
+                    at,
+                    statuses: Vec::new(),
+                    times: Some(match is_list {
+                        false => Times::Step(times[0]),
+                        true => Times::List(times),
+                    }),
+                });
+                continue;
+            }
             let mut parsed = Vec::new();
             for text in &statuses {
                 let status_at = position(json, text);
@@ -173,6 +222,7 @@ impl Script {
                 name,
                 at,
                 statuses: parsed,
+                times: None,
             });
         }
         if errors.is_empty() {
@@ -271,8 +321,9 @@ fn json_error(error: &serde_json::Error) -> ScriptError {
     )
 }
 
-/// The script as read: keys and their status strings, in order, duplicates kept.
-type Raw<'de> = Vec<(Cow<'de, str>, Vec<Cow<'de, str>>)>;
+/// The script as read: keys and their status strings (and whether they were a list), in
+/// order, duplicates kept.
+type Raw<'de> = Vec<(Cow<'de, str>, (Vec<Cow<'de, str>>, bool))>;
 
 struct RawVisitor;
 
@@ -286,8 +337,8 @@ impl<'de> Visitor<'de> for RawVisitor {
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
         let mut raw = Vec::new();
         while let Some(Text(key)) = map.next_key()? {
-            let Statuses(statuses) = map.next_value()?;
-            raw.push((key, statuses));
+            let Statuses(statuses, is_list) = map.next_value()?;
+            raw.push((key, (statuses, is_list)));
         }
         Ok(raw)
     }
@@ -315,8 +366,8 @@ impl<'de> Deserialize<'de> for Text<'de> {
     }
 }
 
-/// A status or a list of statuses.
-struct Statuses<'de>(Vec<Cow<'de, str>>);
+/// A status or a list of statuses, and whether it was a list.
+struct Statuses<'de>(Vec<Cow<'de, str>>, bool);
 
 impl<'de> Deserialize<'de> for Statuses<'de> {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
@@ -327,17 +378,17 @@ impl<'de> Deserialize<'de> for Statuses<'de> {
                 f.write_str("a status or a list of statuses")
             }
             fn visit_borrowed_str<E: de::Error>(self, v: &'de str) -> Result<Self::Value, E> {
-                Ok(Statuses(vec![Cow::Borrowed(v)]))
+                Ok(Statuses(vec![Cow::Borrowed(v)], false))
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
-                Ok(Statuses(vec![Cow::Owned(v.to_owned())]))
+                Ok(Statuses(vec![Cow::Owned(v.to_owned())], false))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
                 let mut out = Vec::new();
                 while let Some(Text(text)) = seq.next_element()? {
                     out.push(text);
                 }
-                Ok(Statuses(out))
+                Ok(Statuses(out, true))
             }
         }
         deserializer.deserialize_any(StatusesVisitor)

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use super::script::canonical;
+use super::script::{Times, canonical};
 use super::{
     Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text,
 };
@@ -21,23 +21,28 @@ pub struct TickRecord {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
+    /// The action uses that started, in order, by call text: their start hook was
+    /// called right before their tick.
+    pub started: Vec<String>,
 }
 
 impl TickRecord {
     /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[]}`.
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[],"started":["approach_object"]}`.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
         let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
+        let started: Vec<&str> = self.started.iter().map(String::as_str).collect();
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{},"started":{}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
-            list(&halted)
+            list(&halted),
+            list(&started)
         )
     }
 }
@@ -79,6 +84,11 @@ pub struct ScriptedLeaves {
     uses: HashMap<String, usize>,
     ticked: Vec<(String, Status)>,
     halted: Vec<String>,
+    started: Vec<String>,
+    /// The clock's times, when the tree reads the clock.
+    clock: Option<Times>,
+    /// How many ticks have been recorded: the clock gives the time of the next one.
+    ticks_done: usize,
 }
 
 impl ScriptedLeaves {
@@ -93,8 +103,63 @@ impl ScriptedLeaves {
         let uses = leaf_uses(program, tree);
         let mut errors = Vec::new();
         let tree_name = &program.trees[tree].name.name;
+        let clock_name = program
+            .leaves
+            .as_ref()
+            .and_then(|leaves| leaves.clock.as_ref())
+            .map(|clock| clock.name.as_str());
+        let reads_clock = program.reads_clock(tree);
+        let mut clock = None;
 
         for entry in &script.entries {
+            let is_clock = clock_name == Some(entry.name.as_str()) && !entry.has_args();
+            match (&entry.times, is_clock) {
+                (Some(times), true) if reads_clock => {
+                    clock = Some(times.clone());
+                    continue;
+                }
+                (Some(_), true) => {
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::BadClock,
+                        format!(
+                            "tree `{tree_name}` has no `timeout` or `delay`, so it never reads the clock `{}`",
+                            entry.name
+                        ),
+                        entry.at,
+                    ));
+                    continue;
+                }
+                (Some(_), false) => {
+                    let message = match clock_name {
+                        Some(clock) => format!(
+                            "`{}` is given durations, but only the clock `{clock}` takes them: give a leaf S, F or R",
+                            entry.key.trim()
+                        ),
+                        None => format!(
+                            "`{}` is given durations, but the leaves declare no clock: give a leaf S, F or R",
+                            entry.key.trim()
+                        ),
+                    };
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::BadClock,
+                        message,
+                        entry.at,
+                    ));
+                    continue;
+                }
+                (None, true) => {
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::BadClock,
+                        format!(
+                            "`{}` is the clock: give it a step such as \"100ms\" or a list of times such as [\"0s\", \"0.5s\"]",
+                            entry.name
+                        ),
+                        entry.at,
+                    ));
+                    continue;
+                }
+                (None, false) => {}
+            }
             let Some(&(decl, _)) = uses
                 .iter()
                 .find(|(decl, _)| program.leaf(*decl).name.name == entry.name)
@@ -193,6 +258,19 @@ impl ScriptedLeaves {
             }
         }
 
+        let clock_keyed = script
+            .entries
+            .iter()
+            .any(|entry| clock_name == Some(entry.name.as_str()));
+        if let (true, false, Some(name)) = (reads_clock, clock_keyed, clock_name) {
+            errors.push(ScriptError::new(
+                ScriptErrorKind::MissingClock,
+                format!(
+                    "tree `{tree_name}` has timing nodes, and the script gives no times for the clock `{name}`: add `\"{name}\": \"100ms\"` or a list of times"
+                ),
+                None,
+            ));
+        }
         if !errors.is_empty() {
             return Err(errors);
         }
@@ -206,16 +284,26 @@ impl ScriptedLeaves {
             uses: covered,
             ticked: Vec::new(),
             halted: Vec::new(),
+            started: Vec::new(),
+            clock,
+            ticks_done: 0,
         })
     }
 
     /// The record of the tick just run: what was ticked and halted since the last call.
+    ///
+    /// `tick` is the tick's number, from 1; the clock then gives the time of tick
+    /// `tick + 1`. A record of a halt between ticks has number 0, which moves no clock.
     pub fn take_record(&mut self, tick: usize, status: Status) -> TickRecord {
+        if tick > 0 {
+            self.ticks_done = tick;
+        }
         TickRecord {
             tick,
             status,
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
+            started: std::mem::take(&mut self.started),
         }
     }
 
@@ -250,6 +338,18 @@ impl Leaves for ScriptedLeaves {
 
     fn halt(&mut self, leaf: LeafCall<'_>) {
         self.halted.push(leaf.text());
+    }
+
+    fn start(&mut self, leaf: LeafCall<'_>) {
+        self.started.push(leaf.text());
+    }
+
+    fn now(&mut self) -> std::time::Duration {
+        self.clock
+            .as_ref()
+            .map_or(std::time::Duration::ZERO, |times| {
+                times.at(self.ticks_done + 1)
+            })
     }
 }
 

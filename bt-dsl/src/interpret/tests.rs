@@ -210,7 +210,7 @@ fn worked_example_of_the_reference() {
     );
     assert_eq!(
         records[3].to_json(),
-        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"]}"#
+        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"halted":["pick_object"],"started":["approach_object"]}"#
     );
 }
 

@@ -32,28 +32,43 @@ pub enum DurationError {
 
 /// The duration `arg` stands for.
 pub fn parse(arg: &Arg) -> Result<Duration, DurationError> {
-    let suffix = match &arg.kind {
+    match &arg.kind {
         ArgKind::Int {
-            suffix: Some(suffix),
-            ..
+            suffix: Some(_), ..
         }
-        | ArgKind::Float {
-            suffix: Some(suffix),
-        } => suffix.as_str(),
-        _ => return Err(DurationError::NotADuration),
-    };
+        | ArgKind::Float { suffix: Some(_) } => parse_text(&arg.text),
+        _ => Err(DurationError::NotADuration),
+    }
+}
+
+/// The duration written `text`, as in a duration literal (`250ms`, `1.5s`); what
+/// scripts give the clock as.
+pub fn parse_text(text: &str) -> Result<Duration, DurationError> {
+    let text = text.trim();
+    let suffix_len = text
+        .bytes()
+        .rev()
+        .take_while(u8::is_ascii_alphabetic)
+        .count();
+    let (number, suffix) = text.split_at(text.len() - suffix_len);
     let Some(&(_, unit)) = UNITS.iter().find(|(name, _)| *name == suffix) else {
         return Err(DurationError::NotADuration);
     };
-    if arg.text.starts_with('-') {
+    if number.starts_with('-') {
         return Err(DurationError::Negative);
     }
-    let number = arg.text[..arg.text.len() - suffix.len()].replace('_', "");
-    if number.starts_with("0x") || number.starts_with("0o") || number.starts_with("0b") {
-        return Err(DurationError::NotADuration);
-    }
-    if number.contains(['e', 'E']) {
-        return Err(DurationError::NotWhole);
+    let number = number.replace('_', "");
+    let digits = |part: &str| !part.is_empty() && part.bytes().all(|b| b.is_ascii_digit());
+    let well_formed = match number.split_once('.') {
+        Some((whole, fraction)) => digits(whole) && (fraction.is_empty() || digits(fraction)),
+        None => digits(&number),
+    };
+    if !well_formed {
+        return Err(if number.contains(['e', 'E']) && !number.contains('x') {
+            DurationError::NotWhole
+        } else {
+            DurationError::NotADuration
+        });
     }
     let (whole, fraction) = number.split_once('.').unwrap_or((&number, ""));
     let whole: u128 = whole.parse().map_err(|_| DurationError::TooLarge)?;
@@ -139,6 +154,17 @@ mod tests {
             parse(&lit("6000000000000000h")),
             Err(DurationError::TooLarge)
         );
+    }
+
+    #[test]
+    fn script_times_read_as_literals() {
+        assert_eq!(parse_text("0.5s"), Ok(Duration::from_millis(500)));
+        assert_eq!(parse_text(" 3s "), Ok(Duration::from_secs(3)));
+        assert_eq!(parse_text("100"), Err(DurationError::NotADuration));
+        assert_eq!(parse_text("S"), Err(DurationError::NotADuration));
+        assert_eq!(parse_text("-1ms"), Err(DurationError::Negative));
+        assert_eq!(parse_text("1e3ms"), Err(DurationError::NotWhole));
+        assert_eq!(parse_text("0x10ms"), Err(DurationError::NotADuration));
     }
 
     #[test]
