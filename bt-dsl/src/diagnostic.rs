@@ -84,8 +84,8 @@ codes! {
     InvalidType = "E0116", Error, "invalid parameter type";
     /// Two parameters of one leaf with one name.
     DuplicateParam = "E0117", Error, "duplicate parameter";
-    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`).
-    RustKeyword = "E0118", Error, "name is a Rust keyword";
+    /// A leaf, parameter or tree named with a Rust keyword (`move`, `type`, `Self`) or `_`.
+    RustKeyword = "E0118", Error, "name is a Rust keyword or `_`";
     /// A visibility that is not Rust visibility syntax.
     InvalidVisibility = "E0119", Error, "invalid visibility";
     /// A tree that, with every subtree use in place, has too many nodes or nests too deep.
@@ -98,6 +98,8 @@ codes! {
     SecondClock = "E0142", Error, "more than one clock";
     /// `state Type` on a condition, which is never Running and so never starts.
     ConditionState = "E0143", Error, "state on a condition";
+    /// A lower-case name in the arguments of a tree with parameters that names none of them.
+    UnknownParam = "E0150", Error, "unknown tree parameter";
     /// XML that is not well formed.
     XmlSyntax = "E0301", Error, "malformed XML";
     /// Well-formed XML that is not a BehaviorTree.CPP document (no `<root>`, a tree without an ID).
@@ -120,6 +122,14 @@ codes! {
     NamingStyle = "W0202", Warning, "naming style";
     /// A child that can never be ticked.
     UnreachableChild = "W0203", Warning, "unreachable child";
+    /// An exported `parallel(M)` with several children: BehaviorTree.CPP's `Parallel`
+    /// stops at the deciding child and does not tick finished children again.
+    ExportParallel = "W0204", Warning, "parallel means something else in BehaviorTree.CPP";
+    /// An exported `retry`/`repeat` around a child that can be Running, which
+    /// BehaviorTree.CPP starts again in the same tick when it finishes.
+    ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
+    /// A tree parameter that the tree's body never uses.
+    UnusedParam = "W0225", Warning, "unused tree parameter";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

@@ -113,13 +113,13 @@ fn scripts_give_the_clock_and_records_name_the_starts() {
     assert_eq!(
         lines,
         [
-            r#"{"tick":1,"status":"R","ticked":["approach"],"halted":[],"started":["approach"]}"#,
-            r#"{"tick":2,"status":"R","ticked":["approach"],"halted":[],"started":[]}"#,
+            r#"{"tick":1,"status":"R","ticked":["approach"],"statuses":["R"],"halted":[],"started":["approach"]}"#,
+            r#"{"tick":2,"status":"R","ticked":["approach"],"statuses":["R"],"halted":[],"started":[]}"#,
             // 800 ms: the timeout (deadline 1000 ms) has not expired; the delay starts.
-            r#"{"tick":3,"status":"R","ticked":["approach"],"halted":[],"started":[]}"#,
+            r#"{"tick":3,"status":"R","ticked":["approach"],"statuses":["S"],"halted":[],"started":[]}"#,
             // 1200 ms: the delay waits until 1300 ms.
-            r#"{"tick":4,"status":"R","ticked":[],"halted":[],"started":[]}"#,
-            r#"{"tick":5,"status":"S","ticked":["plug"],"halted":[],"started":["plug"]}"#,
+            r#"{"tick":4,"status":"R","ticked":[],"statuses":[],"halted":[],"started":[]}"#,
+            r#"{"tick":5,"status":"S","ticked":["plug"],"statuses":["S"],"halted":[],"started":["plug"]}"#,
         ]
     );
     // A list of times, the last repeating: the timeout expires at tick 2 and halts.

@@ -1,13 +1,16 @@
 //! Checks of what the resolved structure implies: recursive trees, trees too large once
-//! their subtrees are in place, unreachable children, unused leaves and naming style.
+//! their subtrees are in place, unreachable children, unused leaves and tree parameters,
+//! and naming style.
 
 mod cycles;
+mod params;
 mod reachability;
 mod size;
 mod style;
 
 use crate::ast::File;
 use crate::diagnostic::Diagnostic;
+use crate::ir::Program;
 use crate::resolve::Resolved;
 
 pub use reachability::{Statuses, statuses};
@@ -25,4 +28,13 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
         reachability::check(program, &recursive, diagnostics);
     }
     style::check(program, complete, diagnostics);
+    if complete {
+        params::check(program, diagnostics);
+    }
+}
+
+/// The statuses each tree's root can return, for a checked program (where no tree is
+/// recursive), indexed like [`Program::trees`].
+pub fn root_statuses(program: &Program) -> Vec<Option<Statuses>> {
+    reachability::tree_statuses(program, &vec![false; program.trees.len()])
 }

@@ -15,6 +15,7 @@ pub(crate) fn tree_info(
     source: &str,
     spans: &dyn super::SpanMap,
 ) -> TokenStream {
+    let rt = super::tokens::runtime();
     let lines = super::LineIndex::new(source);
     let nodes = layout.nodes.iter().map(|slot| {
         let (kind, label) = describe(program, slot.node);
@@ -36,10 +37,10 @@ pub(crate) fn tree_info(
     // The imports are local to this initializer, which holds no user tokens.
     quote! {
         {
-            use ::bt_runtime::NodeInfo;
-            use ::bt_runtime::NodeKind::*;
+            use #rt::NodeInfo;
+            use #rt::NodeKind::*;
             use ::core::option::Option::{None, Some};
-            ::bt_runtime::TreeInfo {
+            #rt::TreeInfo {
                 name: #name,
                 nodes: &[#(#nodes),*],
             }
@@ -84,7 +85,10 @@ fn describe(program: &Program, node: &Node) -> (&'static str, String) {
             };
             (kind, leaf_call_text(&decl.name.name, args))
         }
-        Node::Subtree { tree, .. } => ("Subtree", program.trees[*tree].name.name.clone()),
+        Node::Subtree { tree, args, .. } => (
+            "Subtree",
+            leaf_call_text(&program.trees[*tree].name.name, args),
+        ),
     }
 }
 

@@ -20,6 +20,7 @@ use crate::ast;
 use crate::ir::Program;
 
 pub use skeleton::skeleton;
+pub use tokens::with_runtime;
 
 /// Where generated tokens get their spans: the macro maps byte ranges of its input back
 /// to the tokens they came from; elsewhere every token gets [`Span::call_site`].
@@ -102,11 +103,10 @@ impl SpanMap for CallSite {
 /// Generates the trait for the leaves and one struct per tree.
 pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenStream {
     let trees: Vec<&str> = program
-        .trees
-        .iter()
-        .map(|tree| tree.name.name.as_str())
+        .source_trees()
+        .map(|(_, tree)| tree.name.name.as_str())
         .collect();
-    let leaves = program.leaves.as_ref().map(|block| {
+    let leaves = program.leaves.as_ref().and_then(|block| {
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls
             .iter()
@@ -126,7 +126,10 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
             spans,
         )
     });
-    let trees = (0..program.trees.len()).map(|index| tree::tree(program, index, source, spans));
+    // A tree with parameters has no struct of its own: its instances do.
+    let trees = (0..program.trees.len())
+        .filter(|&index| !program.trees[index].is_template())
+        .map(|index| tree::tree(program, index, source, spans));
     quote! {
         #leaves
         #(#trees)*
@@ -154,6 +157,7 @@ pub(crate) fn allowed_lints() -> TokenStream {
 }
 
 /// The generated code for `program`, formatted as Rust source (what `btc emit` prints).
+#[cfg(feature = "cli")]
 pub fn emit(program: &Program, source: &str) -> String {
     let tokens = generate(program, source, &CallSite);
     match syn::parse2::<syn::File>(tokens.clone()) {

@@ -13,7 +13,7 @@ use quote::quote;
 use super::SpanMap;
 use super::info::tree_info;
 use super::layout::{Layout, Range, UInt};
-use super::tokens::{ident, int, internal, user_text, visibility};
+use super::tokens::{checked_ident, int, internal, primitive, runtime, user_text, visibility};
 use crate::ast::LeafKind;
 use crate::ir::{Decorator, Node, Program, Tree};
 
@@ -24,9 +24,10 @@ pub(crate) fn tree(
     source: &str,
     spans: &dyn SpanMap,
 ) -> TokenStream {
+    let rt = runtime();
     let tree = &program.trees[index];
     let layout = Layout::new(program, &tree.root);
-    let name = ident(&tree.name.name, spans.span(&tree.name.span));
+    let name = struct_name(program, index, spans);
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
     let Names { gl, go, vl, vo } = names(program);
@@ -39,7 +40,7 @@ pub(crate) fn tree(
                 .and_then(|leaves| leaves.clock.as_ref())
         })
         .flatten()
-        .map(|clock| ident(&clock.name, spans.span(&clock.span)));
+        .map(|clock| checked_ident(&clock.name, spans.span(&clock.span)));
     let generator = Generator {
         clock: clock.clone(),
         program,
@@ -66,10 +67,7 @@ pub(crate) fn tree(
     }
     for (element, subtree) in layout.subtrees() {
         let field = internal("__bt_s", element);
-        let ty = ident(
-            &program.trees[subtree].name.name,
-            proc_macro2::Span::call_site(),
-        );
+        let ty = struct_name(program, subtree, &super::CallSite);
         fields.push(quote! { #field: #ty });
         inits.push(quote! { #field: #ty::new() });
     }
@@ -81,7 +79,7 @@ pub(crate) fn tree(
     for (element, children) in layout.memory_parallels() {
         let field = internal("__bt_m", element);
         let n = int(children as u64);
-        fields.push(quote! { #field: [::core::option::Option<::bt_runtime::Status>; #n] });
+        fields.push(quote! { #field: [::core::option::Option<#rt::Status>; #n] });
         inits.push(quote! { #field: [::core::option::Option::None; #n] });
     }
     for (element, ty) in layout.states(program) {
@@ -128,12 +126,12 @@ pub(crate) fn tree(
             quote! { self.__bt_tick_at(#vl, #vo, &mut ::core::option::Option::None) },
             quote! {
                 /// Ticks the tree once, with the time of the tick once it has been read.
-                fn __bt_tick_at<#gl: #bound, #go: ::bt_runtime::Observer>(
+                fn __bt_tick_at<#gl: #bound, #go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
                     __bt_now: &mut ::core::option::Option<::core::time::Duration>,
-                ) -> ::bt_runtime::Status {
+                ) -> #rt::Status {
                     #tick_body
                 }
             },
@@ -146,18 +144,18 @@ pub(crate) fn tree(
     let allow = super::allowed_lints();
     quote! {
         #[doc = #doc]
-        #[derive(Debug, Clone)]
+        #[derive(::core::fmt::Debug, ::core::clone::Clone)]
         #vis struct #name {
             #(#fields,)*
         }
 
         #allow
         const _: () = {
-            static __BT_INFO: ::bt_runtime::TreeInfo = #info;
+            static __BT_INFO: #rt::TreeInfo = #info;
 
             impl #name {
                 /// The nodes of this tree in depth-first pre-order: what observers are told about.
-                pub const INFO: &'static ::bt_runtime::TreeInfo = &__BT_INFO;
+                pub const INFO: &'static #rt::TreeInfo = &__BT_INFO;
 
                 /// A tree that nothing has ticked yet.
                 pub const fn new() -> Self {
@@ -166,28 +164,28 @@ pub(crate) fn tree(
 
                 /// Ticks the tree once from its root.
                 #[inline]
-                pub fn tick<#gl: #bound>(&mut self, #vl: &mut #gl) -> ::bt_runtime::Status {
-                    self.tick_with(#vl, &mut ::bt_runtime::NoObserver)
+                pub fn tick<#gl: #bound>(&mut self, #vl: &mut #gl) -> #rt::Status {
+                    self.tick_with(#vl, &mut #rt::NoObserver)
                 }
 
                 /// Ticks the tree once, reporting each node's status to `observer`.
                 #[inline]
-                pub fn tick_with<#gl: #bound, #go: ::bt_runtime::Observer>(
+                pub fn tick_with<#gl: #bound, #go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
-                ) -> ::bt_runtime::Status {
+                ) -> #rt::Status {
                     #tick_body
                 }
 
                 /// Halts the Running leaves, if any, and resets every counter and memory.
                 #[inline]
                 pub fn halt<#gl: #bound>(&mut self, #vl: &mut #gl) {
-                    self.halt_with(#vl, &mut ::bt_runtime::NoObserver)
+                    self.halt_with(#vl, &mut #rt::NoObserver)
                 }
 
                 /// Halts the tree like `halt`, reporting each halted leaf to `observer`.
-                pub fn halt_with<#gl: #bound, #go: ::bt_runtime::Observer>(
+                pub fn halt_with<#gl: #bound, #go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
@@ -211,18 +209,18 @@ pub(crate) fn tree(
             }
 
             #[automatically_derived]
-            impl<#gl: #bound> ::bt_runtime::Tree<#gl> for #name {
+            impl<#gl: #bound> #rt::Tree<#gl> for #name {
                 #[inline]
-                fn tick(&mut self, #vl: &mut #gl) -> ::bt_runtime::Status {
+                fn tick(&mut self, #vl: &mut #gl) -> #rt::Status {
                     Self::tick(self, #vl)
                 }
 
                 #[inline]
-                fn tick_with<#go: ::bt_runtime::Observer>(
+                fn tick_with<#go: #rt::Observer>(
                     &mut self,
                     #vl: &mut #gl,
                     #vo: &mut #go,
-                ) -> ::bt_runtime::Status {
+                ) -> #rt::Status {
                     Self::tick_with(self, #vl, #vo)
                 }
 
@@ -232,16 +230,30 @@ pub(crate) fn tree(
                 }
 
                 #[inline]
-                fn halt_with<#go: ::bt_runtime::Observer>(&mut self, #vl: &mut #gl, #vo: &mut #go) {
+                fn halt_with<#go: #rt::Observer>(&mut self, #vl: &mut #gl, #vo: &mut #go) {
                     Self::halt_with(self, #vl, #vo)
                 }
 
                 #[inline]
-                fn info(&self) -> &'static ::bt_runtime::TreeInfo {
+                fn info(&self) -> &'static #rt::TreeInfo {
                     Self::INFO
                 }
             }
         };
+    }
+}
+
+/// The name of the struct generated for `program.trees[index]`: the tree's own name, or
+/// for an instance of a tree with parameters an internal name that no source can write.
+pub(crate) fn struct_name(
+    program: &Program,
+    index: usize,
+    spans: &dyn SpanMap,
+) -> proc_macro2::Ident {
+    let tree = &program.trees[index];
+    match tree.instance_of {
+        None => checked_ident(&tree.name.name, spans.span(&tree.name.span)),
+        Some(_) => internal(&format!("__Bt{index}"), &tree.name.name),
     }
 }
 
@@ -254,14 +266,14 @@ fn struct_doc(tree: &Tree, source: &str, spans: &dyn SpanMap) -> String {
     )
 }
 
-/// `Leaves + ?Sized`, or `?Sized` when the program declares no leaves.
+/// `Leaves + ?Sized`, or `?Sized` when the program declares no leaves (by full paths).
 pub(crate) fn leaves_bound(program: &Program, spans: &dyn SpanMap) -> TokenStream {
     match &program.leaves {
         Some(leaves) => {
-            let name = ident(&leaves.name.name, spans.span(&leaves.name.span));
-            quote! { #name + ?Sized }
+            let name = checked_ident(&leaves.name.name, spans.span(&leaves.name.span));
+            quote! { #name + ?::core::marker::Sized }
         }
-        None => quote! { ?Sized },
+        None => quote! { ?::core::marker::Sized },
     }
 }
 
@@ -324,8 +336,8 @@ fn duration(value: std::time::Duration) -> TokenStream {
     }
 }
 
-fn uint(ty: UInt) -> proc_macro2::Ident {
-    proc_macro2::Ident::new(ty.name(), proc_macro2::Span::call_site())
+fn uint(ty: UInt) -> TokenStream {
+    primitive(ty.name())
 }
 
 struct Generator<'a> {
@@ -339,7 +351,7 @@ struct Generator<'a> {
     /// The leaves bound, the element id type and the two generic parameter names.
     signature: (
         TokenStream,
-        proc_macro2::Ident,
+        TokenStream,
         proc_macro2::Ident,
         proc_macro2::Ident,
     ),
@@ -372,14 +384,16 @@ const SUCCESS: &str = "Success";
 const FAILURE: &str = "Failure";
 
 fn status(name: &str) -> TokenStream {
+    let rt = runtime();
     let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
-    quote! { ::bt_runtime::Status::#name }
+    quote! { #rt::Status::#name }
 }
 
 impl Generator<'_> {
     /// The statements of node `id`: they leave its status in `__bt_s` and report it.
     /// A large node below the root is moved into a method of its own and called.
     fn node(&self, id: usize) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         if id == 0 || self.sizes[id] <= SPLIT_NODES {
             return self.node_inline(id);
@@ -404,12 +418,12 @@ impl Generator<'_> {
         self.methods.borrow_mut().push(quote! {
             #[doc = #doc]
             #[inline(never)]
-            fn #method<#gl: #bound, #go: ::bt_runtime::Observer>(
+            fn #method<#gl: #bound, #go: #rt::Observer>(
                 &mut self,
                 #vl: &mut #gl,
                 #vo: &mut #go
                 #param
-            ) -> ::bt_runtime::Status {
+            ) -> #rt::Status {
                 #body
                 __bt_s
             }
@@ -419,16 +433,17 @@ impl Generator<'_> {
 
     /// The statements of node `id`, written out in place.
     fn node_inline(&self, id: usize) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let body = match slot.node {
             Node::Leaf { decl, args, span } => {
                 let decl_info = self.program.leaf(*decl);
-                let method = ident(&decl_info.name.name, self.spans.span(span));
+                let method = checked_ident(&decl_info.name.name, self.spans.span(span));
                 let args = self.args(args);
                 match decl_info.kind {
                     LeafKind::Condition => quote! {
-                        let __bt_s = ::bt_runtime::Status::from_bool(#vl.#method(#(#args),*));
+                        let __bt_s = #rt::Status::from_bool(#vl.#method(#(#args),*));
                     },
                     LeafKind::Action => self.action(id, decl_info, method, &args),
                 }
@@ -481,7 +496,7 @@ impl Generator<'_> {
         let (vl, _) = &self.locals;
         let slot = &self.layout.nodes[id];
         let element = slot.element.expect("action uses are elements");
-        let start = ident(&format!("start_{}", decl.name.name), method.span());
+        let start = checked_ident(&format!("start_{}", decl.name.name), method.span());
         let store = self.store(id);
         let prev = self.prev(id);
         let element_lit = int(element);
@@ -534,6 +549,7 @@ impl Generator<'_> {
         let now = self.now();
         let limit = duration(limit);
         let child = self.node(slot.children[0]);
+        let rt = runtime();
         quote! {
             #now
             let __bt_expired = if !(#running_before) {
@@ -544,7 +560,7 @@ impl Generator<'_> {
             };
             let __bt_s = if __bt_expired {
                 self.__bt_halt(#vl, #vo, #prev);
-                ::bt_runtime::Status::Failure
+                #rt::Status::Failure
             } else {
                 #child
                 __bt_s
@@ -569,6 +585,7 @@ impl Generator<'_> {
             None => quote! { false },
         };
         let child = self.node(slot.children[0]);
+        let rt = runtime();
         quote! {
             #now
             let __bt_wait = if #child_running {
@@ -581,7 +598,7 @@ impl Generator<'_> {
             };
             let __bt_s = if __bt_wait {
                 self.#store = #element;
-                ::bt_runtime::Status::Running
+                #rt::Status::Running
             } else {
                 #child
                 __bt_s
@@ -591,11 +608,12 @@ impl Generator<'_> {
 
     /// Records element `id` as its region's Running element when `__bt_s` is Running.
     fn store(&self, id: usize) -> TokenStream {
+        let rt = runtime();
         let slot = &self.layout.nodes[id];
         let field = internal("__bt_r", slot.region);
         let element = int(slot.element.expect("only elements are stored"));
         quote! {
-            if __bt_s == ::bt_runtime::Status::Running {
+            if __bt_s == #rt::Status::Running {
                 self.#field = #element;
             }
         }
@@ -686,6 +704,8 @@ impl Generator<'_> {
     /// `parallel(M)`; with `memory`, `parallel*(M)`, whose children that finished keep
     /// their result in `__bt_m` and are not ticked again while the parallel runs.
     fn parallel(&self, id: usize, memory: bool, threshold: usize) -> TokenStream {
+        let rt = runtime();
+        let count = primitive("usize");
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let element = slot.element.expect("parallel nodes are elements");
@@ -720,7 +740,7 @@ impl Generator<'_> {
                             ::core::option::Option::Some(__bt_s) => __bt_s,
                             ::core::option::Option::None => {
                                 #code
-                                if __bt_s != ::bt_runtime::Status::Running {
+                                if __bt_s != #rt::Status::Running {
                                     self.#results[#i] = ::core::option::Option::Some(__bt_s);
                                 }
                                 __bt_s
@@ -732,9 +752,9 @@ impl Generator<'_> {
             body.extend(quote! {
                 #code
                 match __bt_s {
-                    ::bt_runtime::Status::Success => __bt_ok += 1,
-                    ::bt_runtime::Status::Failure => __bt_ko += 1,
-                    ::bt_runtime::Status::Running => {}
+                    #rt::Status::Success => __bt_ok += 1,
+                    #rt::Status::Failure => __bt_ko += 1,
+                    #rt::Status::Running => {}
                 }
             });
         }
@@ -750,24 +770,25 @@ impl Generator<'_> {
         // A block, so that a nested parallel's counts do not shadow these.
         quote! {
             let __bt_s = {
-                let mut __bt_ok: usize = 0;
-                let mut __bt_ko: usize = 0;
+                let mut __bt_ok: #count = 0;
+                let mut __bt_ko: #count = 0;
                 #body
                 if __bt_ok >= #needed {
                     #halt
-                    ::bt_runtime::Status::Success
+                    #rt::Status::Success
                 } else if __bt_ko > #tolerated {
                     #halt
-                    ::bt_runtime::Status::Failure
+                    #rt::Status::Failure
                 } else {
                     self.#store = #element;
-                    ::bt_runtime::Status::Running
+                    #rt::Status::Running
                 }
             };
         }
     }
 
     fn decorator(&self, id: usize, kind: Decorator) -> TokenStream {
+        let rt = runtime();
         let slot = &self.layout.nodes[id];
         let child = || self.node(slot.children[0]);
         let (counted, again, n) = match kind {
@@ -778,9 +799,9 @@ impl Generator<'_> {
                 return quote! {
                     #child
                     let __bt_s = match __bt_s {
-                        ::bt_runtime::Status::Success => ::bt_runtime::Status::Failure,
-                        ::bt_runtime::Status::Failure => ::bt_runtime::Status::Success,
-                        ::bt_runtime::Status::Running => ::bt_runtime::Status::Running,
+                        #rt::Status::Success => #rt::Status::Failure,
+                        #rt::Status::Failure => #rt::Status::Success,
+                        #rt::Status::Running => #rt::Status::Running,
                     };
                 };
             }
@@ -794,7 +815,7 @@ impl Generator<'_> {
                 return quote! {
                     #child
                     let __bt_s = match __bt_s {
-                        ::bt_runtime::Status::Running => ::bt_runtime::Status::Running,
+                        #rt::Status::Running => #rt::Status::Running,
                         _ => #to,
                     };
                 };
@@ -819,7 +840,7 @@ impl Generator<'_> {
                 self.#counter += 1;
                 if self.#counter < #n {
                     self.#store = #element;
-                    ::bt_runtime::Status::Running
+                    #rt::Status::Running
                 } else {
                     #again
                 }
@@ -833,9 +854,10 @@ impl Generator<'_> {
     fn halt_fn(
         &self,
         bound: &TokenStream,
-        id_ty: &proc_macro2::Ident,
+        id_ty: &TokenStream,
         (gl, go): (&proc_macro2::Ident, &proc_macro2::Ident),
     ) -> TokenStream {
+        let rt = runtime();
         let (vl, vo) = &self.locals;
         let arms: Vec<TokenStream> = self
             .layout
@@ -850,8 +872,10 @@ impl Generator<'_> {
                         if decl.kind == LeafKind::Condition {
                             return None;
                         }
-                        let halt =
-                            ident(&format!("halt_{}", decl.name.name), self.spans.span(span));
+                        let halt = checked_ident(
+                            &format!("halt_{}", decl.name.name),
+                            self.spans.span(span),
+                        );
                         let mut args = self.args(args);
                         if let Some(ty) = &decl.state {
                             // A use is halted only while Running, so after its start.
@@ -910,7 +934,7 @@ impl Generator<'_> {
         };
         quote! {
             /// Halts element `__bt_id`, the Running one of its region.
-            fn __bt_halt<#gl: #bound, #go: ::bt_runtime::Observer>(
+            fn __bt_halt<#gl: #bound, #go: #rt::Observer>(
                 &mut self,
                 #vl: &mut #gl,
                 #vo: &mut #go,

@@ -28,19 +28,27 @@ pub struct TickRecord {
 
 impl TickRecord {
     /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"halted":[],"started":["approach_object"]}`.
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"]}`:
+    /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
         let ticked: Vec<&str> = self.ticked.iter().map(|(text, _)| text.as_str()).collect();
+        let letters: Vec<String> = self
+            .ticked
+            .iter()
+            .map(|(_, s)| s.letter().to_string())
+            .collect();
+        let statuses: Vec<&str> = letters.iter().map(String::as_str).collect();
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
         let started: Vec<&str> = self.started.iter().map(String::as_str).collect();
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"halted":{},"started":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{},"started":{}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
+            list(&statuses),
             list(&halted),
             list(&started)
         )
@@ -375,10 +383,17 @@ pub fn run_script(
     script: &Script,
     ticks: Ticks,
 ) -> Result<Vec<TickRecord>, Vec<ScriptError>> {
-    let Some(index) = program.trees.iter().position(|t| t.name.name == tree) else {
-        let mut message = format!("there is no tree `{tree}`");
-        if let Some(close) = did_you_mean(tree, program.trees.iter().map(|t| t.name.name.as_str()))
-        {
+    let Some(index) = program
+        .source_trees()
+        .find(|(_, t)| t.name.name == tree && !t.is_template())
+        .map(|(index, _)| index)
+    else {
+        let mut message = match program.tree(tree) {
+            Some(_) => format!("the tree `{tree}` has parameters: run a tree that uses it"),
+            None => format!("there is no tree `{tree}`"),
+        };
+        let names = program.source_trees().map(|(_, t)| t.name.name.as_str());
+        if let Some(close) = did_you_mean(tree, names).filter(|_| program.tree(tree).is_none()) {
             message.push_str(&format!("; did you mean `{close}`?"));
         }
         return Err(vec![ScriptError::new(
