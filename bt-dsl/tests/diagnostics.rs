@@ -1,7 +1,7 @@
 //! Every fixture in `tests/fixtures/diagnostics`, rendered as a user sees it
 //! (colour-free), one snapshot per fixture; and every diagnostic code has a fixture.
 //!
-//! A fixture is a `.bt` source, compiled, or a BehaviorTree.CPP `.xml` document,
+//! A fixture is a `.bt` source, compiled with its properties proved, or a BehaviorTree.CPP `.xml` document,
 //! imported; a `.bt` fixture whose name has `-export-` in it is exported too, and
 //! shows the warnings of `btc export`. Its first line names the codes it must produce: `// expect: E0101`,
 //! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
@@ -71,7 +71,7 @@ fn fixtures_render_as_in_their_snapshots() {
         let diagnostics = if is_xml(&path) {
             bt_dsl::xml::import(&source, "Leaves").diagnostics
         } else {
-            let mut compilation = bt_dsl::compile(&source);
+            let mut compilation = bt_dsl::compile_and_prove(&source);
             if name.contains("-export-")
                 && let Some(program) = &compilation.program
             {

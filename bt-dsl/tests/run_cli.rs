@@ -39,13 +39,13 @@ fn json_output_of_the_worked_example() {
     ]);
     assert_eq!((code, stderr.as_str()), (0, ""));
     let expected = [
-        r#"{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"]}"#,
-        r#"{"tick":2,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"statuses":["F","S","F","R"],"halted":[],"started":["pick_object"]}"#,
-        r#"{"tick":3,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[],"started":[]}"#,
-        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"started":["approach_object"]}"#,
-        r#"{"tick":5,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"statuses":["F","S","F","R"],"halted":[],"started":["pick_object"]}"#,
-        r#"{"tick":6,"status":"R","ticked":["object_close","object_picked","pick_object","object_placed","place_object"],"statuses":["S","F","S","F","R"],"halted":[],"started":["place_object"]}"#,
-        r#"{"tick":7,"status":"S","ticked":["object_close","object_picked","object_placed","place_object"],"statuses":["S","S","F","S"],"halted":[],"started":[]}"#,
+        r#"{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"],"nodes":"RRFR------"}"#,
+        r#"{"tick":2,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"statuses":["F","S","F","R"],"halted":[],"started":["pick_object"],"nodes":"RSFSRFR---"}"#,
+        r#"{"tick":3,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[],"started":[],"nodes":"RSS-RFR---"}"#,
+        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"started":["approach_object"],"nodes":"RRFR--H---"}"#,
+        r#"{"tick":5,"status":"R","ticked":["object_close","approach_object","object_picked","pick_object"],"statuses":["F","S","F","R"],"halted":[],"started":["pick_object"],"nodes":"RSFSRFR---"}"#,
+        r#"{"tick":6,"status":"R","ticked":["object_close","object_picked","pick_object","object_placed","place_object"],"statuses":["S","F","S","F","R"],"halted":[],"started":["place_object"],"nodes":"RSS-SFSRFR"}"#,
+        r#"{"tick":7,"status":"S","ticked":["object_close","object_picked","object_placed","place_object"],"statuses":["S","S","F","S"],"halted":[],"started":[],"nodes":"SSS-SS-SFS"}"#,
     ];
     assert_eq!(stdout.lines().collect::<Vec<_>>(), expected);
 }
@@ -66,8 +66,8 @@ fn leaves_with_arguments_are_keyed_and_printed_with_them() {
     assert_eq!(
         stdout.lines().collect::<Vec<_>>(),
         [
-            r#"{"tick":1,"status":"R","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"statuses":["F","R"],"halted":[],"started":["grasp(Hand::Right)","grasp(Hand::Left)"]}"#,
-            r#"{"tick":2,"status":"S","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"statuses":["F","S"],"halted":[],"started":["grasp(Hand::Right)"]}"#,
+            r#"{"tick":1,"status":"R","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"statuses":["F","R"],"halted":[],"started":["grasp(Hand::Right)","grasp(Hand::Left)"],"nodes":"RFR-"}"#,
+            r#"{"tick":2,"status":"S","ticked":["grasp(Hand::Right)","grasp(Hand::Left)"],"statuses":["F","S"],"halted":[],"started":["grasp(Hand::Right)"],"nodes":"SFS-"}"#,
         ]
     );
 }
@@ -114,7 +114,7 @@ fn several_trees_need_a_choice() {
     assert_eq!((code, stdout.as_str()), (2, ""));
     assert_eq!(
         stderr,
-        "error: tests/fixtures/run/pick_and_place.bt has 2 trees (PickAndPlace, Grasp): pick one with --tree NAME\n"
+        "error: tests/fixtures/run/pick_and_place.bt: 2 trees are used by no other tree (PickAndPlace, Grasp): pick one with --tree NAME, or make it the only `pub` one\n"
     );
 }
 
@@ -130,7 +130,7 @@ fn an_unknown_tree_gets_a_suggestion() {
     assert_eq!(code, 2);
     assert_eq!(
         stderr,
-        "error: tests/fixtures/run/pick_and_place.bt has no tree `PickAndPlac`; did you mean `PickAndPlace`?\n"
+        "error: tests/fixtures/run/pick_and_place.bt: there is no tree `PickAndPlac`; did you mean `PickAndPlace`?\n"
     );
     let (code, _, stderr) = btc_run(&[
         PICK,
@@ -142,7 +142,7 @@ fn an_unknown_tree_gets_a_suggestion() {
     assert_eq!(code, 2);
     assert_eq!(
         stderr,
-        "error: tests/fixtures/run/pick_and_place.bt has no tree `Zzz`; its trees: PickAndPlace, Grasp\n"
+        "error: tests/fixtures/run/pick_and_place.bt: there is no tree `Zzz`; the trees are: PickAndPlace, Grasp\n"
     );
 }
 

@@ -45,13 +45,16 @@ fn same(a: &'static TreeInfo, b: &'static TreeInfo) -> bool {
 }
 
 /// Writes one JSON object per tick, one per line:
-/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[]}`.
+/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"nodes":"RRFR------"}`.
 ///
 /// `ticked` lists the leaves in the order they returned, by their [`NodeInfo::name`]
 /// (arguments included); `statuses` what each of them returned (`S`, `F`, `R`), at the
-/// same index; `halted` the leaves whose halt hook was called. This is the
-/// format of `btc run --json`. Halts observed between ticks (by `halt_with`) are
-/// written with the next tick.
+/// same index; `halted` the leaves whose halt hook was called. `nodes` has one
+/// character per node of the root tree's [`TreeInfo`], by id: what the node returned in
+/// the tick (`S`, `F`, `R`; the last time, if it was ticked more than once), `H` for a
+/// leaf halted after it last returned, `-` for a node not ticked. This is the format of
+/// `btc run --json`. Halts observed between ticks (by `halt_with`) are written with the
+/// next tick.
 #[derive(Debug)]
 pub struct JsonLinesTrace<W: Write> {
     out: W,
@@ -59,6 +62,8 @@ pub struct JsonLinesTrace<W: Write> {
     /// The leaves ticked this tick and what each returned.
     ticked: Vec<(&'static str, Status)>,
     halted: Vec<&'static str>,
+    /// Every node ticked (with its status letter) or halted (`H`) since the last record.
+    events: Vec<(&'static TreeInfo, u16, u8)>,
 }
 
 impl<W: Write> JsonLinesTrace<W> {
@@ -69,12 +74,35 @@ impl<W: Write> JsonLinesTrace<W> {
             tick: 0,
             ticked: Vec::new(),
             halted: Vec::new(),
+            events: Vec::new(),
         }
     }
 
     /// The writer back.
     pub fn into_inner(self) -> W {
         self.out
+    }
+
+    /// The `nodes` field: the root tree is the one whose node 0 returned last (a
+    /// subtree's root returns before the use that ticked it).
+    fn nodes(&self) -> std::string::String {
+        let Some(&(root, _, _)) = self
+            .events
+            .iter()
+            .rev()
+            .find(|(_, id, c)| *id == 0 && *c != b'H')
+        else {
+            return std::string::String::new();
+        };
+        let mut marks = std::vec![b'-'; root.nodes.len()];
+        for &(tree, id, mark) in &self.events {
+            if same(tree, root)
+                && let Some(slot) = marks.get_mut(usize::from(id))
+            {
+                *slot = mark;
+            }
+        }
+        marks.into_iter().map(char::from).collect()
     }
 }
 
@@ -83,11 +111,13 @@ impl<W: Write> Observer for JsonLinesTrace<W> {
         if let Some(info) = node(tree, id).filter(|info| is_leaf(info)) {
             self.ticked.push((info.name, status));
         }
+        self.events.push((tree, id, status.letter() as u8));
     }
 
     fn on_halt(&mut self, tree: &'static TreeInfo, id: u16) {
         self.halted
             .push(node(tree, id).map_or("?", |info| info.name));
+        self.events.push((tree, id, b'H'));
     }
 }
 
@@ -117,9 +147,12 @@ impl<W: Write> TickTrace for JsonLinesTrace<W> {
         line.push(']');
         line.push_str(",\"halted\":");
         json_list(&mut line, &self.halted);
-        line.push_str("}\n");
+        line.push_str(",\"nodes\":\"");
+        line.push_str(&self.nodes());
+        line.push_str("\"}\n");
         self.ticked.clear();
         self.halted.clear();
+        self.events.clear();
         self.out.write_all(line.as_bytes())
     }
 }
@@ -375,11 +408,11 @@ mod tests {
         assert_eq!(
             text,
             concat!(
-                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[]}"#,
+                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[],"nodes":"RSS-RFR"}"#,
                 "\n",
-                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"]}"#,
+                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"nodes":"RRFR--H"}"#,
                 "\n",
-                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"statuses":["S"],"halted":[]}"#,
+                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"statuses":["S"],"halted":[],"nodes":"SS"}"#,
                 "\n",
             )
         );

@@ -2,12 +2,13 @@
 
 use std::collections::HashMap;
 
-use super::script::{Times, canonical};
+use super::script::Times;
+use super::uses::{canonical, leaf_uses};
 use super::{
-    Interpreter, LeafCall, Leaves, Script, ScriptError, ScriptErrorKind, Status, call_text,
+    Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
 };
 use crate::ast::LeafKind;
-use crate::ir::{Node, Program};
+use crate::ir::Program;
 use crate::names::did_you_mean;
 
 /// What happened during one tick of a scripted run.
@@ -24,11 +25,14 @@ pub struct TickRecord {
     /// The action uses that started, in order, by call text: their start hook was
     /// called right before their tick.
     pub started: Vec<String>,
+    /// Every node's status in the tick, by node id, as [`NodeStatuses`] records it;
+    /// `None` when the run did not observe the nodes.
+    pub nodes: Option<String>,
 }
 
 impl TickRecord {
-    /// The record as one line of JSON:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"]}`:
+    /// The record as one line of JSON, `"nodes"` last and only when recorded:
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"],"nodes":"RRFR------"}`:
     /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
@@ -43,8 +47,13 @@ impl TickRecord {
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
         let started: Vec<&str> = self.started.iter().map(String::as_str).collect();
+        let nodes = match &self.nodes {
+            // Only `S`, `F`, `R`, `H` and `-`: nothing to escape.
+            Some(nodes) => format!(r#","nodes":"{nodes}""#),
+            None => String::new(),
+        };
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{},"started":{}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{},"started":{}{nodes}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
@@ -312,6 +321,7 @@ impl ScriptedLeaves {
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
             started: std::mem::take(&mut self.started),
+            nodes: None,
         }
     }
 
@@ -404,55 +414,18 @@ pub fn run_script(
     };
     let mut leaves = ScriptedLeaves::new(program, index, script)?;
     let mut interpreter = Interpreter::new(program, index);
+    let mut nodes = NodeStatuses::new(program, index);
     let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
-        let status = interpreter.tick(&mut leaves);
-        records.push(leaves.take_record(tick, status));
+        let status = interpreter.tick_with(&mut leaves, &mut nodes);
+        let mut record = leaves.take_record(tick, status);
+        record.nodes = Some(nodes.take());
+        records.push(record);
         if ticks.stops_after(status) {
             break;
         }
     }
     Ok(records)
-}
-
-/// Every leaf use of tree `tree`, through its subtrees, once per distinct call text, in
-/// the order of first use: the declaration and the call text.
-pub(super) fn leaf_uses(program: &Program, tree: usize) -> Vec<(usize, String)> {
-    fn walk(
-        program: &Program,
-        node: &Node,
-        seen_trees: &mut Vec<usize>,
-        out: &mut Vec<(usize, String)>,
-    ) {
-        match node {
-            Node::Leaf { decl, args, .. } => {
-                let text = call_text(&program.leaf(*decl).name.name, args);
-                if !out.iter().any(|(_, seen)| *seen == text) {
-                    out.push((*decl, text));
-                }
-            }
-            // Each tree is walked once: every use of it has the same leaf uses, and a
-            // hand-built program with a cycle still terminates.
-            Node::Subtree { tree, .. } => {
-                if !seen_trees.contains(tree) {
-                    seen_trees.push(*tree);
-                    walk(program, &program.trees[*tree].root, seen_trees, out);
-                }
-            }
-            _ => node
-                .children()
-                .iter()
-                .for_each(|child| walk(program, child, seen_trees, out)),
-        }
-    }
-    let mut out = Vec::new();
-    walk(
-        program,
-        &program.trees[tree].root,
-        &mut vec![tree],
-        &mut out,
-    );
-    out
 }
 
 fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {

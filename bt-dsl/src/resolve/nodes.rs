@@ -30,6 +30,11 @@ impl Scope<'_> {
             .find(|(_, decl)| decl.name.name == name)
     }
 
+    /// The index of the leaf called `name`.
+    pub fn leaf_index(&self, name: &str) -> Option<usize> {
+        self.leaf(name).map(|(index, _)| index)
+    }
+
     /// Inside a tree with parameters, a one-segment path in lower case that names no
     /// parameter is a misspelt parameter: Rust constants and variants are capitalised,
     /// and without this rustc would report a missing value deep in the generated code.
@@ -387,7 +392,9 @@ impl Scope<'_> {
         None
     }
 
-    fn use_(
+    /// Resolves a use: a leaf use with its arguments checked, or a subtree use; `None`
+    /// when it cannot be (already reported).
+    pub fn use_(
         &self,
         use_: &ast::Use,
         span: ast::Span,
