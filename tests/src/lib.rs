@@ -2,6 +2,7 @@
 
 pub mod alloc;
 pub mod diff;
+pub mod fsm_table;
 pub mod random_trees;
 pub mod scale;
 
