@@ -133,7 +133,16 @@ fn both_writers_write_the_same_lines() {
         bt_dsl::interpret::Ticks::Exactly(TICKS),
     )
     .unwrap();
-    let interpreted: String = records.iter().map(|r| r.to_json() + "\n").collect();
+    // The runtime's observers see no start events, so its trace has no `"started"`:
+    // the records are compared without it.
+    let interpreted: String = records
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r.started.clear();
+            r.to_json().replace(r#","started":[]"#, "") + "\n"
+        })
+        .collect();
 
     assert_eq!(generated, interpreted);
     // The trace is not trivial: halts, nodes not ticked, every status, a subtree use.
