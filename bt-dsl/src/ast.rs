@@ -71,6 +71,8 @@ pub struct LeavesBlock {
     pub name: Ident,
     /// The declarations, in source order.
     pub decls: Vec<LeafDecl>,
+    /// The `clock name` declarations, in source order: at most one when well formed.
+    pub clocks: Vec<ClockDecl>,
     /// The whole block.
     pub span: Span,
 }
@@ -93,9 +95,20 @@ pub struct LeafDecl {
     pub name: Ident,
     /// The typed parameters.
     pub params: Vec<Param>,
+    /// The type after `state`, for an action whose every use keeps a value of it.
+    pub state: Option<TypeText>,
     /// The conditions an action's success makes true or false (`ensures at(p)`).
     pub ensures: Vec<Literal>,
     /// The whole declaration.
+    pub span: Span,
+}
+
+/// `clock name`: the method that timing nodes read the time from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClockDecl {
+    /// The method's name.
+    pub name: Ident,
+    /// The whole declaration, `clock` included.
     pub span: Span,
 }
 
@@ -187,6 +200,10 @@ pub enum DecoratorKind {
     Retry,
     /// `repeat(n)`
     Repeat,
+    /// `timeout(D)`
+    Timeout,
+    /// `delay(D)`
+    Delay,
 }
 
 impl DecoratorKind {
@@ -198,6 +215,8 @@ impl DecoratorKind {
             DecoratorKind::ForceFailure => "force_failure",
             DecoratorKind::Retry => "retry",
             DecoratorKind::Repeat => "repeat",
+            DecoratorKind::Timeout => "timeout",
+            DecoratorKind::Delay => "delay",
         }
     }
 
@@ -209,6 +228,8 @@ impl DecoratorKind {
             "force_failure" => DecoratorKind::ForceFailure,
             "retry" => DecoratorKind::Retry,
             "repeat" => DecoratorKind::Repeat,
+            "timeout" => DecoratorKind::Timeout,
+            "delay" => DecoratorKind::Delay,
             _ => return None,
         })
     }

@@ -92,6 +92,14 @@ codes! {
     TreeTooLarge = "E0120", Error, "tree too large once its subtrees are in place";
     /// A tree with more nodes of its own than the runtime's `u16` node ids can number.
     TooManyNodes = "E0130", Error, "tree has more nodes than node ids";
+    /// A `timeout` or `delay` in a source whose leaves block declares no `clock`.
+    MissingClock = "E0140", Error, "timing node without a clock";
+    /// A duration that is not a literal such as `250ms`, is negative, or is too large.
+    BadDuration = "E0141", Error, "invalid duration";
+    /// A second `clock` in a leaves block.
+    SecondClock = "E0142", Error, "more than one clock";
+    /// `state Type` on a condition, which is never Running and so never starts.
+    ConditionState = "E0143", Error, "state on a condition";
     /// A condition is needed (a literal of `requires` or `ensures`) and the name is an action.
     NotACondition = "E0160", Error, "not a condition";
     /// A property names a tree where it needs a leaf.

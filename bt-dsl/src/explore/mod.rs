@@ -74,6 +74,14 @@ pub enum ExploreError {
         /// The limit that was reached.
         limit: usize,
     },
+    /// A node the explorer has no transfer function for yet (`timeout`, `delay`,
+    /// `parallel*`): exploring it as something else would give wrong counts.
+    Unsupported {
+        /// The tree explored.
+        tree: String,
+        /// The node, as written: `timeout(2s)`, `parallel*(2)`.
+        node: String,
+    },
     /// More condition uses than convergence enumerates worlds for, or more literals
     /// than `requires` follows.
     TooManyConditions {
@@ -102,6 +110,10 @@ impl fmt::Display for ExploreError {
                 f,
                 "a node of tree `{tree}` has more than {limit} distinct outcomes from one state: \
                  the exploration stopped there"
+            ),
+            ExploreError::Unsupported { tree, node } => write!(
+                f,
+                "tree `{tree}` has a `{node}`, which the explorer cannot explore yet"
             ),
             ExploreError::TooManyConditions { tree, limit } => write!(
                 f,

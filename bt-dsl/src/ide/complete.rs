@@ -282,7 +282,7 @@ mod tests {
     #[test]
     fn in_the_leaves_block_declaration_keywords() {
         let here = labels(SOURCE, after("speed: f32)\n    "));
-        assert_eq!(here, ["condition", "action"]);
+        assert_eq!(here, ["condition", "action", "clock"]);
         assert!(labels(SOURCE, after("condition ")).is_empty(), "a new name");
         assert!(labels(SOURCE, after("hand: ")).is_empty(), "a type");
     }

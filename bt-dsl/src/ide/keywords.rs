@@ -117,6 +117,30 @@ pub const KEYWORDS: &[Keyword] = &[
         summary: "`repeat(n)`: one run per tick; Success after the n-th success, Failure when the child fails.",
         snippet: "repeat(${1:2}) $0",
     },
+    Keyword {
+        word: "parallel*",
+        place: Place::Node,
+        summary: "`parallel*(M)`: as `parallel(M)`, but a child that finished is not ticked again until the parallel finishes or is halted.",
+        snippet: "parallel*(${1:1}) {\n\t$0\n}",
+    },
+    Keyword {
+        word: "timeout",
+        place: Place::Node,
+        summary: "`timeout(D)`: the deadline is set at a start; a resume past it halts the child and fails without ticking it.",
+        snippet: "timeout(${1:2s}) $0",
+    },
+    Keyword {
+        word: "delay",
+        place: Place::Node,
+        summary: "`delay(D)`: Running for D from a start without ticking the child, then ticks the child until it finishes.",
+        snippet: "delay(${1:500ms}) $0",
+    },
+    Keyword {
+        word: "clock",
+        place: Place::Declaration,
+        summary: "`clock now`: the method returning the time as a `Duration` that `timeout` and `delay` read, at most once per tick.",
+        snippet: "clock ${1:now}",
+    },
 ];
 
 /// The keyword written `word`, if it is one.

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use super::script::Entry;
+use super::script::{Entry, Times};
 use super::uses::{canonical, leaf_uses};
 use super::{
     Interpreter, LeafCall, Leaves, NodeStatuses, Script, ScriptError, ScriptErrorKind, Status,
@@ -22,6 +22,9 @@ pub struct TickRecord {
     pub ticked: Vec<(String, Status)>,
     /// The leaves halted, in order, by call text.
     pub halted: Vec<String>,
+    /// The action uses that started, in order, by call text: their start hook was
+    /// called right before their tick.
+    pub started: Vec<String>,
     /// Every node's status in the tick, by node id, as [`NodeStatuses`] records it;
     /// `None` when the run did not observe the nodes.
     pub nodes: Option<String>,
@@ -29,7 +32,7 @@ pub struct TickRecord {
 
 impl TickRecord {
     /// The record as one line of JSON, `"nodes"` last and only when recorded:
-    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"nodes":"RRFR------"}`:
+    /// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"],"nodes":"RRFR------"}`:
     /// `statuses` holds what each leaf of `ticked` returned, at the same index.
     pub fn to_json(&self) -> String {
         // Written by hand: `serde_json::json!` would sort the keys.
@@ -43,18 +46,20 @@ impl TickRecord {
         let list =
             |items: &[&str]| serde_json::to_string(items).unwrap_or_else(|_| "[]".to_owned());
         let halted: Vec<&str> = self.halted.iter().map(String::as_str).collect();
+        let started: Vec<&str> = self.started.iter().map(String::as_str).collect();
         let nodes = match &self.nodes {
             // Only `S`, `F`, `R`, `H` and `-`: nothing to escape.
             Some(nodes) => format!(r#","nodes":"{nodes}""#),
             None => String::new(),
         };
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{}{nodes}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{},"started":{}{nodes}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
             list(&statuses),
-            list(&halted)
+            list(&halted),
+            list(&started)
         )
     }
 }
@@ -109,6 +114,11 @@ pub struct ScriptedLeaves {
     uses: HashMap<String, usize>,
     ticked: Vec<(String, Status)>,
     halted: Vec<String>,
+    started: Vec<String>,
+    /// The clock's times, when the tree reads the clock.
+    clock: Option<Times>,
+    /// How many ticks have been recorded: the clock gives the time of the next one.
+    ticks_done: usize,
 }
 
 impl ScriptedLeaves {
@@ -144,10 +154,65 @@ impl ScriptedLeaves {
     ) -> Result<Self, Vec<ScriptError>> {
         let uses = leaf_uses(program, tree);
         let tree_name = &program.trees[tree].name.name;
+        let clock_name = program
+            .leaves
+            .as_ref()
+            .and_then(|leaves| leaves.clock.as_ref())
+            .map(|clock| clock.name.as_str());
+        let reads_clock = program.reads_clock(tree);
+        let mut clock = None;
 
         for entry in &script.entries {
             if entry.is_default() {
                 continue;
+            }
+            let is_clock = clock_name == Some(entry.name.as_str()) && !entry.has_args();
+            match (&entry.times, is_clock) {
+                (Some(times), true) if reads_clock => {
+                    clock = Some(times.clone());
+                    continue;
+                }
+                (Some(_), true) => {
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::BadClock,
+                        format!(
+                            "tree `{tree_name}` has no `timeout` or `delay`, so it never reads the clock `{}`",
+                            entry.name
+                        ),
+                        entry.at,
+                    ));
+                    continue;
+                }
+                (Some(_), false) => {
+                    let message = match clock_name {
+                        Some(clock) => format!(
+                            "`{}` is given durations, but only the clock `{clock}` takes them: give a leaf S, F or R",
+                            entry.key.trim()
+                        ),
+                        None => format!(
+                            "`{}` is given durations, but the leaves declare no clock: give a leaf S, F or R",
+                            entry.key.trim()
+                        ),
+                    };
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::BadClock,
+                        message,
+                        entry.at,
+                    ));
+                    continue;
+                }
+                (None, true) => {
+                    errors.push(ScriptError::new(
+                        ScriptErrorKind::BadClock,
+                        format!(
+                            "`{}` is the clock: give it a step such as \"100ms\" or a list of times such as [\"0s\", \"0.5s\"]",
+                            entry.name
+                        ),
+                        entry.at,
+                    ));
+                    continue;
+                }
+                (None, false) => {}
             }
             let Some(&(decl, _)) = uses
                 .iter()
@@ -271,6 +336,19 @@ impl ScriptedLeaves {
             ));
         }
 
+        let clock_keyed = script
+            .entries
+            .iter()
+            .any(|entry| clock_name == Some(entry.name.as_str()));
+        if let (true, false, Some(name)) = (reads_clock, clock_keyed, clock_name) {
+            errors.push(ScriptError::new(
+                ScriptErrorKind::MissingClock,
+                format!(
+                    "tree `{tree_name}` has timing nodes, and the script gives no times for the clock `{name}`: add `\"{name}\": \"100ms\"` or a list of times"
+                ),
+                None,
+            ));
+        }
         if !errors.is_empty() {
             return Err(errors);
         }
@@ -284,16 +362,26 @@ impl ScriptedLeaves {
             uses: covered,
             ticked: Vec::new(),
             halted: Vec::new(),
+            started: Vec::new(),
+            clock,
+            ticks_done: 0,
         })
     }
 
     /// The record of the tick just run: what was ticked and halted since the last call.
+    ///
+    /// `tick` is the tick's number, from 1; the clock then gives the time of tick
+    /// `tick + 1`. A record of a halt between ticks has number 0, which moves no clock.
     pub fn take_record(&mut self, tick: usize, status: Status) -> TickRecord {
+        if tick > 0 {
+            self.ticks_done = tick;
+        }
         TickRecord {
             tick,
             status,
             ticked: std::mem::take(&mut self.ticked),
             halted: std::mem::take(&mut self.halted),
+            started: std::mem::take(&mut self.started),
             nodes: None,
         }
     }
@@ -329,6 +417,18 @@ impl Leaves for ScriptedLeaves {
 
     fn halt(&mut self, leaf: LeafCall<'_>) {
         self.halted.push(leaf.text());
+    }
+
+    fn start(&mut self, leaf: LeafCall<'_>) {
+        self.started.push(leaf.text());
+    }
+
+    fn now(&mut self) -> std::time::Duration {
+        self.clock
+            .as_ref()
+            .map_or(std::time::Duration::ZERO, |times| {
+                times.at(self.ticks_done + 1)
+            })
     }
 }
 

@@ -36,6 +36,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
                 kind,
                 name: ident(name),
                 params,
+                state: None,
                 ensures: Vec::new(),
                 span: 0..0,
             }
@@ -46,6 +47,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
             vis: None,
             name: ident("Robot"),
             decls,
+            clock: None,
         }),
         trees: trees
             .into_iter()
@@ -117,6 +119,7 @@ fn fb_mem(children: Vec<Node>) -> Node {
 
 fn par(threshold: usize, children: Vec<Node>) -> Node {
     Node::Parallel {
+        memory: false,
         threshold,
         children,
         span: 0..0,
@@ -215,7 +218,7 @@ fn worked_example_of_the_reference() {
     );
     assert_eq!(
         records[3].to_json(),
-        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"nodes":"RRFR--H---"}"#
+        r#"{"tick":4,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"started":["approach_object"],"nodes":"RRFR--H---"}"#
     );
 }
 

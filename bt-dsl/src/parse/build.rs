@@ -95,15 +95,28 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let keyword = self.span(&inner.next().expect("kw_leaves"));
         let name = self.ident(inner.next().expect("ident"));
-        let decls = inner
-            .filter(|p| p.as_rule() == Rule::leaf_decl)
-            .map(|p| self.leaf_decl(p))
-            .collect();
+        let mut decls = Vec::new();
+        let mut clocks = Vec::new();
+        for part in inner {
+            match part.as_rule() {
+                Rule::leaf_decl => decls.push(self.leaf_decl(part)),
+                Rule::clock_decl => {
+                    let span = self.span(&part);
+                    let name = part.into_inner().nth(1).expect("ident");
+                    clocks.push(ClockDecl {
+                        name: self.ident(name),
+                        span,
+                    });
+                }
+                _ => {}
+            }
+        }
         LeavesBlock {
             vis,
             keyword,
             name,
             decls,
+            clocks,
             span,
         }
     }
@@ -117,6 +130,7 @@ impl Builder<'_> {
         };
         let name = self.ident(inner.next().expect("ident"));
         let mut params = Vec::new();
+        let mut state = None;
         let mut ensures = Vec::new();
         for part in inner {
             match part.as_rule() {
@@ -127,6 +141,10 @@ impl Builder<'_> {
                         .map(|p| self.param(p))
                         .collect();
                 }
+                Rule::leaf_state => {
+                    let ty = part.into_inner().nth(1).expect("type");
+                    state = Some(self.type_text(ty));
+                }
                 Rule::ensures => ensures = self.literals(part),
                 _ => {}
             }
@@ -135,6 +153,7 @@ impl Builder<'_> {
             kind,
             name,
             params,
+            state,
             ensures,
             span,
         }
@@ -221,6 +240,15 @@ impl Builder<'_> {
         let mut inner = pair.into_inner();
         let name = self.ident(inner.next().expect("ident"));
         let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
+        Param {
+            name,
+            ty: self.type_text(ty),
+            span,
+        }
+    }
+
+    /// A Rust type as text, normalised; `_` when it nests too deeply (reported).
+    fn type_text(&mut self, ty: Pair<'_, Rule>) -> TypeText {
         let ty_span = self.span(&ty);
         let text = if type_depth(&ty) > MAX_TYPE_DEPTH {
             self.diagnostics.push(
@@ -237,13 +265,9 @@ impl Builder<'_> {
         } else {
             normalise_type(&strip_comments(ty.as_str()))
         };
-        Param {
-            name,
-            ty: TypeText {
-                text,
-                span: ty_span,
-            },
-            span,
+        TypeText {
+            text,
+            span: ty_span,
         }
     }
 

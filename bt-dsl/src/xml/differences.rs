@@ -32,24 +32,36 @@ fn visit(node: &Node, program: &Program, trees: &[Option<Statuses>], out: &mut V
     let can_run = |node: &Node| statuses(node, program, trees).running;
     match node {
         Node::Parallel {
+            memory,
             threshold,
             children,
             span,
-        } if children.len() > 1 => out.push(
-            Diagnostic::new(
-                Code::ExportParallel,
-                format!(
-                    "`parallel({threshold})` ticks every child in every tick; \
-                     BehaviorTree.CPP's `Parallel` does not"
+        } if children.len() > 1 => {
+            let written = Node::parallel_text(*memory, *threshold);
+            // `parallel*` agrees on finished children, not on where a tick stops.
+            let (ticks, label) = match memory {
+                false => (
+                    "ticks every child in every tick",
+                    "here every child is ticked, finished ones too",
                 ),
-                span.clone(),
-                "here every child is ticked, finished ones too",
-            )
-            .with_help(
-                "BehaviorTree.CPP's `Parallel` stops at the child that decides its status, \
-                 and does not tick a child that finished again until the parallel completes",
-            ),
-        ),
+                true => (
+                    "ticks every unfinished child in every tick",
+                    "here every unfinished child is ticked, after the deciding one too",
+                ),
+            };
+            out.push(
+                Diagnostic::new(
+                    Code::ExportParallel,
+                    format!("`{written}` {ticks}; BehaviorTree.CPP's `Parallel` does not"),
+                    span.clone(),
+                    label,
+                )
+                .with_help(
+                    "BehaviorTree.CPP's `Parallel` stops at the child that decides its status, \
+                     and does not tick a child that finished again until the parallel completes",
+                ),
+            );
+        }
         Node::Decorator {
             kind: Decorator::Retry(n),
             child,

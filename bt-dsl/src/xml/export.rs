@@ -96,6 +96,8 @@ fn node(out: &mut String, program: &Program, owner: &Tree, node: &Node, depth: u
                 Decorator::ForceFailure => ("ForceFailure", String::new()),
                 Decorator::Retry(n) => ("RetryUntilSuccessful", format!(r#" num_attempts="{n}""#)),
                 Decorator::Repeat(n) => ("Repeat", format!(r#" num_cycles="{n}""#)),
+                Decorator::Timeout(d) => ("Timeout", format!(r#" msec="{}""#, millis(*d))),
+                Decorator::Delay(d) => ("Delay", format!(r#" delay_msec="{}""#, millis(*d))),
             };
             (element, attributes, std::slice::from_ref(&**child))
         }
@@ -146,6 +148,12 @@ fn ports(owner: &Tree, params: &[(Ident, TypeText)], args: &[Arg]) -> String {
         let _ = write!(attributes, r#" {}="{}""#, param.name, escape(&value));
     }
     attributes
+}
+
+/// A duration in BehaviorTree.CPP's whole milliseconds, rounded up: a sub-millisecond
+/// part never makes a timeout or delay shorter than written.
+fn millis(duration: std::time::Duration) -> u128 {
+    duration.as_nanos().div_ceil(1_000_000)
 }
 
 /// An argument as BehaviorTree.CPP reads a port: string and character literals by
