@@ -22,7 +22,7 @@ use std::fmt;
 pub mod layout;
 mod svg;
 
-pub use svg::{svg, xml_escape};
+pub use svg::svg;
 
 use crate::ast::LeafKind;
 use crate::ir::{Node, Program, Tree};

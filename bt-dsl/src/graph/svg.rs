@@ -12,6 +12,7 @@ use std::fmt::Write as _;
 use super::layout::{Item, Layout, layout};
 use super::{Diagram, GraphError, Shape, diagram};
 use crate::ir::Program;
+use crate::xml::escape;
 
 /// Space around the drawing and inside a cluster's frame.
 const MARGIN: f64 = 8.0;
@@ -52,21 +53,6 @@ fn num(value: f64) -> String {
     } else {
         format!("{rounded:.1}")
     }
-}
-
-/// `text` inside XML text or a double-quoted attribute.
-pub fn xml_escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 fn render(diagram: &Diagram<'_>) -> String {
@@ -118,9 +104,9 @@ fn render(diagram: &Diagram<'_>) -> String {
         w = num(width),
         h = num(height),
     );
-    let _ = writeln!(out, "<title>{}</title>", xml_escape(name));
+    let _ = writeln!(out, "<title>{}</title>", escape(name));
     for ((cluster, layout), (left, inner)) in diagram.clusters.iter().zip(&layouts).zip(origins) {
-        let tree = xml_escape(&cluster.tree.name.name);
+        let tree = escape(&cluster.tree.name.name);
         let _ = writeln!(out, r#"<g class="bt-tree" data-tree="{tree}">"#);
         let top = MARGIN;
         if diagram.titled {
@@ -183,7 +169,7 @@ fn node(
         Shape::Condition => "condition",
         Shape::Subtree => "subtree",
     };
-    let label = xml_escape(label);
+    let label = escape(label);
     let (cx, top, w, h) = (dx + placed.x, dy + placed.y, placed.width, placed.height);
     let (left, cy) = (cx - w / 2.0, top + h / 2.0);
     let _ = writeln!(

@@ -187,7 +187,7 @@ pub fn page(program: &Program, tree: usize, source: &str, file: &str, records: &
     TEMPLATE
         .replace(
             "{{TITLE}}",
-            &crate::graph::xml_escape(&format!("{name} — {file}")),
+            &crate::xml::escape(&format!("{name} — {file}")),
         )
         .replace("{{SVG}}", &svg)
         .replace("{{DATA}}", &data)
