@@ -7,6 +7,7 @@
 //! of a node with more than [`CHUNK_CHILDREN`] of them, in chunks (see there).
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -51,6 +52,7 @@ pub(crate) fn tree(
         signature: (bound.clone(), id_ty.clone(), gl.clone(), go.clone()),
         locals: (vl.clone(), vo.clone()),
         methods: RefCell::new(Vec::new()),
+        arg_consts: ArgConsts::new(program, &layout, spans),
     };
 
     let mut fields = Vec::new();
@@ -143,6 +145,7 @@ pub(crate) fn tree(
     let info = tree_info(program, &tree.name.name, &layout, source, spans);
     let doc = struct_doc(tree, source, spans);
     let allow = super::allowed_lints();
+    let arg_consts = &generator.arg_consts.items;
     quote! {
         #[doc = #doc]
         #[derive(::core::fmt::Debug, ::core::clone::Clone)]
@@ -153,6 +156,8 @@ pub(crate) fn tree(
         #allow
         const _: () = {
             static __BT_INFO: #rt::TreeInfo = #info;
+
+            #arg_consts
 
             impl #name {
                 /// The nodes of this tree in depth-first pre-order: what observers are told about.
@@ -337,6 +342,62 @@ fn duration(value: std::time::Duration) -> TokenStream {
     }
 }
 
+/// One typed constant per argument of the leaf uses of a tree: `const __BT_ARG_5_0: Hand
+/// = Hand::Left;`. The tick, start and halt calls of a use name the constant, so rustc
+/// checks the argument once, at its tokens: one mistake, one error. Uses whose argument
+/// is the same text at the same place for the same type (a tree parameter's argument, in
+/// an instance) share one. Each use of a constant is a fresh value, as each evaluation of
+/// the argument was, so parameter types still need neither `Clone` nor `Copy`.
+struct ArgConsts {
+    /// The constant of argument `i` of the use at node `id`, by `(id, i)`.
+    names: HashMap<(usize, usize), proc_macro2::Ident>,
+    /// The constants' items.
+    items: TokenStream,
+}
+
+impl ArgConsts {
+    fn new(program: &Program, layout: &Layout<'_>, spans: &dyn SpanMap) -> Self {
+        let mut names = HashMap::new();
+        // Each constant's name, type, value and the uses it serves, in node order.
+        let mut consts: Vec<(proc_macro2::Ident, TokenStream, TokenStream, Vec<String>)> =
+            Vec::new();
+        let mut shared = HashMap::new();
+        for (id, slot) in layout.nodes.iter().enumerate() {
+            let Node::Leaf { decl, args, .. } = slot.node else {
+                continue;
+            };
+            let decl = program.leaf(*decl);
+            for (i, (arg, (param, ty))) in args.iter().zip(&decl.params).enumerate() {
+                let key = (arg.span.clone(), arg.text.as_str(), ty.text.as_str());
+                let index = *shared.entry(key).or_insert_with(|| {
+                    let value = user_text(&arg.text, &arg.span, spans)
+                        .expect("the parser accepts only literals and paths as arguments");
+                    let ty = user_text(&ty.text, &ty.span, spans)
+                        .expect("resolution rejects parameter types that are not Rust tokens");
+                    let name = internal("__BT_ARG_", format!("{id}_{i}"));
+                    consts.push((name, ty, value, Vec::new()));
+                    consts.len() - 1
+                });
+                let (name, .., uses) = &mut consts[index];
+                uses.push(format!(
+                    "`{}` of `{}` (node {id})",
+                    param.name, decl.name.name
+                ));
+                names.insert((id, i), name.clone());
+            }
+        }
+        let items = consts.iter().map(|(name, ty, value, uses)| {
+            let doc = format!(" {}.", uses.join(", "));
+            quote! {
+                #[doc = #doc]
+                const #name: #ty = #value;
+            }
+        });
+        let items = quote! { #(#items)* };
+        ArgConsts { names, items }
+    }
+}
+
 fn uint(ty: UInt) -> TokenStream {
     primitive(ty.name())
 }
@@ -360,6 +421,8 @@ struct Generator<'a> {
     locals: (proc_macro2::Ident, proc_macro2::Ident),
     /// Methods holding large nodes, split out of `tick_with` (see [`SPLIT_NODES`]).
     methods: RefCell<Vec<TokenStream>>,
+    /// The constants that the leaf calls pass.
+    arg_consts: ArgConsts,
 }
 
 /// A node with more nodes than this below it gets a method of its own. One function per
@@ -490,7 +553,7 @@ impl Generator<'_> {
             Node::Leaf { decl, args, span } => {
                 let decl_info = self.program.leaf(*decl);
                 let method = checked_ident(&decl_info.name.name, self.spans.span(span));
-                let args = self.args(args);
+                let args = self.args(id, args.len());
                 match decl_info.kind {
                     LeafKind::Condition => quote! {
                         let __bt_s = #rt::Status::from_bool(#vl.#method(#(#args),*));
@@ -524,11 +587,13 @@ impl Generator<'_> {
         }
     }
 
-    fn args(&self, args: &[crate::ast::Arg]) -> Vec<TokenStream> {
-        args.iter()
-            .map(|arg| {
-                user_text(&arg.text, &arg.span, self.spans)
-                    .expect("the parser accepts only literals and paths as arguments")
+    /// The arguments of the leaf use `id`, as the names of their constants (see
+    /// [`ArgConsts`]).
+    fn args(&self, id: usize, count: usize) -> Vec<TokenStream> {
+        (0..count)
+            .map(|i| {
+                let name = &self.arg_consts.names[&(id, i)];
+                quote! { #name }
             })
             .collect()
     }
@@ -1039,7 +1104,7 @@ impl Generator<'_> {
                             &format!("halt_{}", decl.name.name),
                             self.spans.span(span),
                         );
-                        let mut args = self.args(args);
+                        let mut args = self.args(node, args.len());
                         if let Some(ty) = &decl.state {
                             // A use is halted only while Running, so after its start.
                             let ty = user_text(&ty.text, &ty.span, self.spans)
