@@ -94,7 +94,7 @@ pub fn main(args: CheckArgs) -> ExitCode {
     } else {
         input::OK
     };
-    input::exit(code)
+    out.close(code)
 }
 
 fn summary(totals: &Totals) -> String {

@@ -67,12 +67,13 @@ pub fn main(args: EmitArgs) -> ExitCode {
             }
         },
     };
-    Sink::stdout().text(&bt_dsl::codegen::emit_with(
+    let mut out = Sink::stdout();
+    out.text(&bt_dsl::codegen::emit_with(
         &program,
         &sources.text,
         &sources,
     ));
-    input::exit(input::OK)
+    out.close(input::OK)
 }
 
 /// `program` cut down to the tree `name` and the trees it uses, in source order.

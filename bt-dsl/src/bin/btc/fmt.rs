@@ -1,12 +1,11 @@
 //! `btc fmt`: rewrites `.bt` files in the canonical layout.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bt_dsl::report::Style;
 
-use crate::input;
+use crate::input::{self, Sink};
 
 /// The arguments of `btc fmt`.
 #[derive(Debug, clap::Args)]
@@ -22,19 +21,21 @@ pub struct FmtArgs {
 }
 
 /// Runs `btc fmt`: 0 when every file is (or now is) formatted; 1 when a file has syntax
-/// errors or, with `--check`, would change; 2 when a file cannot be read or written,
-/// which wins over 1.
+/// errors or, with `--check`, would change; 2 when a file cannot be read or written
+/// (standard output too), which wins over 1.
 pub fn main(args: FmtArgs) -> ExitCode {
     let style = args.color.style();
+    let mut out = Sink::stdout();
     let mut code = input::OK;
     for path in &args.files {
-        code = code.max(one(path, args.check, style));
+        code = code.max(one(path, args.check, style, &mut out));
     }
-    input::exit(code)
+    out.close(code)
 }
 
-/// Formats the file at `path`, or checks it; the exit code for it.
-fn one(path: &Path, check: bool, style: Style) -> u8 {
+/// Formats the file at `path`, or checks it, writing on `out` what goes to standard
+/// output; the exit code for it.
+fn one(path: &Path, check: bool, style: Style, out: &mut Sink<std::io::Stdout>) -> u8 {
     let source = match input::open(path) {
         Ok(source) => source,
         Err(failure) => return failure.code(),
@@ -48,27 +49,26 @@ fn one(path: &Path, check: bool, style: Style) -> u8 {
     };
     if check {
         if formatted != source.text {
-            println!("{}", source.name);
+            out.line(&source.name);
             return input::FOUND;
         }
         return input::OK;
     }
-    let written = if input::is_stdin(path) {
-        std::io::stdout().write_all(formatted.as_bytes())
-    } else if formatted == source.text {
-        Ok(())
-    } else {
-        std::fs::write(path, formatted)
-    };
-    match written {
+    if input::is_stdin(path) {
+        out.text(&formatted);
+        return input::OK;
+    }
+    if formatted == source.text {
+        return input::OK;
+    }
+    match std::fs::write(path, formatted) {
         Ok(()) => input::OK,
         Err(error) => {
-            let name = if input::is_stdin(path) {
-                "<stdout>"
-            } else {
-                &source.name
-            };
-            eprintln!("btc: cannot write `{name}`: {}", input::describe(&error));
+            Sink::stderr().line(&format!(
+                "btc: cannot write `{}`: {}",
+                source.name,
+                input::describe(&error)
+            ));
             input::TROUBLE
         }
     }

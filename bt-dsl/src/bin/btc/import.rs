@@ -29,10 +29,11 @@ pub fn main(args: ImportArgs) -> ExitCode {
     };
     let imported = bt_dsl::xml::import(&xml.text, &args.leaves);
     input::print_diagnostics(&imported.diagnostics, &xml, args.color.style());
-    input::Sink::stdout().text(&imported.text);
-    if imported.has_errors() {
-        input::exit(input::FOUND)
+    let mut out = input::Sink::stdout();
+    out.text(&imported.text);
+    out.close(if imported.has_errors() {
+        input::FOUND
     } else {
-        input::exit(input::OK)
-    }
+        input::OK
+    })
 }

@@ -185,13 +185,15 @@ pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
     }
 }
 
-/// Writes a command's `output` on stdout and gives [`OK`]; or, when there is none, its
-/// error on stderr and [`TROUBLE`] (as for a tree that does not exist).
+/// Writes a command's `output` on stdout and gives [`OK`] ([`TROUBLE`] when it cannot be
+/// written); or, when there is none, its error on stderr and [`TROUBLE`] (as for a tree
+/// that does not exist).
 pub fn finish(output: Result<String, impl std::fmt::Display>) -> ExitCode {
     match output {
         Ok(text) => {
-            Sink::stdout().text(&text);
-            exit(OK)
+            let mut out = Sink::stdout();
+            out.text(&text);
+            out.close(OK)
         }
         Err(error) => {
             Sink::stderr().line(&format!("error: {error}"));
@@ -271,24 +273,40 @@ pub fn count(n: usize, noun: &str) -> String {
     }
 }
 
-/// A writer that stops writing after the first failure (a closed pipe, as in
-/// `btc check --format json | head -1`) instead of panicking as `println!` would.
+/// A writer that stops writing after the first failure (a full disk, a closed pipe as
+/// in `btc check --format json | head -1`) instead of panicking as `println!` would, and
+/// keeps that failure for [`Sink::close`].
 pub struct Sink<W: Write> {
     writer: W,
-    broken: bool,
+    failure: Option<std::io::Error>,
 }
 
 impl Sink<std::io::Stderr> {
-    /// A sink for standard error.
+    /// A sink for standard error, whose failures nobody can be told about.
     pub fn stderr() -> Self {
         Sink::new(std::io::stderr())
     }
 }
 
 impl Sink<std::io::Stdout> {
-    /// A sink for standard output.
+    /// A sink for standard output: the one path a command's results take.
     pub fn stdout() -> Self {
         Sink::new(std::io::stdout())
+    }
+
+    /// The exit code `code`, unless a write failed: then the failure, in one line on
+    /// stderr, and [`TROUBLE`], since the output is lost.
+    pub fn close(self, code: u8) -> ExitCode {
+        match self.failure {
+            None => exit(code),
+            Some(error) => {
+                Sink::stderr().line(&format!(
+                    "btc: cannot write `<stdout>`: {}",
+                    describe(&error)
+                ));
+                exit(TROUBLE)
+            }
+        }
     }
 }
 
@@ -297,23 +315,28 @@ impl<W: Write> Sink<W> {
     pub fn new(writer: W) -> Self {
         Sink {
             writer,
-            broken: false,
+            failure: None,
         }
     }
 
     /// Writes `text` as it is.
     pub fn text(&mut self, text: &str) {
-        if !self.broken {
-            self.broken = self
+        if self.failure.is_none() {
+            self.failure = self
                 .writer
                 .write_all(text.as_bytes())
                 .and_then(|()| self.writer.flush())
-                .is_err();
+                .err();
         }
     }
 
     /// Writes `text` and a newline.
     pub fn line(&mut self, text: &str) {
         self.text(&format!("{text}\n"))
+    }
+
+    /// Whether a write has failed, so that writing more is pointless.
+    pub fn failed(&self) -> bool {
+        self.failure.is_some()
     }
 }

@@ -3,7 +3,8 @@
 //! Exit codes, for every command: 0 when nothing is wrong; 1 when the input has errors,
 //! their diagnostics printed (or warnings, with `check --deny-warnings`), or when
 //! `fmt --check` finds files that would change; 2 for bad usage, a file that cannot be
-//! read or written, a tree that does not exist, or a script that does not fit the tree.
+//! read or written (standard output too: a full disk, a closed pipe), a tree that does
+//! not exist, or a script that does not fit the tree.
 //! Diagnostics go to stderr, coloured as `--color` says: by default only when stderr is a
 //! terminal and `NO_COLOR` is unset or empty.
 

@@ -4,7 +4,6 @@
 //! errors, files that cannot be read, trees that cannot be chosen, and scripts that do
 //! not fit the tree.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -103,7 +102,7 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     let tree_name = &program.trees[tree].name.name;
     let mut interpreter = Interpreter::new(&program, tree);
     let mut observers = (Trace::new(&program), NodeStatuses::new(&program, tree));
-    let mut out = std::io::stdout().lock();
+    let mut out = input::Sink::stdout();
     let mut last = None;
     let mut records = Vec::new();
     for tick in 1..=ticks.limit() {
@@ -112,22 +111,20 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
         let mut record = leaves.take_record(tick, status);
         record.nodes = Some(observers.1.take());
         let trace = &observers.0;
-        let written = if args.json {
-            writeln!(out, "{}", record.to_json())
+        if args.json {
+            out.line(&record.to_json());
         } else {
-            writeln!(
-                out,
+            out.line(&format!(
                 "tick {tick}: {tree_name} → {}\n{}",
                 status.letter(),
                 trace.render(2)
-            )
-        };
+            ));
+        }
         if args.html.is_some() {
             records.push(serde_json::from_str(&record.to_json()).expect("records are JSON"));
-        }
-        if written.is_err() && args.html.is_none() {
-            // The reader went away (`btc run ... | head`): nothing more to say.
-            return Ok(input::exit(input::OK));
+        } else if out.failed() {
+            // The output is lost (`btc run ... | head`, a full disk): running on is pointless.
+            return Ok(out.close(input::OK));
         }
         last = Some(status);
         if ticks.stops_after(status) {
@@ -139,10 +136,11 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     {
         eprintln!("note: `{tree_name}` was still Running after {max} ticks");
     }
-    Ok(match &args.html {
+    let code = match &args.html {
         Some(path) => crate::view::write(&program, tree, &source, &records, path),
-        None => input::exit(input::OK),
-    })
+        None => input::OK,
+    };
+    Ok(out.close(code))
 }
 
 /// The tree to run, by the rule every command follows ([`bt_dsl::select`]); the error

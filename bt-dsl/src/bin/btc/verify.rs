@@ -81,7 +81,7 @@ pub fn main(args: VerifyArgs) -> ExitCode {
             VerifyFormat::Text => out.text(&text(&report, &source.name)),
         }
     }
-    input::exit(if refuted { input::FOUND } else { input::OK })
+    out.close(if refuted { input::FOUND } else { input::OK })
 }
 
 /// The report as lines: the tree's counts, then one line per property, and for a

@@ -62,30 +62,31 @@ pub fn main(args: ViewArgs) -> ExitCode {
             return input::exit(input::TROUBLE);
         }
     };
-    write(&program, tree, &source, &records, &args.output)
+    input::exit(write(&program, tree, &source, &records, &args.output))
 }
 
-/// Writes the page for `records` to `output`, warning when the trace is not of the tree.
+/// Writes the page for `records` to `output`, warning when the trace is not of the tree;
+/// the exit code: [`input::TROUBLE`] when the page cannot be written.
 pub fn write(
     program: &Program,
     tree: usize,
     source: &input::Source,
     records: &[serde_json::Value],
     output: &Path,
-) -> ExitCode {
+) -> u8 {
     if let Some(mismatch) = bt_dsl::view::mismatch(program, tree, records) {
         eprintln!("warning: {mismatch}; the page says so");
     }
     let page = bt_dsl::view::page(program, tree, &source.text, &source.name, records);
     match std::fs::write(output, page) {
-        Ok(()) => input::exit(input::OK),
+        Ok(()) => input::OK,
         Err(error) => {
             eprintln!(
                 "btc: cannot write `{}`: {}",
                 output.display(),
                 input::describe(&error)
             );
-            input::exit(input::TROUBLE)
+            input::TROUBLE
         }
     }
 }
