@@ -1,7 +1,8 @@
 //! Checking literal arguments against primitive parameter types.
 //!
 //! Only what is certain is checked here: a literal that no value of a primitive type
-//! can hold (a string for `u32`, `-1` for `u8`, `300` for `u8`, a float for `bool`).
+//! can hold (a string for `u32`, `-1` or `-0` for `u8`, `300` for `u8`, `1e39` for
+//! `f32`, a float for `bool`).
 //! Paths (`Hand::Left`, `MAX`) and non-primitive types are left to rustc, whose errors
 //! land on the argument's tokens.
 
@@ -15,7 +16,11 @@ enum Primitive {
         signed: bool,
         bits: u32,
     },
-    Float,
+    /// `f32` or `f64`.
+    Float {
+        /// Whether it is `f32`.
+        single: bool,
+    },
     Bool,
     Char,
     Str,
@@ -69,7 +74,8 @@ fn primitive(ty: &str) -> Option<Primitive> {
             signed: true,
             bits: 128,
         },
-        "f32" | "f64" => Primitive::Float,
+        "f32" => Primitive::Float { single: true },
+        "f64" => Primitive::Float { single: false },
         "bool" => Primitive::Bool,
         "char" => Primitive::Char,
         "&str" | "&'static str" => Primitive::Str,
@@ -113,7 +119,12 @@ fn fits(arg: &Arg, ty: &str, primitive: &Primitive) -> Result<(), String> {
                 }
             };
             let limit = match (signed, negative) {
-                (false, true) if *value != Some(0) => return Err(format!("`{ty}` is unsigned")),
+                // Even `-0`: Rust has no unary minus for unsigned types.
+                (false, true) => {
+                    return Err(format!(
+                        "`{ty}` is unsigned and takes no sign, not even `-0`"
+                    ));
+                }
                 (false, _) => max(*bits),
                 (true, false) => max(bits - 1),
                 (true, true) => max(bits - 1) + 1,
@@ -131,14 +142,49 @@ fn fits(arg: &Arg, ty: &str, primitive: &Primitive) -> Result<(), String> {
                 }
             }
         }
-        (Primitive::Float, ArgKind::Float { suffix }) => suffix_ok(suffix),
-        (Primitive::Float, ArgKind::Int { .. }) => {
+        (Primitive::Float { single }, ArgKind::Float { suffix }) => {
+            suffix_ok(suffix)?;
+            if finite(&arg.text, *single) {
+                Ok(())
+            } else {
+                let max = if *single {
+                    format!("{:e}", f32::MAX)
+                } else {
+                    format!("{:e}", f64::MAX)
+                };
+                Err(format!(
+                    "an `{ty}` holds at most {max} in magnitude; this would be infinity"
+                ))
+            }
+        }
+        (Primitive::Float { .. }, ArgKind::Int { .. }) => {
             Err(format!("write `{}.0` for a `{ty}`", arg.text))
         }
         (Primitive::Bool, ArgKind::Bool(_))
         | (Primitive::Char, ArgKind::Char)
         | (Primitive::Str, ArgKind::Str) => Ok(()),
         _ => Err(format!("{} cannot be a `{ty}`", describe(arg))),
+    }
+}
+
+/// Whether the float literal `text` (a sign, `_` separators and a suffix allowed) is a
+/// finite `f32` (`single`) or `f64`, as Rust rounds it. Text Rust's parser does not
+/// take is given the benefit of the doubt: rustc judges it.
+fn finite(text: &str, single: bool) -> bool {
+    // The magnitude starts at the first digit, after the sign and any space after it.
+    let magnitude = text
+        .find(|c: char| c.is_ascii_digit())
+        .map_or("", |at| &text[at..]);
+    let digits: String = magnitude
+        .trim_end_matches("f32")
+        .trim_end_matches("f64")
+        .chars()
+        .filter(|&c| c != '_')
+        .collect();
+    if single {
+        digits.parse::<f32>().map_or(true, f32::is_finite)
+    } else {
+        digits.parse::<f64>().map_or(true, f64::is_finite)
     }
 }
 
