@@ -136,6 +136,8 @@ codes! {
     XmlBadName = "E0307", Error, "ID cannot become a name";
     /// A use that does not match its model: a port missing, or one the model lacks.
     XmlPortMismatch = "E0308", Error, "ports do not match the model";
+    /// An argument `btc export` cannot write: a character XML 1.0 cannot hold (`"\u{0}"`).
+    XmlUnwritable = "E0309", Error, "character XML cannot hold";
     /// A leaf declared and never used.
     UnusedLeaf = "W0201", Warning, "unused leaf";
     /// A name that does not follow the naming style.

@@ -122,3 +122,27 @@ fn export_warns_where_behaviortree_cpp_differs_and_writes_the_xml() {
         .success();
     assert!(assert.get_output().stderr.is_empty());
 }
+
+#[test]
+fn export_refuses_a_character_xml_cannot_hold_and_writes_nothing() {
+    let source = "leaves L { action say(text: &'static str) }\ntree T { say(\"a\\u{0}b\") }\n";
+    let assert = btc()
+        .args(["export", "--xml", "-"])
+        .write_stdin(source)
+        .assert()
+        .code(1);
+    let output = assert.get_output();
+    assert!(output.stdout.is_empty(), "{:?}", output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("E0309"), "{stderr}");
+    assert!(stderr.contains("<stdin>:2:14"), "{stderr}");
+    // Tab, newline and carriage return are escaped instead, and read back.
+    let source = "leaves L { action say(text: &'static str) }\ntree T { say(\"a\\tb\\nc\\rd\") }\n";
+    let assert = btc()
+        .args(["export", "--xml", "-"])
+        .write_stdin(source)
+        .assert()
+        .success();
+    let xml = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
+    assert!(xml.contains(r#"text="a&#9;b&#10;c&#13;d""#), "{xml}");
+}

@@ -3,7 +3,7 @@
 //!
 //! A fixture is a `.bt` source, compiled with its properties proved, or a BehaviorTree.CPP `.xml` document,
 //! imported; a `.bt` fixture whose name has `-export-` in it is exported too, and
-//! shows the warnings of `btc export`. Its first line names the codes it must produce: `// expect: E0101`,
+//! shows the errors and warnings of `btc export`. Its first line names the codes it must produce: `// expect: E0101`,
 //! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
 //! (`cargo insta review`).
 
@@ -81,6 +81,9 @@ fn fixtures_render_as_in_their_snapshots() {
             if name.contains("-export-")
                 && let Some(program) = &compilation.program
             {
+                compilation
+                    .diagnostics
+                    .extend(bt_dsl::xml::unwritable(program));
                 compilation
                     .diagnostics
                     .extend(bt_dsl::xml::differences(program));

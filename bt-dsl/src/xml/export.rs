@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use crate::ast::{Arg, ArgKind, Ident, LeafKind, TypeText};
+use crate::diagnostic::{Code, Diagnostic};
 use crate::ir::{Decorator, Node, Program, Tree};
 
 use super::escape;
@@ -10,6 +11,10 @@ use crate::select::{SelectError, main_tree};
 
 /// The program as a `BTCPP_format="4"` document: every tree, the main one chosen by
 /// [`main_tree`] (the rule every command follows), and a `<TreeNodesModel>` declaring every leaf with its typed ports.
+///
+/// An argument holding a character XML 1.0 cannot hold, not even as a character
+/// reference, is written as it is: [`unwritable`] finds them, and `btc export` refuses
+/// to write a program that has any.
 pub fn export(program: &Program, requested: Option<&str>) -> Result<String, SelectError> {
     let main = main_tree(program, requested)?;
     let mut out = String::new();
@@ -148,6 +153,49 @@ fn ports(owner: &Tree, params: &[(Ident, TypeText)], args: &[Arg]) -> String {
         let _ = write!(attributes, r#" {}="{}""#, param.name, escape(&value));
     }
     attributes
+}
+
+/// E0309 for each argument of `program` whose port value holds a character that XML 1.0
+/// cannot hold at all (NUL and the other C0 controls but tab, newline and carriage return,
+/// U+FFFE, U+FFFF): no character reference stands for them, so no reader of the document
+/// could get the value back. Arguments are as written, each once.
+pub fn unwritable(program: &Program) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for (_, tree) in program.source_trees() {
+        unwritable_in(&tree.root, &mut out);
+    }
+    out
+}
+
+fn unwritable_in(node: &Node, out: &mut Vec<Diagnostic>) {
+    if let Node::Leaf { args, .. } | Node::Subtree { args, .. } = node {
+        for arg in args {
+            let value = port_value(&arg.kind, &arg.text);
+            if let Some(c) = value.chars().find(|&c| !is_xml_char(c)) {
+                out.push(
+                    Diagnostic::new(
+                        Code::XmlUnwritable,
+                        format!("`{}` cannot be written in XML", arg.text),
+                        arg.span.clone(),
+                        format!("holds U+{:04X}, which XML 1.0 cannot hold", u32::from(c)),
+                    )
+                    .with_help(
+                        "XML 1.0 has no character, raw or escaped, for NUL, the other control \
+                         characters but tab, newline and carriage return, U+FFFE and U+FFFF",
+                    ),
+                );
+            }
+        }
+    }
+    for child in node.children() {
+        unwritable_in(child, out);
+    }
+}
+
+/// Whether XML 1.0 can hold `c` (its production `Char`; a Rust `char` is never a
+/// surrogate).
+fn is_xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{FFFD}' | '\u{10000}'..)
 }
 
 /// A duration in BehaviorTree.CPP's whole milliseconds, rounded up: a sub-millisecond

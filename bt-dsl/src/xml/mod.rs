@@ -9,7 +9,7 @@ pub mod export;
 pub mod import;
 
 pub use differences::differences;
-pub use export::export;
+pub use export::{export, unwritable};
 pub use import::{Import, import};
 
 /// `text` with the five XML special characters escaped, fit for an attribute value

@@ -21,8 +21,9 @@ pub struct ExportArgs {
 }
 
 /// Runs `btc export`: the XML on stdout, diagnostics on stderr (with a warning for each
-/// node whose meaning differs in BehaviorTree.CPP); exit 1 when the file has errors, 2
-/// when it cannot be read or has no such tree.
+/// node whose meaning differs in BehaviorTree.CPP); exit 1 when the file has errors or
+/// an argument XML cannot hold (E0309, nothing written), 2 when it cannot be read or
+/// has no such tree.
 pub fn main(args: ExportArgs) -> ExitCode {
     let style = args.color.style();
     let input::Compiled {
@@ -31,6 +32,11 @@ pub fn main(args: ExportArgs) -> ExitCode {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
+    let unwritable = bt_dsl::xml::unwritable(&program);
+    if !unwritable.is_empty() {
+        input::print_diagnostics(&unwritable, &source, style);
+        return input::exit(input::FOUND);
+    }
     let xml = bt_dsl::xml::export(&program, args.tree.as_deref());
     if xml.is_ok() {
         input::print_diagnostics(&bt_dsl::xml::differences(&program), &source, style);
