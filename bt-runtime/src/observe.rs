@@ -4,7 +4,7 @@ use crate::Status;
 
 /// Receives what a tree does during `tick_with` and `halt_with`.
 ///
-/// Both methods default to doing nothing, and `tick` uses [`NoObserver`], so a tree
+/// Every method defaults to doing nothing, and `tick` uses [`NoObserver`], so a tree
 /// ticked without an observer compiles to the same code as one with no hooks at all.
 pub trait Observer {
     /// Called after the node `node` of `tree` returned `status`.
@@ -16,6 +16,13 @@ pub trait Observer {
     /// Called right after the halt hook of the Running leaf `node` of `tree` was called.
     #[inline(always)]
     fn on_halt(&mut self, tree: &'static TreeInfo, node: u16) {
+        let _ = (tree, node);
+    }
+
+    /// Called right after the start hook of the action use `node` of `tree` was called:
+    /// the use starts, and is ticked next (its `on_tick` follows).
+    #[inline(always)]
+    fn on_start(&mut self, tree: &'static TreeInfo, node: u16) {
         let _ = (tree, node);
     }
 }
@@ -35,6 +42,11 @@ impl<O: Observer + ?Sized> Observer for &mut O {
     #[inline(always)]
     fn on_halt(&mut self, tree: &'static TreeInfo, node: u16) {
         (**self).on_halt(tree, node);
+    }
+
+    #[inline(always)]
+    fn on_start(&mut self, tree: &'static TreeInfo, node: u16) {
+        (**self).on_start(tree, node);
     }
 }
 

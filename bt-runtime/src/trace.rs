@@ -45,11 +45,12 @@ fn same(a: &'static TreeInfo, b: &'static TreeInfo) -> bool {
 }
 
 /// Writes one JSON object per tick, one per line:
-/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"nodes":"RRFR------"}`.
+/// `{"tick":1,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":[],"started":["approach_object"],"nodes":"RRFR------"}`.
 ///
 /// `ticked` lists the leaves in the order they returned, by their [`NodeInfo::name`]
 /// (arguments included); `statuses` what each of them returned (`S`, `F`, `R`), at the
-/// same index; `halted` the leaves whose halt hook was called. `nodes` has one
+/// same index; `halted` the leaves whose halt hook was called; `started` the action uses
+/// whose start hook was called, in order (each right before its tick). `nodes` has one
 /// character per node of the root tree's [`TreeInfo`], by id: what the node returned in
 /// the tick (`S`, `F`, `R`; the last time, if it was ticked more than once), `H` for a
 /// leaf halted after it last returned, `-` for a node not ticked. This is the format of
@@ -62,6 +63,7 @@ pub struct JsonLinesTrace<W: Write> {
     /// The leaves ticked this tick and what each returned.
     ticked: Vec<(&'static str, Status)>,
     halted: Vec<&'static str>,
+    started: Vec<&'static str>,
     /// Every node ticked (with its status letter) or halted (`H`) since the last record.
     events: Vec<(&'static TreeInfo, u16, u8)>,
 }
@@ -74,6 +76,7 @@ impl<W: Write> JsonLinesTrace<W> {
             tick: 0,
             ticked: Vec::new(),
             halted: Vec::new(),
+            started: Vec::new(),
             events: Vec::new(),
         }
     }
@@ -119,6 +122,11 @@ impl<W: Write> Observer for JsonLinesTrace<W> {
             .push(node(tree, id).map_or("?", |info| info.name));
         self.events.push((tree, id, b'H'));
     }
+
+    fn on_start(&mut self, tree: &'static TreeInfo, id: u16) {
+        self.started
+            .push(node(tree, id).map_or("?", |info| info.name));
+    }
 }
 
 impl<W: Write> TickTrace for JsonLinesTrace<W> {
@@ -147,11 +155,14 @@ impl<W: Write> TickTrace for JsonLinesTrace<W> {
         line.push(']');
         line.push_str(",\"halted\":");
         json_list(&mut line, &self.halted);
+        line.push_str(",\"started\":");
+        json_list(&mut line, &self.started);
         line.push_str(",\"nodes\":\"");
         line.push_str(&self.nodes());
         line.push_str("\"}\n");
         self.ticked.clear();
         self.halted.clear();
+        self.started.clear();
         self.events.clear();
         self.out.write_all(line.as_bytes())
     }
@@ -382,12 +393,18 @@ mod tests {
     /// Ticks 3 and 4 of the worked example in the language reference.
     fn ticks<O: TickTrace>(o: &mut O) {
         o.begin_tick();
-        for (id, status) in [(2, S), (1, S), (5, F), (6, R), (4, R), (0, R)] {
+        for (id, status) in [(2, S), (1, S), (5, F)] {
+            o.on_tick(&PICK, id, status);
+        }
+        o.on_start(&PICK, 6);
+        for (id, status) in [(6, R), (4, R), (0, R)] {
             o.on_tick(&PICK, id, status);
         }
         o.end_tick(R).unwrap();
         o.begin_tick();
-        for (id, status) in [(2, F), (3, R), (1, R)] {
+        o.on_tick(&PICK, 2, F);
+        o.on_start(&PICK, 3);
+        for (id, status) in [(3, R), (1, R)] {
             o.on_tick(&PICK, id, status);
         }
         o.on_halt(&PICK, 6);
@@ -400,19 +417,21 @@ mod tests {
         let mut trace = JsonLinesTrace::new(Vec::new());
         ticks(&mut trace);
         trace.begin_tick();
+        trace.on_start(&GRASP, 1);
         trace.on_tick(&GRASP, 1, S);
         trace.on_tick(&GRASP, 0, S);
+        trace.on_start(&PICK, 99);
         trace.on_tick(&PICK, 99, S);
         trace.end_tick(S).unwrap();
         let text = String::from_utf8(trace.into_inner()).unwrap();
         assert_eq!(
             text,
             concat!(
-                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[],"nodes":"RSS-RFR"}"#,
+                r#"{"tick":1,"status":"R","ticked":["object_close","object_picked","pick_object"],"statuses":["S","F","R"],"halted":[],"started":["pick_object"],"nodes":"RSS-RFR"}"#,
                 "\n",
-                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"nodes":"RRFR--H"}"#,
+                r#"{"tick":2,"status":"R","ticked":["object_close","approach_object"],"statuses":["F","R"],"halted":["pick_object"],"started":["approach_object"],"nodes":"RRFR--H"}"#,
                 "\n",
-                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"statuses":["S"],"halted":[],"nodes":"SS"}"#,
+                r#"{"tick":3,"status":"S","ticked":["grasp(\"left \\ hand\")"],"statuses":["S"],"halted":[],"started":["grasp(\"left \\ hand\")","?"],"nodes":"SS"}"#,
                 "\n",
             )
         );

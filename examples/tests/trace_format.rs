@@ -133,20 +133,12 @@ fn both_writers_write_the_same_lines() {
         bt_dsl::interpret::Ticks::Exactly(TICKS),
     )
     .unwrap();
-    // The runtime's observers see no start events, so its trace has no `"started"`:
-    // the records are compared without it.
-    let interpreted: String = records
-        .iter()
-        .map(|r| {
-            let mut r = r.clone();
-            r.started.clear();
-            r.to_json().replace(r#","started":[]"#, "") + "\n"
-        })
-        .collect();
+    let interpreted: String = records.iter().map(|r| r.to_json() + "\n").collect();
 
     assert_eq!(generated, interpreted);
-    // The trace is not trivial: halts, nodes not ticked, every status, a subtree use.
+    // The trace is not trivial: halts, starts, nodes not ticked, every status, a subtree use.
     assert!(generated.contains("\"halted\":[\"") && generated.contains('H'));
+    assert!(generated.contains("\"started\":[\"go(2)\"]"));
     for letter in ['S', 'F', 'R', '-'] {
         assert!(
             generated

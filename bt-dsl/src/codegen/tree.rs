@@ -534,8 +534,8 @@ impl Generator<'_> {
     }
 
     /// An action use: on a start (the use was not its region's Running element after
-    /// the previous tick) its state, if it has one, becomes `Default::default()` and its
-    /// start hook is called; then the action is ticked.
+    /// the previous tick) its state, if it has one, becomes `Default::default()`, its
+    /// start hook is called and the observer told; then the action is ticked.
     fn action(
         &self,
         id: usize,
@@ -543,9 +543,10 @@ impl Generator<'_> {
         method: proc_macro2::Ident,
         args: &[TokenStream],
     ) -> TokenStream {
-        let (vl, _) = &self.locals;
+        let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let element = slot.element.expect("action uses are elements");
+        let node = int(id as u64);
         let start = checked_ident(&format!("start_{}", decl.name.name), method.span());
         let store = self.store(id);
         let prev = self.prev(id);
@@ -554,6 +555,7 @@ impl Generator<'_> {
             return quote! {
                 if #prev != #element_lit {
                     #vl.#start(#(#args),*);
+                    #vo.on_start(Self::INFO, #node);
                 }
                 let __bt_s = #vl.#method(#(#args),*);
                 #store
@@ -567,6 +569,7 @@ impl Generator<'_> {
             let __bt_st = if #prev != #element_lit {
                 let __bt_st = self.#field.insert(<#ty as ::core::default::Default>::default());
                 #vl.#start(__bt_st, #(#args),*);
+                #vo.on_start(Self::INFO, #node);
                 __bt_st
             } else {
                 self.#field.get_or_insert_with(<#ty as ::core::default::Default>::default)
