@@ -172,3 +172,39 @@ fn hint(found: &str, expected: &[&str]) -> Option<&'static str> {
         _ => return None,
     })
 }
+
+/// The syntax error of an item that ends before `}` closes its `{`s at `unclosed` (the
+/// item splitter's [`super::split::Chunk::unclosed_braces`]): at the first of them, not
+/// where the parser gave up, which is the next item's first word or the end of the
+/// source, far from the mistake. `end` is where the item ends and `source_end` where the
+/// source does.
+pub fn unclosed_brace(
+    source: &str,
+    unclosed: &[usize],
+    end: usize,
+    source_end: usize,
+) -> Diagnostic {
+    let (first, others) = unclosed.split_first().expect("a brace is unclosed");
+    let mut diagnostic = Diagnostic::new(
+        Code::Syntax,
+        "this `{` is never closed",
+        *first..first + 1,
+        "no `}` closes this `{`",
+    );
+    for &other in others {
+        diagnostic = diagnostic.with_label(other..other + 1, "nor this `{`");
+    }
+    let (found, len) = found_token(source, end);
+    diagnostic = if end < source_end {
+        diagnostic.with_label(
+            end..end + len,
+            format!("the item ends here, where {found} begins the next one"),
+        )
+    } else {
+        // The last character, since a label past it would not be drawn.
+        let last = source[..end].trim_end();
+        let at = last.char_indices().last().map_or(0, |(at, _)| at);
+        diagnostic.with_label(at..last.len(), "the source ends after this")
+    };
+    diagnostic.with_help("add the missing `}`")
+}

@@ -47,7 +47,7 @@ pub fn parse_range(
     let mut diagnostics = Vec::new();
     let mut file = File::default();
     let base = range.start;
-    for mut chunk in split::split(&source[range], max_depth) {
+    for mut chunk in split::split(&source[range.clone()], max_depth) {
         chunk.span = chunk.span.start + base..chunk.span.end + base;
         chunk.too_deep_at = chunk.too_deep_at.map(|at| at + base);
         chunk.unclosed_comment = chunk.unclosed_comment.map(|at| at + base);
@@ -98,7 +98,24 @@ pub fn parse_range(
                 file.unparsed_names.extend(declared_names(text));
             }
             Err(error) => {
-                diagnostics.push(errors::syntax_error(&error, source, chunk.span.start));
+                let at = match error.location {
+                    InputLocation::Pos(at) | InputLocation::Span((at, _)) => at,
+                };
+                let gave_up_at_end = split::split(&text[at.min(text.len())..], max_depth)
+                    .iter()
+                    .all(|rest| !rest.has_tokens);
+                diagnostics.push(if gave_up_at_end && !chunk.unclosed_braces.is_empty() {
+                    let braces: Vec<usize> =
+                        chunk.unclosed_braces.iter().map(|at| at + base).collect();
+                    errors::unclosed_brace(
+                        source,
+                        &braces,
+                        chunk.span.start + text.len(),
+                        range.end,
+                    )
+                } else {
+                    errors::syntax_error(&error, source, chunk.span.start)
+                });
                 file.unparsed_names.extend(declared_names(text));
             }
         }

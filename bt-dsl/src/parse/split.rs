@@ -26,6 +26,88 @@ pub struct Chunk {
     /// Where a block comment begins that is never closed: it runs to the end of the
     /// source, so this is the last chunk, and the grammar would see no item at all.
     pub unclosed_comment: Option<usize>,
+    /// The `{`s of the chunk that no `}` closes, in source order (see [`Braces`]).
+    pub unclosed_braces: Vec<usize>,
+}
+
+impl Chunk {
+    fn at(start: usize) -> Self {
+        Chunk {
+            span: start..start,
+            depth: 0,
+            too_deep_at: None,
+            has_tokens: false,
+            unclosed_comment: None,
+            unclosed_braces: Vec::new(),
+        }
+    }
+}
+
+/// Which `{` a missing `}` leaves open. Counting alone blames the outermost brace
+/// (`tree A {`) whichever inner `}` is missing; people indent, so a `}` that begins its
+/// line closes the open `{` of a line indented as much, and the `{`s opened inside that
+/// one and not yet closed are the ones never closed. A `}` with no such `{`, or after
+/// other tokens on its line, closes the innermost open `{`, as the grammar does.
+#[derive(Default)]
+struct Braces {
+    /// The open `{`s: offset and the indentation of their line.
+    open: Vec<(usize, usize)>,
+    /// The `{`s found never closed so far.
+    unclosed: Vec<usize>,
+    /// Where the current line starts.
+    line_start: usize,
+    /// Where the first token of the current line starts, once there is one.
+    first_token: Option<usize>,
+}
+
+impl Braces {
+    /// Notes that a token starts at `at`.
+    fn token(&mut self, at: usize) {
+        self.first_token.get_or_insert(at);
+    }
+
+    /// Notes that the source from `from` to `to` was passed over (a comment, a literal,
+    /// whitespace): lines may have begun in it.
+    fn passed(&mut self, bytes: &[u8], from: usize, to: usize) {
+        if let Some(newline) = bytes[from..to].iter().rposition(|&b| b == b'\n') {
+            self.line_start = from + newline + 1;
+            self.first_token = None;
+        }
+    }
+
+    /// Notes that a byte-order mark ends at `at`: it does not indent the line.
+    fn passed_mark(&mut self, at: usize) {
+        if self.first_token.is_none() {
+            self.line_start = at;
+        }
+    }
+
+    fn indent(&self) -> usize {
+        self.first_token.unwrap_or(self.line_start) - self.line_start
+    }
+
+    fn open(&mut self, at: usize) {
+        self.open.push((at, self.indent()));
+    }
+
+    fn close(&mut self, at: usize) {
+        let indent = at - self.line_start;
+        let matching = (self.first_token == Some(at))
+            .then(|| self.open.iter().rposition(|&(_, i)| i == indent))
+            .flatten();
+        let keep = matching.unwrap_or(self.open.len().saturating_sub(1));
+        self.unclosed
+            .extend(self.open.drain(keep..).skip(1).map(|(at, _)| at));
+        self.open.truncate(keep);
+    }
+
+    /// The `{`s never closed in the chunk that ends now, in source order.
+    fn finish(&mut self) -> Vec<usize> {
+        let mut unclosed: Vec<usize> = self.unclosed.drain(..).collect();
+        unclosed.extend(self.open.drain(..).map(|(at, _)| at));
+        unclosed.sort_unstable();
+        unclosed
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -42,13 +124,8 @@ enum Vis {
 pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
     let bytes = source.as_bytes();
     let mut chunks = Vec::new();
-    let mut current = Chunk {
-        span: 0..0,
-        depth: 0,
-        too_deep_at: None,
-        has_tokens: false,
-        unclosed_comment: None,
-    };
+    let mut current = Chunk::at(0);
+    let mut open_braces = Braces::default();
     let mut depth = 0usize;
     let mut vis = Vis::No;
     // Set when a `}` closes the outermost brace: the item is complete, and whatever
@@ -70,25 +147,22 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
         {
             item_closed = false;
             current.span.end = start;
+            current.unclosed_braces = open_braces.finish();
             chunks.push(current);
-            current = Chunk {
-                span: start..start,
-                depth: 0,
-                too_deep_at: None,
-                has_tokens: false,
-                unclosed_comment: None,
-            };
+            current = Chunk::at(start);
             depth = 0;
             braces = 0;
         }
         match b {
             b' ' | b'\t' | b'\r' | b'\n' => {
                 i += 1;
+                open_braces.passed(bytes, start, i);
                 continue;
             }
             // A byte-order mark is whitespace to the grammar, wherever it stands.
             0xEF if bytes[i..].starts_with(BOM.as_bytes()) => {
                 i += BOM.len();
+                open_braces.passed_mark(i);
                 continue;
             }
             b'/' if bytes.get(i + 1) == Some(&b'/') => {
@@ -108,15 +182,24 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                     current.unclosed_comment = Some(i);
                 }
                 i = end;
+                open_braces.passed(bytes, start, i);
                 continue;
             }
             b'"' => {
+                open_braces.token(start);
                 i = scan::quoted_end(bytes, i);
+                open_braces.passed(bytes, start, i);
             }
             b'\'' => {
+                open_braces.token(start);
                 i = scan::char_or_lifetime_end(source, i);
+                open_braces.passed(bytes, start, i);
             }
             b'{' | b'(' | b'[' | b'<' => {
+                open_braces.token(start);
+                if b == b'{' {
+                    open_braces.open(start);
+                }
                 braces += usize::from(b == b'{');
                 refs = if b == b'{' { 0 } else { refs };
                 depth += 1;
@@ -127,6 +210,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 i += 1;
             }
             b'&' => {
+                open_braces.token(start);
                 refs += 1;
                 current.depth = current.depth.max(depth + refs);
                 if depth + refs > max_depth && current.too_deep_at.is_none() {
@@ -135,12 +219,15 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 i += 1;
             }
             b',' | b';' => {
+                open_braces.token(start);
                 refs = 0;
                 i += 1;
             }
             b'}' | b')' | b']' | b'>' => {
                 refs = 0;
+                open_braces.token(start);
                 if b == b'}' {
+                    open_braces.close(start);
                     item_closed = braces == 1;
                     braces = braces.saturating_sub(1);
                 }
@@ -148,6 +235,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 i += 1;
             }
             _ if is_word_start(source, i) => {
+                open_braces.token(start);
                 i = word_end(source, i);
                 let word = &source[start..i];
                 let begins_item = match word {
@@ -158,17 +246,13 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                     _ => false,
                 };
                 if begins_item {
+                    let unclosed = open_braces.finish();
                     if current.has_tokens {
                         current.span.end = start;
+                        current.unclosed_braces = unclosed;
                         chunks.push(current);
                     }
-                    current = Chunk {
-                        span: start..start,
-                        depth: 0,
-                        too_deep_at: None,
-                        has_tokens: false,
-                        unclosed_comment: None,
-                    };
+                    current = Chunk::at(start);
                     depth = 0;
                     braces = 0;
                     item_closed = false;
@@ -182,6 +266,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 continue;
             }
             _ => {
+                open_braces.token(start);
                 i += source[i..].chars().next().map_or(1, char::len_utf8);
             }
         }
@@ -194,6 +279,7 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
         };
     }
     current.span.end = source.len();
+    current.unclosed_braces = open_braces.finish();
     if current.has_tokens || current.unclosed_comment.is_some() || chunks.is_empty() {
         chunks.push(current);
     }
@@ -244,6 +330,33 @@ mod tests {
             texts("tree A { sequence { a }\ntree B { b }"),
             ["tree A { sequence { a }", "tree B { b }"]
         );
+    }
+
+    #[test]
+    fn the_brace_never_closed_is_found_by_indentation() {
+        fn unclosed(source: &str) -> Vec<&str> {
+            split(source, 64)[0]
+                .unclosed_braces
+                .iter()
+                .map(|&at| source[..at].split_whitespace().last().unwrap_or_default())
+                .collect()
+        }
+        // The `}` under `tree` closes the tree's `{`: the sequence's is never closed.
+        let source = "tree A {\n    sequence {\n        a\n}\ntree B { b }";
+        assert_eq!(unclosed(source), ["sequence"]);
+        // On one line, counting decides: the outermost stays open.
+        assert_eq!(unclosed("tree A { sequence { a }"), ["A"]);
+        assert_eq!(unclosed("tree A { sequence { a"), ["A", "sequence"]);
+        // Comments, strings and a byte-order mark do not shift the lines.
+        let source = "\u{FEFF}tree A { /* {\n */ say(\"{\n\")\n    fallback {\n  a\n}";
+        assert_eq!(unclosed(source), ["fallback"]);
+        for closed in [
+            "tree A {\n    sequence {\n        a\n    }\n}",
+            "tree A { sequence { a }\n}",
+            "tree A {\n  sequence { a\n  b }\n}",
+        ] {
+            assert_eq!(unclosed(closed), Vec::<&str>::new(), "{closed}");
+        }
     }
 
     #[test]
