@@ -9,7 +9,7 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use crate::ast::{File, Item, Span};
+use crate::ast::{File, Import, Item, Span};
 use crate::diagnostic::{Code, Diagnostic, Label};
 use crate::{Compilation, MAX_DEPTH};
 
@@ -35,6 +35,15 @@ impl Reader for FileSystem {
                 None => text,
             }
         })
+    }
+}
+
+/// Files in memory, by path: texts not saved yet, or files made up by a test.
+impl Reader for std::collections::HashMap<PathBuf, String> {
+    fn read(&mut self, path: &Path) -> Result<String, String> {
+        self.get(&normalize(path))
+            .cloned()
+            .ok_or_else(|| "No such file or directory".to_owned())
     }
 }
 
@@ -215,21 +224,72 @@ pub fn compile_file(
     text: &str,
     reader: &mut dyn Reader,
 ) -> (Compilation, Sources) {
+    let Loaded {
+        sources,
+        file,
+        diagnostics,
+        ..
+    } = load(name, path, text, reader);
+    (crate::compile_parsed(&file, diagnostics), sources)
+}
+
+/// A source and the files it imports, read and parsed but not yet resolved: what
+/// [`compile_file`] compiles, and what an editor looks names up in.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The files read.
+    pub sources: Sources,
+    /// The items of every file, each import replaced by the items of the file it reads;
+    /// spans are offsets into [`Sources::text`].
+    pub file: File,
+    /// Every import of every file, in the order read.
+    pub imports: Vec<ImportLink>,
+    /// The syntax errors and the errors of imports.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Loaded {
+    /// Resolves and checks what was loaded, as [`compile_file`] does.
+    pub fn compile(&self) -> Compilation {
+        crate::compile_parsed(&self.file, self.diagnostics.clone())
+    }
+}
+
+/// An `import` item and the file it reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportLink {
+    /// The item, with spans into [`Sources::text`].
+    pub import: Import,
+    /// The index in [`Sources::files`] of the file it reads (also when an earlier import
+    /// read it, or the import closes a cycle); `None` when it could not be read.
+    pub file: Option<usize>,
+}
+
+/// Reads and parses the source `text` (named `name` in reports, at `path`) and every
+/// file it imports, through `reader`.
+pub fn load(name: &str, path: &Path, text: &str, reader: &mut dyn Reader) -> Loaded {
     let mut loader = Loader {
         sources: Sources::new(name, path, text),
         keys: vec![normalize(path)],
         reader,
         file: File::default(),
+        imports: Vec::new(),
         diagnostics: Vec::new(),
     };
     loader.load(0, &mut vec![0]);
     let Loader {
         sources,
         file,
+        imports,
         diagnostics,
         ..
     } = loader;
-    (crate::compile_parsed(&file, diagnostics), sources)
+    Loaded {
+        sources,
+        file,
+        imports,
+        diagnostics,
+    }
 }
 
 struct Loader<'r> {
@@ -239,6 +299,7 @@ struct Loader<'r> {
     reader: &'r mut dyn Reader,
     /// The items of every file, each import replaced by the items of the file it reads.
     file: File,
+    imports: Vec<ImportLink>,
     diagnostics: Vec<Diagnostic>,
 }
 
@@ -251,10 +312,15 @@ impl Loader<'_> {
         self.diagnostics.extend(diagnostics);
         self.file.unparsed_names.extend(parsed.unparsed_names);
         for item in parsed.items {
-            let Item::Import(import) = &item else {
+            let Item::Import(import) = item else {
                 self.file.items.push(item);
                 continue;
             };
+            let link = self.imports.len();
+            self.imports.push(ImportLink {
+                import: import.clone(),
+                file: None,
+            });
             let Some(relative) = &import.path else {
                 self.diagnostics.push(Diagnostic::new(
                     Code::Syntax,
@@ -271,6 +337,7 @@ impl Loader<'_> {
             let path = dir.join(relative);
             let key = normalize(&path);
             if let Some(read) = self.keys.iter().position(|k| *k == key) {
+                self.imports[link].file = Some(read);
                 if let Some(at) = stack.iter().position(|&f| f == read) {
                     self.diagnostics
                         .push(self.cycle(&stack[at..], import.path_span.clone()));
@@ -290,6 +357,7 @@ impl Loader<'_> {
                         .sources
                         .push(name, path, &text, Some(import.path_span.clone()));
                     self.keys.push(key);
+                    self.imports[link].file = Some(file);
                     stack.push(file);
                     self.load(file, stack);
                     stack.pop();
@@ -331,7 +399,7 @@ impl Loader<'_> {
 }
 
 /// `path` with `.` and `a/..` taken out, so that two spellings of one file are one key.
-fn normalize(path: &Path) -> PathBuf {
+pub fn normalize(path: &Path) -> PathBuf {
     let mut out = PathBuf::new();
     for component in path.components() {
         match component {

@@ -54,8 +54,8 @@ enum Context {
 
 /// See [`super::Analysis::completions`].
 pub(crate) fn completions(index: &Index, offset: usize) -> Vec<Completion> {
-    let source = index.source.as_str();
-    let context = context(source, offset);
+    // The position is in the source itself, which its imports follow.
+    let context = context(index.root(), offset);
     let place = match &context {
         Context::Item => Place::Item,
         Context::Declaration => Place::Declaration,
@@ -287,12 +287,14 @@ mod tests {
         assert!(labels(SOURCE, after("hand: ")).is_empty(), "a type");
     }
 
+    const ITEMS: [&str; 5] = ["pub", "leaves", "tree", "import", "assert"];
+
     #[test]
     fn at_the_top_level_item_keywords() {
-        assert_eq!(labels(SOURCE, SOURCE.len()), ["pub", "leaves", "tree"]);
-        assert_eq!(labels(SOURCE, 0), ["pub", "leaves", "tree"]);
-        assert_eq!(labels("pub tr", 6), ["pub", "leaves", "tree"]);
-        assert_eq!(labels(SOURCE, after("}\n")), ["pub", "leaves", "tree"]);
+        assert_eq!(labels(SOURCE, SOURCE.len()), ITEMS);
+        assert_eq!(labels(SOURCE, 0), ITEMS);
+        assert_eq!(labels("pub tr", 6), ITEMS);
+        assert_eq!(labels(SOURCE, after("}\n")), ITEMS);
     }
 
     #[test]

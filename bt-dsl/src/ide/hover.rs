@@ -2,7 +2,8 @@
 
 use super::index::{Index, Occurrence, SymbolKind, leaf_word};
 use super::keywords;
-use crate::ast::{LeafDecl, LeafKind, NodeKind, Param, Span, TreeDef};
+use crate::ast::{LeafDecl, LeafKind, NodeKind, Param, Span, TreeDef, Use};
+use crate::sources::ImportLink;
 
 /// What to show for a position.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -15,20 +16,25 @@ pub struct Hover {
 
 /// The hover text for byte `offset`: see [`super::Analysis::hover`].
 pub(crate) fn hover(index: &Index, offset: usize) -> Option<Hover> {
-    let source = index.source.as_str();
+    if let Some(link) = index.import_at(offset) {
+        return Some(Hover {
+            markdown: import_text(index, link),
+            span: link.import.path_span.clone(),
+        });
+    }
     if let Some(occurrence) = index.occurrence_at(offset) {
         let markdown = match occurrence.kind {
             SymbolKind::Leaf => {
                 let decl = index
                     .leaf_decls()
                     .find(|d| d.name.name == occurrence.name)?;
-                leaf_text(source, decl, index, occurrence)
+                leaf_text(decl, index, occurrence)
             }
             SymbolKind::Tree => {
                 let tree = index.trees().find(|t| t.name.name == occurrence.name)?;
-                tree_text(source, tree, index, occurrence)
+                tree_text(tree, index, occurrence)
             }
-            SymbolKind::Leaves => leaves_text(source, index, &occurrence.name),
+            SymbolKind::Leaves => leaves_text(index, &occurrence.name),
             SymbolKind::Param => param_text(index, occurrence)?,
         };
         return Some(Hover {
@@ -98,37 +104,124 @@ fn param_text(index: &Index, occurrence: &Occurrence) -> Option<String> {
         param.ty.text,
         tree_signature(tree),
         param.name.name,
-        used(uses(index, occurrence))
+        used(index, uses(index, occurrence))
     ))
 }
 
-fn leaf_text(source: &str, decl: &LeafDecl, index: &Index, occurrence: &Occurrence) -> String {
+fn leaf_text(decl: &LeafDecl, index: &Index, occurrence: &Occurrence) -> String {
     let trait_name = index
         .occurrences
         .iter()
         .find(|o| o.declaration && o.kind == SymbolKind::Leaves)
         .map_or("", |o| o.name.as_str());
-    let meaning = match decl.kind {
+    let name = &decl.name.name;
+    let mut meaning = match decl.kind {
         LeafKind::Condition => format!(
-            "A condition of `{trait_name}`: the method `{}` returns `bool`, Success or Failure.",
-            decl.name.name
+            "A condition of `{trait_name}`: the method `{name}` returns `bool`, Success or Failure."
         ),
         LeafKind::Action => format!(
-            "An action of `{trait_name}`: the method `{0}` returns a `Status`; `halt_{0}` is called when it is halted while Running.",
-            decl.name.name
+            "An action of `{trait_name}`: the method `{name}` returns a `Status` at every tick of a use; `start_{name}` is called first at each start of a use, `halt_{name}` when the use is halted while Running."
         ),
     };
+    if let Some(state) = &decl.state {
+        meaning.push_str(&format!(
+            " Each use keeps a `{0}`, set to `{0}::default()` at each start and passed to the three methods.",
+            state.text
+        ));
+    }
+    if !decl.ensures.is_empty() {
+        let effects = |negated: bool| {
+            let names: Vec<String> = decl
+                .ensures
+                .iter()
+                .filter(|l| l.negated == negated)
+                .map(|l| format!("`{}`", use_text(&l.use_)))
+                .collect();
+            names.join(", ")
+        };
+        let (made_true, made_false) = (effects(false), effects(true));
+        let said = match (made_true.is_empty(), made_false.is_empty()) {
+            (false, true) => format!("{made_true} true"),
+            (true, false) => format!("{made_false} false"),
+            _ => format!("{made_true} true and {made_false} false"),
+        };
+        meaning.push_str(&format!(
+            " Its success makes {said}: the effects `converges` reasons with."
+        ));
+    }
+    let mut head = signature(decl);
+    if let Some(state) = &decl.state {
+        head.push_str(&format!(" state {}", state.text));
+    }
+    if !decl.ensures.is_empty() {
+        let literals: Vec<String> = decl
+            .ensures
+            .iter()
+            .map(|l| format!("{}{}", if l.negated { "!" } else { "" }, use_text(&l.use_)))
+            .collect();
+        head.push_str(&format!(" ensures {}", literals.join(", ")));
+    }
     with_doc(
         format!(
-            "```bt\n{}\n```\n{meaning} {}",
-            signature(decl),
-            used(uses(index, occurrence))
+            "```bt\n{head}\n```\n{meaning} {}",
+            used(index, uses(index, occurrence))
         ),
-        doc_comment(source, decl.span.start),
+        index_doc(index, decl.span.start),
     )
 }
 
-fn tree_text(source: &str, tree: &TreeDef, index: &Index, occurrence: &Occurrence) -> String {
+/// A use as the canonical layout writes it: `at(goal)`, `close`.
+fn use_text(use_: &Use) -> String {
+    match &use_.args {
+        Some(args) => {
+            let args: Vec<&str> = args.items.iter().map(|a| a.text.as_str()).collect();
+            format!("{}({})", use_.name.name, args.join(", "))
+        }
+        None => use_.name.name.clone(),
+    }
+}
+
+/// What an import reads: the file, and what it declares.
+fn import_text(index: &Index, link: &ImportLink) -> String {
+    let written = index.text()[link.import.path_span.clone()].to_owned();
+    let Some(file) = link.file else {
+        return format!("```bt\nimport {written}\n```\nThe file cannot be read.");
+    };
+    let sources = index.sources();
+    let range = &sources.files[file].range;
+    let inside = |span: &Span| range.start <= span.start && span.start <= range.end;
+    let trees: Vec<String> = index
+        .trees()
+        .filter(|t| inside(&t.span))
+        .map(|t| format!("`{}`", t.name.name))
+        .collect();
+    let leaves = index.file().items.iter().find_map(|item| match item {
+        crate::ast::Item::Leaves(block) if inside(&block.span) => Some(block.name.name.clone()),
+        _ => None,
+    });
+    let mut declares = Vec::new();
+    if !trees.is_empty() {
+        declares.push(format!(
+            "{} {}",
+            plural(trees.len(), "tree"),
+            trees.join(", ")
+        ));
+    }
+    if let Some(leaves) = leaves {
+        declares.push(format!("the leaves block `{leaves}`"));
+    }
+    let declares = if declares.is_empty() {
+        "nothing".to_owned()
+    } else {
+        declares.join(" and ")
+    };
+    format!(
+        "```bt\nimport {written}\n```\nReads `{}`, which declares {declares}.",
+        sources.files[file].name
+    )
+}
+
+fn tree_text(tree: &TreeDef, index: &Index, occurrence: &Occurrence) -> String {
     let vis = tree
         .vis
         .as_ref()
@@ -143,22 +236,22 @@ fn tree_text(source: &str, tree: &TreeDef, index: &Index, occurrence: &Occurrenc
             "```bt\n{vis}{}\n```\nA tree: the struct `{}`. {root} {}",
             tree_signature(tree),
             tree.name.name,
-            used(uses(index, occurrence))
+            used(index, uses(index, occurrence))
         ),
-        doc_comment(
-            source,
+        index_doc(
+            index,
             tree.vis.as_ref().map_or(tree.span.start, |v| v.span.start),
         ),
     )
 }
 
-fn leaves_text(source: &str, index: &Index, name: &str) -> String {
+fn leaves_text(index: &Index, name: &str) -> String {
     let (conditions, actions) = index.leaf_decls().fold((0, 0), |(c, a), d| match d.kind {
         LeafKind::Condition => (c + 1, a),
         LeafKind::Action => (c, a + 1),
     });
     let start = index
-        .file
+        .file()
         .items
         .iter()
         .find_map(|item| match item {
@@ -177,7 +270,7 @@ fn leaves_text(source: &str, index: &Index, name: &str) -> String {
             plural(conditions, "condition"),
             plural(actions, "action"),
         ),
-        doc_comment(source, start),
+        index_doc(index, start),
     )
 }
 
@@ -197,11 +290,17 @@ fn describe_root(kind: &NodeKind) -> String {
     }
 }
 
-fn used(uses: usize) -> String {
+/// How often a symbol is used, and where that was counted.
+fn used(index: &Index, uses: usize) -> String {
+    let place = if index.sources().files.len() == 1 {
+        "in this file"
+    } else {
+        "in this file and its imports"
+    };
     match uses {
-        0 => "Not used in this file.".to_owned(),
-        1 => "Used once in this file.".to_owned(),
-        n => format!("Used {n} times in this file."),
+        0 => format!("Not used {place}."),
+        1 => format!("Used once {place}."),
+        n => format!("Used {n} times {place}."),
     }
 }
 
@@ -218,6 +317,13 @@ fn with_doc(text: String, doc: Option<String>) -> String {
         Some(doc) => format!("{text}\n\n{doc}"),
         None => text,
     }
+}
+
+/// [`doc_comment`] of the item at `start` in [`Index::text`], within its own file.
+fn index_doc(index: &Index, start: usize) -> Option<String> {
+    let sources = index.sources();
+    let range = &sources.files[sources.file_at(start)].range;
+    doc_comment(&index.text()[range.clone()], start - range.start)
 }
 
 /// The comment lines (`//` or `///`) right above the line that `start` begins, when

@@ -10,6 +10,10 @@ pub enum Place {
     Declaration,
     /// Inside a tree, where a node begins.
     Node,
+    /// After a declaration's parameters.
+    Clause,
+    /// Inside an `assert` item.
+    Property,
 }
 
 /// One keyword.
@@ -44,6 +48,18 @@ pub const KEYWORDS: &[Keyword] = &[
         place: Place::Item,
         summary: "`tree Name { node }` defines a tree with exactly one root node: one Rust struct named `Name`.",
         snippet: "tree ${1:Name} {\n\t$0\n}",
+    },
+    Keyword {
+        word: "import",
+        place: Place::Item,
+        summary: "`import \"file.bt\"` makes the trees and the leaves block of that file usable here; the path is relative to this file's directory.",
+        snippet: "import \"${1:file.bt}\"",
+    },
+    Keyword {
+        word: "assert",
+        place: Place::Item,
+        summary: "`assert Tree { .. }` states properties of a tree (`requires`, `exclusive`, `converges`), proved by `btc verify` and by `bt!`.",
+        snippet: "assert ${1:Tree} {\n\t$0\n}",
     },
     Keyword {
         word: "condition",
@@ -140,6 +156,36 @@ pub const KEYWORDS: &[Keyword] = &[
         place: Place::Declaration,
         summary: "`clock now`: the method returning the time as a `Duration` that `timeout` and `delay` read, at most once per tick.",
         snippet: "clock ${1:now}",
+    },
+    Keyword {
+        word: "state",
+        place: Place::Clause,
+        summary: "`action name(..) state Type`: each use keeps a `Type`, reset to `Type::default()` at each start and passed to `start_name`, `name` and `halt_name`.",
+        snippet: "state ${1:Type}",
+    },
+    Keyword {
+        word: "ensures",
+        place: Place::Clause,
+        summary: "`action name(..) ensures c, !d`: the conditions the action's success makes true (`!`: false), which `converges` reasons with.",
+        snippet: "ensures ${1:condition}",
+    },
+    Keyword {
+        word: "requires",
+        place: Place::Property,
+        summary: "`leaf requires c, !d`: whenever the leaf is ticked, each condition was seen with that result earlier in the same tick.",
+        snippet: "requires ${1:condition}",
+    },
+    Keyword {
+        word: "exclusive",
+        place: Place::Property,
+        summary: "`exclusive a, b`: after no tick are two of these leaves Running at once.",
+        snippet: "exclusive ${1:a}, ${2:b}",
+    },
+    Keyword {
+        word: "converges",
+        place: Place::Property,
+        summary: "`converges`: with the actions' effects, the tree reaches Success from every state of the conditions.",
+        snippet: "converges",
     },
 ];
 

@@ -23,28 +23,58 @@ pub use keywords::{KEYWORDS, Keyword, Place, keyword};
 pub use navigate::RenameError;
 pub use symbols::{OutlineKind, Symbol};
 
+use std::cell::OnceCell;
+use std::path::Path;
+
 use crate::ast::Span;
 use crate::diagnostic::Diagnostic;
+use crate::sources::{self, Reader, Sources};
 use index::Index;
 
-/// One version of a source, parsed once: the names and keywords it writes, for any
-/// number of questions about it.
+/// One version of a source, parsed once with the files it imports: the names and
+/// keywords they write, for any number of questions about them.
+///
+/// Offsets given to it are in the source; spans it answers are offsets into
+/// [`Sources::text`], the source followed by its imports (the source's own offsets
+/// when it imports nothing): [`Sources::file_at`] tells the file of one.
 #[derive(Debug, Clone)]
 pub struct Analysis {
     index: Index,
+    diagnostics: OnceCell<Vec<Diagnostic>>,
 }
 
 impl Analysis {
-    /// Parses `source`; the items with syntax errors are left out of the answers.
+    /// Parses `source`, given as text and so importing nothing; the items with syntax
+    /// errors are left out of the answers.
     pub fn new(source: &str) -> Analysis {
+        Analysis::file("<source>", Path::new(""), source, &mut sources::NoFiles)
+    }
+
+    /// Parses the source `text` (named `name` in reports, at `path`) and every file it
+    /// imports, read through `reader`, as `btc` compiles a file.
+    pub fn file(name: &str, path: &Path, text: &str, reader: &mut dyn Reader) -> Analysis {
         Analysis {
-            index: Index::new(source),
+            index: Index::new(sources::load(name, path, text, reader)),
+            diagnostics: OnceCell::new(),
         }
     }
 
-    /// The source analysed.
+    /// The source analysed, without its imports.
     pub fn source(&self) -> &str {
-        &self.index.source
+        self.index.root()
+    }
+
+    /// The source and the files it imports.
+    pub fn sources(&self) -> &Sources {
+        self.index.sources()
+    }
+
+    /// Every error and warning of the source and its imports, as `btc check` reports
+    /// them, with spans into [`Sources::text`]; resolved and checked once, from the
+    /// same parse as the other answers.
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        self.diagnostics
+            .get_or_init(|| self.index.loaded.compile().diagnostics)
     }
 
     /// The hover text for byte `offset`: for a leaf (its kind, parameters and doc
@@ -227,5 +257,256 @@ mod tests {
         }
         assert_eq!(symbols(source).len(), 2);
         assert!(!diagnostics(source).is_empty());
+    }
+}
+
+/// A source with imports: every question answered across the files read.
+#[cfg(test)]
+mod import_tests {
+    use std::collections::HashMap;
+    use std::path::{Path, PathBuf};
+
+    use super::{Analysis, RenameError};
+    use crate::ast::Span;
+
+    const LEAVES: &str = "leaves Robot {\n    /// Whether it is there.\n    condition at(p: u8)\n    action go(p: u8) state Nav ensures at(p), !busy\n    condition busy\n}\n";
+    const NAV: &str = "import \"../leaves.bt\"\n\n/// Goes there.\ntree GoTo(p: u8) { fallback { at(p) go(p) } }\n";
+    const MAIN: &str = "import \"leaves.bt\"\nimport \"nav/go.bt\"\ntree Main { sequence { GoTo(1) GoTo(2) busy } }\n";
+
+    fn analysis() -> Analysis {
+        let mut files: HashMap<PathBuf, String> = HashMap::from([
+            (PathBuf::from("/w/leaves.bt"), LEAVES.to_owned()),
+            (PathBuf::from("/w/nav/go.bt"), NAV.to_owned()),
+        ]);
+        Analysis::file("main.bt", Path::new("/w/main.bt"), MAIN, &mut files)
+    }
+
+    /// The file a span is in, and the text it covers there.
+    fn place(analysis: &Analysis, span: &Span) -> (String, String) {
+        let sources = analysis.sources();
+        let file = &sources.files[sources.file_at(span.start)];
+        (
+            file.path.display().to_string(),
+            sources.text[span.clone()].to_owned(),
+        )
+    }
+
+    fn at(word: &str) -> usize {
+        MAIN.find(word).unwrap() + 1
+    }
+
+    #[test]
+    fn definition_and_references_go_into_the_imported_files() {
+        let analysis = analysis();
+        assert!(
+            analysis.diagnostics().is_empty(),
+            "{:?}",
+            analysis.diagnostics()
+        );
+        let goto = analysis.definition(at("GoTo")).unwrap();
+        assert_eq!(
+            place(&analysis, &goto),
+            ("/w/nav/go.bt".into(), "GoTo".into())
+        );
+        let busy = analysis.definition(at("busy")).unwrap();
+        assert_eq!(
+            place(&analysis, &busy),
+            ("/w/leaves.bt".into(), "busy".into())
+        );
+        // `busy` is declared, named in `go`'s effects and used in `Main`.
+        let files: Vec<String> = analysis
+            .references(at("busy"), true)
+            .iter()
+            .map(|s| place(&analysis, s).0)
+            .collect();
+        assert_eq!(files, ["/w/main.bt", "/w/leaves.bt", "/w/leaves.bt"]);
+        // `at` is used in `go.bt` and in the effects of `go`: both found from `leaves.bt`.
+        let at_decl = analysis.sources().files[1].range.start + LEAVES.find("at(").unwrap();
+        let uses: Vec<(String, String)> = analysis
+            .references(at_decl, false)
+            .iter()
+            .map(|s| place(&analysis, s))
+            .collect();
+        assert_eq!(
+            uses,
+            [
+                ("/w/leaves.bt".into(), "at".into()),
+                ("/w/nav/go.bt".into(), "at".into())
+            ]
+        );
+    }
+
+    #[test]
+    fn definition_on_an_import_opens_the_file() {
+        let analysis = analysis();
+        let file = analysis.definition(at("\"nav")).unwrap();
+        assert!(file.is_empty());
+        assert_eq!(place(&analysis, &file).0, "/w/nav/go.bt");
+        assert_eq!(file.start, analysis.sources().files[2].range.start);
+        // Both imports of `leaves.bt`: the one here and the one in `go.bt`.
+        let imports: Vec<(String, String)> = analysis
+            .references(at("\"leaves"), true)
+            .iter()
+            .map(|s| place(&analysis, s))
+            .collect();
+        assert_eq!(
+            imports,
+            [
+                ("/w/main.bt".into(), "\"leaves.bt\"".into()),
+                ("/w/nav/go.bt".into(), "\"../leaves.bt\"".into())
+            ]
+        );
+        let hover = analysis.hover(at("\"nav")).unwrap();
+        assert!(
+            hover
+                .markdown
+                .contains("Reads `nav/go.bt`, which declares tree `GoTo`."),
+            "{}",
+            hover.markdown
+        );
+        let hover = analysis.hover(at("\"leaves")).unwrap();
+        assert!(
+            hover.markdown.contains("the leaves block `Robot`"),
+            "{}",
+            hover.markdown
+        );
+        assert_eq!(analysis.rename_target(at("\"nav")), None);
+    }
+
+    #[test]
+    fn rename_edits_every_file_and_checks_them_all() {
+        let analysis = analysis();
+        let edits = analysis.rename(at("GoTo"), "Visit").unwrap();
+        let mut by_file: Vec<(String, String)> =
+            edits.iter().map(|e| place(&analysis, &e.span)).collect();
+        by_file.sort();
+        assert_eq!(
+            by_file,
+            [
+                ("/w/main.bt".into(), "GoTo".into()),
+                ("/w/main.bt".into(), "GoTo".into()),
+                ("/w/nav/go.bt".into(), "GoTo".into())
+            ]
+        );
+        assert!(edits.iter().all(|e| e.text == "Visit"));
+        // A clash with a name declared in an imported file, and with a start hook.
+        assert!(matches!(
+            analysis.rename(at("GoTo"), "busy"),
+            Err(RenameError::Clash { .. })
+        ));
+        assert!(matches!(
+            analysis.rename(at("busy"), "start_go"),
+            Err(RenameError::Clash { .. })
+        ));
+        assert_eq!(
+            analysis.rename(at("busy"), "loop"),
+            Err(RenameError::RustKeyword("loop".into()))
+        );
+    }
+
+    #[test]
+    fn hover_shows_effects_state_and_doc_comments_from_their_file() {
+        let analysis = analysis();
+        let go = analysis.sources().files[2].range.start + NAV.find("go(p)").unwrap();
+        let hover = analysis.hover(go).unwrap();
+        assert!(
+            hover
+                .markdown
+                .starts_with("```bt\naction go(p: u8) state Nav ensures at(p), !busy\n```"),
+            "{}",
+            hover.markdown
+        );
+        for said in [
+            "`start_go` is called first at each start of a use",
+            "Each use keeps a `Nav`, set to `Nav::default()` at each start",
+            "Its success makes `at(p)` true and `busy` false",
+            "Used once in this file and its imports.",
+        ] {
+            assert!(hover.markdown.contains(said), "{said}: {}", hover.markdown);
+        }
+        let at_use = analysis.sources().files[2].range.start + NAV.find("at(p)").unwrap();
+        let hover = analysis.hover(at_use).unwrap();
+        assert!(
+            hover.markdown.ends_with("\n\nWhether it is there."),
+            "{}",
+            hover.markdown
+        );
+        let hover = analysis.hover(at("GoTo")).unwrap();
+        assert!(
+            hover.markdown.contains("tree GoTo(p: u8)"),
+            "{}",
+            hover.markdown
+        );
+        assert!(
+            hover.markdown.ends_with("\n\nGoes there."),
+            "{}",
+            hover.markdown
+        );
+        // The keywords of effects and state are explained too.
+        let ensures = analysis.sources().files[1].range.start + LEAVES.find("ensures").unwrap();
+        assert!(
+            analysis
+                .hover(ensures)
+                .unwrap()
+                .markdown
+                .contains("success makes true")
+        );
+        let state = analysis.sources().files[1].range.start + LEAVES.find("state").unwrap();
+        assert!(
+            analysis
+                .hover(state)
+                .unwrap()
+                .markdown
+                .contains("Type::default()")
+        );
+        assert!(
+            analysis
+                .hover(1)
+                .unwrap()
+                .markdown
+                .contains("relative to this file")
+        );
+    }
+
+    #[test]
+    fn the_outline_and_completion_of_a_file_with_imports() {
+        let analysis = analysis();
+        let names: Vec<String> = analysis.symbols().into_iter().map(|s| s.name).collect();
+        assert_eq!(names, ["Main"], "imported items are in their own outline");
+        let labels: Vec<String> = analysis
+            .completions(MAIN.find(" busy").unwrap())
+            .into_iter()
+            .map(|c| c.label)
+            .collect();
+        for expected in ["at", "go", "busy", "GoTo", "sequence"] {
+            assert!(
+                labels.contains(&expected.to_owned()),
+                "{expected}: {labels:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn diagnostics_are_those_of_the_files_together() {
+        let mut files: HashMap<PathBuf, String> = HashMap::from([(
+            PathBuf::from("/w/nav/go.bt"),
+            NAV.replace("go(p)", "gone(p)"),
+        )]);
+        let analysis = Analysis::file("main.bt", Path::new("/w/main.bt"), MAIN, &mut files);
+        let codes: Vec<(&str, String)> = analysis
+            .diagnostics()
+            .iter()
+            .map(|d| (d.code.as_str(), place(&analysis, &d.span()).0))
+            .collect();
+        // `leaves.bt` is missing (from both importers); `gone` and `busy` are unknown.
+        assert!(codes.contains(&("E0151", "/w/main.bt".into())), "{codes:?}");
+        assert!(
+            codes.contains(&("E0151", "/w/nav/go.bt".into())),
+            "{codes:?}"
+        );
+        assert!(
+            codes.contains(&("E0101", "/w/nav/go.bt".into())),
+            "{codes:?}"
+        );
     }
 }

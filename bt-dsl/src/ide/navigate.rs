@@ -10,6 +10,11 @@ use crate::names;
 
 /// See [`super::Analysis::definition`].
 pub(crate) fn definition(index: &Index, offset: usize) -> Option<Span> {
+    if let Some(link) = index.import_at(offset) {
+        // The file itself: an empty span where its text begins.
+        let start = index.sources().files[link.file?].range.start;
+        return Some(start..start);
+    }
     let occurrence = index.occurrence_at(offset)?;
     let first = index.occurrences_of(occurrence)[0];
     first.declaration.then(|| first.span.clone())
@@ -17,6 +22,19 @@ pub(crate) fn definition(index: &Index, offset: usize) -> Option<Span> {
 
 /// See [`super::Analysis::references`].
 pub(crate) fn references(index: &Index, offset: usize, include_declaration: bool) -> Vec<Span> {
+    if let Some(link) = index.import_at(offset) {
+        // Every import of that file, in any of the files read.
+        return match link.file {
+            Some(file) => index
+                .loaded
+                .imports
+                .iter()
+                .filter(|other| other.file == Some(file))
+                .map(|other| other.import.path_span.clone())
+                .collect(),
+            None => vec![link.import.path_span.clone()],
+        };
+    }
     let Some(occurrence) = index.occurrence_at(offset) else {
         return Vec::new();
     };
@@ -117,9 +135,12 @@ pub(crate) fn rename(
         .collect())
 }
 
+/// The prefixes of the methods an action `x` owns besides `x`: `halt_x` and `start_x`.
+const HOOKS: [(&str, &str); 2] = [("halt_", "halt"), ("start_", "start")];
+
 /// What already has `new_name`, described, when renaming the symbol of `renamed` to it
 /// would make two things of one name. Leaves, trees and the trait share one namespace
-/// (E0106), and an action `x` owns the method name `halt_x` (E0103); a tree's
+/// (E0106), and an action `x` owns the method names `halt_x` and `start_x` (E0103); a tree's
 /// parameters are a namespace of their own.
 fn clash(index: &Index, renamed: &Occurrence, new_name: &str) -> Option<String> {
     let (kind, old) = (renamed.kind, renamed.name.as_str());
@@ -140,13 +161,18 @@ fn clash(index: &Index, renamed: &Occurrence, new_name: &str) -> Option<String> 
             .any(|d| d.kind == LeafKind::Action && d.name.name == name)
     };
     if kind == SymbolKind::Leaf {
-        if let Some(hooked) = new_name.strip_prefix("halt_").filter(|n| action(n)) {
-            return Some(format!("the halt hook of the action `{hooked}`"));
+        for (prefix, hook) in HOOKS {
+            if let Some(hooked) = new_name.strip_prefix(prefix).filter(|n| action(n)) {
+                return Some(format!("the {hook} hook of the action `{hooked}`"));
+            }
         }
-        let renamed_is_action = action(old);
-        let hook = format!("halt_{new_name}");
-        if renamed_is_action && index.leaf_decls().any(|d| d.name.name == hook) {
-            return Some(format!("a leaf's halt hook: `{hook}` is declared"));
+        if action(old) {
+            for (prefix, hook) in HOOKS {
+                let method = format!("{prefix}{new_name}");
+                if index.leaf_decls().any(|d| d.name.name == method) {
+                    return Some(format!("a leaf's {hook} hook: `{method}` is declared"));
+                }
+            }
         }
     }
     None

@@ -38,9 +38,11 @@ pub struct Symbol {
 /// See [`super::Analysis::symbols`].
 pub(crate) fn symbols(index: &Index) -> Vec<Symbol> {
     index
-        .file
+        .file()
         .items
         .iter()
+        // The items of the files imported are in their own outlines.
+        .filter(|item| index.in_root(item_span(item)))
         .filter_map(|item| match item {
             // Properties declare nothing.
             Item::Assert(_) => None,
@@ -77,6 +79,15 @@ pub(crate) fn symbols(index: &Index) -> Vec<Symbol> {
             }),
         })
         .collect()
+}
+
+fn item_span(item: &Item) -> &Span {
+    match item {
+        Item::Leaves(block) => &block.span,
+        Item::Tree(tree) => &tree.span,
+        Item::Assert(assert) => &assert.span,
+        Item::Import(import) => &import.span,
+    }
 }
 
 #[cfg(test)]
