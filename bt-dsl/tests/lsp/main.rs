@@ -2,6 +2,7 @@
 //! stdio, the answers checked.
 
 mod client;
+mod imports;
 mod neovim;
 
 use std::time::{Duration, Instant};

@@ -3,8 +3,15 @@
 //! Everything the server knows comes from `bt_dsl::ide`, pure functions of a source
 //! and a byte offset; this module only speaks the protocol: it reads JSON-RPC messages,
 //! keeps the open documents, maps LSP positions (UTF-16 code units, as LSP requires) to
-//! byte offsets and back, and answers. Each document's analysis is made once per
-//! version, by the first request that needs it.
+//! byte offsets and back ([`text`]), and answers. Each document's analysis is made once
+//! per version, by the first request or publication that needs it.
+//!
+//! A `file://` document is analysed with the files it imports, relative to its path,
+//! as `btc` compiles it: an imported file that is open is read from the editor, the
+//! others from the disk ([`files`]). Answers about a name declared in an imported file
+//! point into that file; a diagnostic in an imported file is shown at the import that
+//! reads it, with the place in that file as related information. A change to a
+//! document makes the analyses of the documents importing it stale.
 //!
 //! Robustness: a message that is not JSON, or JSON that is not a request, a response or
 //! a notification, is answered with the JSON-RPC error for it (id `null` when it has
@@ -15,17 +22,30 @@
 //! empty, for the latest text only, so a change per keystroke does not queue one
 //! analysis per keystroke.
 
-use std::cell::OnceCell;
+// `lsp_types::Uri` keeps parsed parts in cells, which never change its hash or
+// equality; lsp-types itself keys `WorkspaceEdit::changes` by it.
+#![allow(clippy::mutable_key_type)]
+
+mod files;
+mod text;
+
+use std::cell::{OnceCell, RefCell};
 use std::collections::{HashMap, HashSet};
 use std::io::{self, BufRead, Read, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::rc::Rc;
 use std::sync::mpsc;
 
 use bt_dsl::ast::Span;
 use bt_dsl::ide;
+use bt_dsl::sources::normalize;
 use lsp_server::{ErrorCode, Message, Notification, Request, Response};
 use lsp_types as lsp;
 use serde_json::Value;
+
+use files::{Workspace, path_of, uri_of};
+use text::Text;
 
 /// The arguments of `btc lsp`.
 #[derive(Debug, clap::Args)]
@@ -161,61 +181,190 @@ enum State {
     ShutDown,
 }
 
-/// An open document: its text, where its lines begin, and its analysis, made by the
-/// first request after a change and kept for the next ones.
+/// An open document: its text, its path when it is a file, and its analysis, made by
+/// the first request after a change and kept for the next ones.
 struct Document {
-    text: String,
-    lines: Vec<usize>,
+    text: Text,
+    /// The path of a `file://` document, which its imports are relative to.
+    path: Option<PathBuf>,
     analysis: OnceCell<ide::Analysis>,
 }
 
 impl Document {
-    fn new(text: String) -> Document {
-        let lines = std::iter::once(0)
-            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
-            .collect();
+    fn new(uri: &lsp::Uri, text: Text) -> Document {
         Document {
             text,
-            lines,
+            path: path_of(uri),
             analysis: OnceCell::new(),
         }
     }
 
-    fn analysis(&self) -> &ide::Analysis {
-        self.analysis.get_or_init(|| ide::Analysis::new(&self.text))
-    }
-
     /// The byte offset of an LSP position, clamped to its line and to the text.
     fn offset(&self, position: lsp::Position) -> usize {
-        let Some(&start) = self.lines.get(position.line as usize) else {
-            return self.text.len();
-        };
-        let end = self
-            .lines
-            .get(position.line as usize + 1)
-            .map_or(self.text.len(), |&next| next - 1);
-        let mut units = 0;
-        for (i, c) in self.text[start..end].char_indices() {
-            if units >= position.character as usize {
-                return start + i;
-            }
-            units += c.len_utf16();
-        }
-        end
-    }
-
-    /// The LSP position of a byte offset (which the `ide` functions always put on a
-    /// character boundary).
-    fn position(&self, offset: usize) -> lsp::Position {
-        let offset = offset.min(self.text.len());
-        let line = self.lines.partition_point(|&start| start <= offset) - 1;
-        let start = self.lines[line];
-        let character: usize = self.text[start..offset].chars().map(char::len_utf16).sum();
-        lsp::Position::new(line as u32, character as u32)
+        self.text.offset(position)
     }
 
     fn range(&self, span: &Span) -> lsp::Range {
-        lsp::Range::new(self.position(span.start), self.position(span.end))
+        self.text.range(span)
+    }
+
+    /// The analysis of this version, with the imports read from `documents` (the open
+    /// ones) or the disk.
+    fn analysis(&self, documents: &HashMap<lsp::Uri, Document>) -> &ide::Analysis {
+        self.analysis.get_or_init(|| match &self.path {
+            Some(path) => {
+                let mut reader = Workspace {
+                    open: documents
+                        .values()
+                        .filter_map(|d| Some((d.path.clone()?, d.text.text.as_str())))
+                        .collect(),
+                };
+                let name = path.display().to_string();
+                ide::Analysis::file(&name, path, &self.text.text, &mut reader)
+            }
+            None => ide::Analysis::new(&self.text.text),
+        })
+    }
+
+    /// Whether the last analysis read the file at `path` (normalised).
+    fn imports(&self, path: &PathBuf) -> bool {
+        self.analysis.get().is_some_and(|analysis| {
+            analysis.sources().files[1..]
+                .iter()
+                .any(|file| normalize(&file.path) == *path)
+        })
+    }
+}
+
+/// An imported file's URI and line starts.
+type ImportedFile = (lsp::Uri, Rc<Text>);
+
+/// The spans of a document's analysis as LSP locations: the file each is in (the
+/// document, or a file it imports) and its range there.
+struct Locator<'a> {
+    uri: &'a lsp::Uri,
+    doc: &'a Document,
+    analysis: &'a ide::Analysis,
+    documents: &'a HashMap<lsp::Uri, Document>,
+    /// The imported files' URIs and line starts, made when first needed.
+    files: RefCell<HashMap<usize, Option<ImportedFile>>>,
+}
+
+impl<'a> Locator<'a> {
+    fn new(
+        uri: &'a lsp::Uri,
+        doc: &'a Document,
+        documents: &'a HashMap<lsp::Uri, Document>,
+    ) -> Locator<'a> {
+        Locator {
+            uri,
+            doc,
+            analysis: doc.analysis(documents),
+            documents,
+            files: RefCell::new(HashMap::new()),
+        }
+    }
+
+    /// Where `span` (an offset into the analysis' `Sources::text`) is.
+    fn location(&self, span: &Span) -> lsp::Location {
+        let sources = self.analysis.sources();
+        let file = sources.file_at(span.start);
+        if file == 0 {
+            return lsp::Location::new(self.uri.clone(), self.doc.range(span));
+        }
+        let range = sources.files[file].range.clone();
+        let local = |offset: usize| offset.clamp(range.start, range.end) - range.start;
+        let local = local(span.start)..local(span.end);
+        match self.file(file) {
+            Some((uri, text)) => lsp::Location::new(uri, text.range(&local)),
+            // A file without a URI: the import in the document that reads it.
+            None => lsp::Location::new(self.uri.clone(), self.doc.range(&sources.root_span(span))),
+        }
+    }
+
+    /// The URI and text of imported file `file`: an open document's own URI when it
+    /// is open, so that the editor knows it.
+    fn file(&self, file: usize) -> Option<ImportedFile> {
+        let mut files = self.files.borrow_mut();
+        files
+            .entry(file)
+            .or_insert_with(|| {
+                let sources = self.analysis.sources();
+                let path = normalize(&sources.files[file].path);
+                let uri = self
+                    .documents
+                    .iter()
+                    .find(|(_, d)| d.path.as_ref() == Some(&path))
+                    .map(|(uri, _)| uri.clone())
+                    .or_else(|| uri_of(&path))?;
+                let text = Text::new(sources.file_text(file).to_owned());
+                Some((uri, Rc::new(text)))
+            })
+            .clone()
+    }
+
+    /// A diagnostic as LSP has it: secondary labels as related information, the help
+    /// line after the message (every editor shows the message; not every one shows
+    /// related information). One in an imported file is shown at the import that reads
+    /// it, with its place in that file first among the related information.
+    fn diagnostic(&self, d: &bt_dsl::Diagnostic) -> lsp::Diagnostic {
+        let severity = match d.severity() {
+            bt_dsl::Severity::Error => lsp::DiagnosticSeverity::ERROR,
+            bt_dsl::Severity::Warning => lsp::DiagnosticSeverity::WARNING,
+        };
+        let sources = self.analysis.sources();
+        let span = d.span();
+        let file = sources.file_at(span.start);
+        let mut message = d.message.clone();
+        let primary = d.labels.first().filter(|l| !l.message.is_empty());
+        if let Some(primary) = primary {
+            message.push_str(&format!(" ({})", primary.message));
+        }
+        let mut related = Vec::new();
+        let range = if file == 0 {
+            self.doc.range(&span)
+        } else {
+            message = format!("in `{}`: {message}", sources.files[file].name);
+            related.push(lsp::DiagnosticRelatedInformation {
+                location: self.location(&span),
+                message: primary.map_or(d.message.clone(), |l| l.message.clone()),
+            });
+            self.doc.range(&sources.root_span(&span))
+        };
+        if let Some(help) = &d.help {
+            message.push_str(&format!("\nhelp: {help}"));
+        }
+        related.extend(
+            d.labels
+                .iter()
+                .skip(1)
+                .map(|label| lsp::DiagnosticRelatedInformation {
+                    location: self.location(&label.span),
+                    message: label.message.clone(),
+                }),
+        );
+        lsp::Diagnostic {
+            range,
+            severity: Some(severity),
+            code: Some(lsp::NumberOrString::String(d.code.as_str().to_owned())),
+            source: Some("btc".to_owned()),
+            message,
+            related_information: (!related.is_empty()).then_some(related),
+            ..lsp::Diagnostic::default()
+        }
+    }
+
+    /// Edits of the analysis' text, grouped by the document each is in.
+    fn workspace_edit(&self, edits: &[ide::Edit]) -> lsp::WorkspaceEdit {
+        let mut changes: HashMap<lsp::Uri, Vec<lsp::TextEdit>> = HashMap::new();
+        for edit in edits {
+            let location = self.location(&edit.span);
+            changes
+                .entry(location.uri)
+                .or_default()
+                .push(lsp::TextEdit::new(location.range, edit.text.clone()));
+        }
+        lsp::WorkspaceEdit::new(changes)
     }
 }
 
@@ -318,89 +467,75 @@ impl<W: Write> Server<W> {
         match method {
             "textDocument/hover" => {
                 let p: lsp::HoverParams = params(raw)?;
-                let (doc, offset) = self.at(&p.text_document_position_params)?;
-                Ok(to_value(doc.analysis().hover(offset).map(|hover| {
+                let (at, offset) = self.at(&p.text_document_position_params)?;
+                Ok(to_value(at.analysis.hover(offset).map(|hover| {
                     lsp::Hover {
                         contents: lsp::HoverContents::Markup(lsp::MarkupContent {
                             kind: lsp::MarkupKind::Markdown,
                             value: hover.markdown,
                         }),
-                        range: Some(doc.range(&hover.span)),
+                        range: Some(at.location(&hover.span).range),
                     }
                 })))
             }
             "textDocument/definition" => {
                 let p: lsp::GotoDefinitionParams = params(raw)?;
-                let position = &p.text_document_position_params;
-                let (doc, offset) = self.at(position)?;
-                let uri = &position.text_document.uri;
-                Ok(to_value(doc.analysis().definition(offset).map(|span| {
-                    lsp::GotoDefinitionResponse::Scalar(location(uri, doc, &span))
+                let (at, offset) = self.at(&p.text_document_position_params)?;
+                Ok(to_value(at.analysis.definition(offset).map(|span| {
+                    lsp::GotoDefinitionResponse::Scalar(at.location(&span))
                 })))
             }
             "textDocument/references" => {
                 let p: lsp::ReferenceParams = params(raw)?;
-                let (doc, offset) = self.at(&p.text_document_position)?;
-                let uri = &p.text_document_position.text_document.uri;
-                let spans = doc
-                    .analysis()
+                let (at, offset) = self.at(&p.text_document_position)?;
+                let spans = at
+                    .analysis
                     .references(offset, p.context.include_declaration);
-                let locations: Vec<lsp::Location> =
-                    spans.iter().map(|s| location(uri, doc, s)).collect();
+                let locations: Vec<lsp::Location> = spans.iter().map(|s| at.location(s)).collect();
                 Ok(to_value(locations))
             }
             "textDocument/prepareRename" => {
                 let p: lsp::TextDocumentPositionParams = params(raw)?;
-                let (doc, offset) = self.at(&p)?;
-                Ok(to_value(doc.analysis().rename_target(offset).map(|span| {
-                    lsp::PrepareRenameResponse::Range(doc.range(&span))
+                let (at, offset) = self.at(&p)?;
+                Ok(to_value(at.analysis.rename_target(offset).map(|span| {
+                    lsp::PrepareRenameResponse::Range(at.location(&span).range)
                 })))
             }
             "textDocument/rename" => {
                 let p: lsp::RenameParams = params(raw)?;
-                let (doc, offset) = self.at(&p.text_document_position)?;
-                let edits = doc
-                    .analysis()
+                let (at, offset) = self.at(&p.text_document_position)?;
+                let edits = at
+                    .analysis
                     .rename(offset, &p.new_name)
                     .map_err(|error| (ErrorCode::RequestFailed, error.to_string()))?;
-                let edits = edits.iter().map(|e| text_edit(doc, e)).collect();
-                let uri = p.text_document_position.text_document.uri;
-                Ok(to_value(lsp::WorkspaceEdit::new(HashMap::from([(
-                    uri, edits,
-                )]))))
+                Ok(to_value(at.workspace_edit(&edits)))
             }
             "textDocument/documentSymbol" => {
                 let p: lsp::DocumentSymbolParams = params(raw)?;
-                let doc = self.document(&p.text_document.uri)?;
-                let symbols: Vec<lsp::DocumentSymbol> = doc
-                    .analysis()
+                let at = self.locator(&p.text_document.uri)?;
+                let symbols: Vec<lsp::DocumentSymbol> = at
+                    .analysis
                     .symbols()
                     .iter()
-                    .map(|s| document_symbol(doc, s))
+                    .map(|s| document_symbol(at.doc, s))
                     .collect();
                 Ok(to_value(lsp::DocumentSymbolResponse::Nested(symbols)))
             }
             "textDocument/formatting" => {
                 let p: lsp::DocumentFormattingParams = params(raw)?;
                 let doc = self.document(&p.text_document.uri)?;
-                match ide::formatting(&doc.text) {
+                match ide::formatting(&doc.text.text) {
                     Ok(edit) => Ok(to_value(
                         edit.iter().map(|e| text_edit(doc, e)).collect::<Vec<_>>(),
                     )),
-                    Err(errors) => Err((
-                        ErrorCode::RequestFailed,
-                        format!(
-                            "the document has syntax errors, so it is left as it is: {}",
-                            errors[0].message
-                        ),
-                    )),
+                    Err(errors) => Err(unformattable(&errors)),
                 }
             }
             "textDocument/completion" => {
                 let p: lsp::CompletionParams = params(raw)?;
-                let (doc, offset) = self.at(&p.text_document_position)?;
-                let items: Vec<lsp::CompletionItem> = doc
-                    .analysis()
+                let (at, offset) = self.at(&p.text_document_position)?;
+                let items: Vec<lsp::CompletionItem> = at
+                    .analysis
                     .completions(offset)
                     .into_iter()
                     .map(|c| self.completion_item(c))
@@ -420,25 +555,31 @@ impl<W: Write> Server<W> {
             "textDocument/didOpen" => {
                 if let Ok(p) = params::<lsp::DidOpenTextDocumentParams>(notification.params) {
                     let uri = p.text_document.uri;
-                    self.documents
-                        .insert(uri.clone(), Document::new(p.text_document.text));
-                    self.stale.insert(uri);
+                    let doc = Document::new(&uri, Text::new(p.text_document.text));
+                    self.documents.insert(uri.clone(), doc);
+                    self.stale.insert(uri.clone());
+                    self.invalidate(&uri, true);
                 }
             }
             "textDocument/didChange" => {
                 if let Ok(p) = params::<lsp::DidChangeTextDocumentParams>(notification.params) {
                     let uri = p.text_document.uri;
                     if let Some(doc) = self.documents.get_mut(&uri) {
+                        let mut text = std::mem::replace(&mut doc.text, Text::new(String::new()));
                         for change in p.content_changes {
-                            *doc = apply(doc, change);
+                            text = text.apply(change);
                         }
-                        self.stale.insert(uri);
+                        *doc = Document::new(&uri, text);
+                        self.stale.insert(uri.clone());
+                        self.invalidate(&uri, false);
                     }
                 }
             }
             "textDocument/didClose" => {
                 if let Ok(p) = params::<lsp::DidCloseTextDocumentParams>(notification.params) {
                     let uri = p.text_document.uri;
+                    // The documents importing it read it from the disk from now on.
+                    self.invalidate(&uri, true);
                     self.documents.remove(&uri);
                     self.stale.remove(&uri);
                     // Clear what the editor still shows for it.
@@ -449,16 +590,35 @@ impl<W: Write> Server<W> {
         }
     }
 
+    /// Makes stale the analyses of the other documents that read the document at
+    /// `uri`; when it is opened or closed (`appeared`), of every document that imports
+    /// anything, since one whose import could not be read may read it now.
+    fn invalidate(&mut self, uri: &lsp::Uri, appeared: bool) {
+        let path = self.documents.get(uri).and_then(|d| d.path.clone());
+        for (other, doc) in &mut self.documents {
+            if other == uri {
+                continue;
+            }
+            let reads = path.as_ref().is_some_and(|path| doc.imports(path));
+            if reads || (appeared && doc.text.text.contains("import")) {
+                doc.analysis.take();
+                self.stale.insert(other.clone());
+            }
+        }
+    }
+
     fn publish_stale(&mut self) {
         let mut stale: Vec<lsp::Uri> = self.stale.drain().collect();
         stale.sort();
         for uri in stale {
-            let Some(doc) = self.documents.get(&uri) else {
+            let Ok(at) = self.locator(&uri) else {
                 continue;
             };
-            let diagnostics = ide::diagnostics(&doc.text)
+            let diagnostics = at
+                .analysis
+                .diagnostics()
                 .iter()
-                .map(|d| diagnostic(&uri, doc, d))
+                .map(|d| at.diagnostic(d))
                 .collect();
             self.publish(uri, diagnostics);
         }
@@ -478,12 +638,19 @@ impl<W: Write> Server<W> {
         })
     }
 
-    fn at(
-        &self,
-        position: &lsp::TextDocumentPositionParams,
-    ) -> Result<(&Document, usize), Failure> {
-        let doc = self.document(&position.text_document.uri)?;
-        Ok((doc, doc.offset(position.position)))
+    /// The analysis of the document at `uri`, to answer with.
+    fn locator<'a>(&'a self, uri: &'a lsp::Uri) -> Result<Locator<'a>, Failure> {
+        let doc = self.document(uri)?;
+        Ok(Locator::new(uri, doc, &self.documents))
+    }
+
+    fn at<'a>(
+        &'a self,
+        position: &'a lsp::TextDocumentPositionParams,
+    ) -> Result<(Locator<'a>, usize), Failure> {
+        let at = self.locator(&position.text_document.uri)?;
+        let offset = at.doc.offset(position.position);
+        Ok((at, offset))
     }
 
     fn completion_item(&self, completion: ide::Completion) -> lsp::CompletionItem {
@@ -559,61 +726,19 @@ fn to_value(value: impl serde::Serialize) -> Value {
     serde_json::to_value(value).expect("LSP types serialize")
 }
 
-/// The document after one change: a replaced range, or the whole new text.
-fn apply(doc: &Document, change: lsp::TextDocumentContentChangeEvent) -> Document {
-    let Some(range) = change.range else {
-        return Document::new(change.text);
-    };
-    let start = doc.offset(range.start);
-    let end = doc.offset(range.end).max(start);
-    let mut text = String::with_capacity(doc.text.len() + change.text.len());
-    text.push_str(&doc.text[..start]);
-    text.push_str(&change.text);
-    text.push_str(&doc.text[end..]);
-    Document::new(text)
-}
-
-fn location(uri: &lsp::Uri, doc: &Document, span: &Span) -> lsp::Location {
-    lsp::Location::new(uri.clone(), doc.range(span))
+/// The refusal to format a source with syntax errors.
+fn unformattable(errors: &[bt_dsl::Diagnostic]) -> Failure {
+    (
+        ErrorCode::RequestFailed,
+        format!(
+            "the document has syntax errors, so it is left as it is: {}",
+            errors[0].message
+        ),
+    )
 }
 
 fn text_edit(doc: &Document, edit: &ide::Edit) -> lsp::TextEdit {
     lsp::TextEdit::new(doc.range(&edit.span), edit.text.clone())
-}
-
-/// A diagnostic as LSP has it: secondary labels as related information, the help line
-/// after the message (every editor shows the message; not every one shows related
-/// information).
-fn diagnostic(uri: &lsp::Uri, doc: &Document, d: &bt_dsl::Diagnostic) -> lsp::Diagnostic {
-    let severity = match d.severity() {
-        bt_dsl::Severity::Error => lsp::DiagnosticSeverity::ERROR,
-        bt_dsl::Severity::Warning => lsp::DiagnosticSeverity::WARNING,
-    };
-    let mut message = d.message.clone();
-    if let Some(primary) = d.labels.first().filter(|l| !l.message.is_empty()) {
-        message.push_str(&format!(" ({})", primary.message));
-    }
-    if let Some(help) = &d.help {
-        message.push_str(&format!("\nhelp: {help}"));
-    }
-    let related: Vec<lsp::DiagnosticRelatedInformation> = d
-        .labels
-        .iter()
-        .skip(1)
-        .map(|label| lsp::DiagnosticRelatedInformation {
-            location: location(uri, doc, &label.span),
-            message: label.message.clone(),
-        })
-        .collect();
-    lsp::Diagnostic {
-        range: doc.range(&d.span()),
-        severity: Some(severity),
-        code: Some(lsp::NumberOrString::String(d.code.as_str().to_owned())),
-        source: Some("btc".to_owned()),
-        message,
-        related_information: (!related.is_empty()).then_some(related),
-        ..lsp::Diagnostic::default()
-    }
 }
 
 #[allow(deprecated)] // `DocumentSymbol::deprecated` must be written, as `None`.
@@ -645,52 +770,6 @@ fn document_symbol(doc: &Document, symbol: &ide::Symbol) -> lsp::DocumentSymbol 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn pos(line: u32, character: u32) -> lsp::Position {
-        lsp::Position::new(line, character)
-    }
-
-    #[test]
-    fn positions_count_utf16_units() {
-        // `é` is one UTF-16 unit and two bytes; `🦀` two units and four bytes.
-        let doc = Document::new("é🦀x\r\nab\n".to_owned());
-        assert_eq!(doc.offset(pos(0, 0)), 0);
-        assert_eq!(doc.offset(pos(0, 1)), 2);
-        assert_eq!(doc.offset(pos(0, 3)), 6);
-        assert_eq!(doc.offset(pos(0, 4)), 7);
-        assert_eq!(doc.offset(pos(1, 1)), 10);
-        for offset in [0, 2, 6, 7, 9, 10, 12] {
-            assert_eq!(doc.offset(doc.position(offset)), offset, "{offset}");
-        }
-        assert_eq!(doc.position(12), pos(2, 0));
-    }
-
-    #[test]
-    fn positions_out_of_range_are_clamped() {
-        let doc = Document::new("ab\ncd".to_owned());
-        assert_eq!(doc.offset(pos(0, 99)), 2, "the end of its line");
-        assert_eq!(doc.offset(pos(9, 0)), 5, "the end of the text");
-        // Inside a surrogate pair: the character it belongs to.
-        let doc = Document::new("🦀a".to_owned());
-        assert_eq!(doc.offset(pos(0, 1)), 4);
-    }
-
-    #[test]
-    fn changes_apply_to_ranges() {
-        let doc = Document::new("tree A {\n    é\n}\n".to_owned());
-        let change = lsp::TextDocumentContentChangeEvent {
-            range: Some(lsp::Range::new(pos(1, 4), pos(1, 5))),
-            range_length: None,
-            text: "b c".to_owned(),
-        };
-        assert_eq!(apply(&doc, change).text, "tree A {\n    b c\n}\n");
-        let reversed = lsp::TextDocumentContentChangeEvent {
-            range: Some(lsp::Range::new(pos(2, 0), pos(0, 0))),
-            range_length: None,
-            text: String::new(),
-        };
-        assert_eq!(apply(&doc, reversed).text, doc.text);
-    }
 
     #[test]
     fn frames_that_are_broken_do_not_stop_reading() {

@@ -1,0 +1,167 @@
+//! Imports through the server: two files on disk and one open document importing them,
+//! then the imported file opened and edited in the editor.
+
+use std::path::PathBuf;
+
+use serde_json::{Value, json};
+
+use super::client::{Client, at};
+use super::{apply_edits, open, range_of};
+
+const LEAVES: &str = "leaves Robot {\n    /// Whether it is there.\n    condition at(p: u8)\n    action go(p: u8) ensures at(p)\n    condition busy\n}\n";
+const NAV: &str = "import \"leaves.bt\"\n\ntree GoTo(p: u8) {\n    fallback { at(p) go(p) }\n}\n";
+const MAIN: &str = "import \"nav.bt\"\nimport \"leaves.bt\"\n\ntree Main {\n    sequence { busy GoTo(1) GoTo(2) }\n}\n";
+
+/// A directory of its own under the temporary directory, removed when dropped.
+struct Dir(PathBuf);
+
+impl Dir {
+    fn new() -> Dir {
+        let dir = std::env::temp_dir().join(format!("btc-lsp-imports-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        Dir(dir)
+    }
+
+    fn write(&self, name: &str, text: &str) {
+        std::fs::write(self.0.join(name), text).unwrap();
+    }
+
+    fn uri(&self, name: &str) -> String {
+        format!("file://{}", self.0.join(name).display())
+    }
+}
+
+impl Drop for Dir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn at_word(uri: &str, text: &str, needle: &str, nth: usize) -> Value {
+    let (line, character) = super::find(text, needle, nth, 1);
+    at(uri, line, character)
+}
+
+#[test]
+fn imports_are_read_relative_to_the_document_and_open_documents_win() {
+    let dir = Dir::new();
+    dir.write("leaves.bt", LEAVES);
+    dir.write("nav.bt", NAV);
+    let (main, nav, leaves) = (dir.uri("main.bt"), dir.uri("nav.bt"), dir.uri("leaves.bt"));
+    let mut client = Client::initialized();
+    open(&mut client, &main, MAIN);
+    assert_eq!(client.diagnostics(&main), Vec::<Value>::new());
+
+    // Definition of a tree and of a leaf declared in the imported files.
+    let definition = client.call("textDocument/definition", at_word(&main, MAIN, "GoTo", 0));
+    assert_eq!(definition["uri"], nav.as_str());
+    assert_eq!(definition["range"], range_of(NAV, "GoTo", 0));
+    let definition = client.call("textDocument/definition", at_word(&main, MAIN, "busy", 0));
+    assert_eq!(definition["uri"], leaves.as_str());
+    assert_eq!(definition["range"], range_of(LEAVES, "busy", 0));
+    // Definition on an import's path: the file.
+    let definition = client.call("textDocument/definition", at_word(&main, MAIN, "\"nav", 0));
+    assert_eq!(definition["uri"], nav.as_str());
+    assert_eq!(
+        definition["range"],
+        json!({"start": {"line": 0, "character": 0}, "end": {"line": 0, "character": 0}})
+    );
+    // References of `GoTo`: its uses here and its declaration in `nav.bt`.
+    let mut params = at_word(&main, MAIN, "GoTo", 1);
+    params["context"] = json!({"includeDeclaration": true});
+    let references = client.call("textDocument/references", params);
+    let places: Vec<(&str, &Value)> = references
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["uri"].as_str().unwrap(), &r["range"]))
+        .collect();
+    let expected = [
+        (main.as_str(), range_of(MAIN, "GoTo", 0)),
+        (main.as_str(), range_of(MAIN, "GoTo", 1)),
+        (nav.as_str(), range_of(NAV, "GoTo", 0)),
+    ];
+    let expected: Vec<(&str, &Value)> = expected.iter().map(|(u, r)| (*u, r)).collect();
+    assert_eq!(places, expected);
+    // Hover on a leaf of the imported leaves block: its doc comment from that file.
+    let hover = client.call("textDocument/hover", at_word(&main, MAIN, "busy", 0));
+    assert!(
+        hover["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .contains("condition busy"),
+        "{hover}"
+    );
+
+    // Rename across the files: one edit per document, each applied to its text.
+    let mut params = at_word(&main, MAIN, "GoTo", 0);
+    params["newName"] = json!("Visit");
+    let edit = client.call("textDocument/rename", params.clone());
+    let changes = edit["changes"].as_object().unwrap();
+    assert_eq!(changes.len(), 2, "{edit}");
+    let renamed_main = apply_edits(MAIN, changes[&main].as_array().unwrap());
+    let renamed_nav = apply_edits(NAV, changes[&nav].as_array().unwrap());
+    assert_eq!(renamed_main, MAIN.replace("GoTo", "Visit"));
+    assert_eq!(renamed_nav, NAV.replace("GoTo", "Visit"));
+    // A name taken in an imported file, or a Rust keyword, is refused.
+    for refused in ["at", "loop"] {
+        params["newName"] = json!(refused);
+        let response = client.request("textDocument/rename", params.clone());
+        assert_eq!(response["error"]["code"], -32803, "{refused}: {response}");
+    }
+
+    // The imported file opened in the editor, with a text not saved: it wins over the
+    // disk, and the document importing it is analysed again.
+    let edited = NAV.replace("go(p)", "gone(p)");
+    open(&mut client, &nav, &edited);
+    let own = client.diagnostics(&nav);
+    assert_eq!(own.len(), 1, "{own:#?}");
+    assert_eq!(own[0]["code"], "E0101");
+    assert_eq!(own[0]["range"], range_of(&edited, "gone", 0));
+    let in_main = client.diagnostics(&main);
+    assert_eq!(in_main.len(), 1, "{in_main:#?}");
+    // Shown at the import that reads the file, with the place in it as related
+    // information.
+    assert_eq!(in_main[0]["code"], "E0101");
+    assert_eq!(in_main[0]["range"], range_of(MAIN, "\"nav.bt\"", 0));
+    let message = in_main[0]["message"].as_str().unwrap();
+    assert!(
+        message.starts_with("in `") && message.contains("`gone`"),
+        "{message}"
+    );
+    let related = &in_main[0]["relatedInformation"][0]["location"];
+    assert_eq!(related["uri"], nav.as_str());
+    assert_eq!(related["range"], range_of(&edited, "gone", 0));
+    // Definition now finds `GoTo` in the editor's text of `nav.bt`.
+    let definition = client.call("textDocument/definition", at_word(&main, MAIN, "GoTo", 0));
+    assert_eq!(definition["range"], range_of(&edited, "GoTo", 0));
+
+    // A change to the imported document fixes both (alone, `nav.bt` leaves `busy`
+    // unused, as `btc check nav.bt` says).
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": nav, "version": 2}, "contentChanges": [{"text": NAV}]}),
+    );
+    let mut fixed = [false, false];
+    while fixed != [true, true] {
+        let message = client.wait(|m| m["method"] == "textDocument/publishDiagnostics");
+        let which = usize::from(message["params"]["uri"] == main.as_str());
+        let diagnostics = message["params"]["diagnostics"].as_array().unwrap();
+        fixed[which] = diagnostics.iter().all(|d| d["code"] == "W0201");
+    }
+
+    // A missing import is an error at the import.
+    let broken = MAIN.replace("nav.bt", "gone.bt");
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": main, "version": 2}, "contentChanges": [{"text": broken}]}),
+    );
+    let diagnostics = client.diagnostics(&main);
+    let codes: Vec<&str> = diagnostics
+        .iter()
+        .map(|d| d["code"].as_str().unwrap())
+        .collect();
+    assert!(codes.contains(&"E0151"), "{diagnostics:#?}");
+    assert_eq!(diagnostics[0]["range"], range_of(&broken, "\"gone.bt\"", 0));
+    assert_eq!(client.call("shutdown", Value::Null), Value::Null);
+}
