@@ -138,6 +138,10 @@ codes! {
     XmlPortMismatch = "E0308", Error, "ports do not match the model";
     /// An argument `btc export` cannot write: a character XML 1.0 cannot hold (`"\u{0}"`).
     XmlUnwritable = "E0309", Error, "character XML cannot hold";
+    /// A leaves trait name for `btc import` (`--leaves`) that is not an identifier.
+    XmlLeavesName = "E0310", Error, "leaves name is not an identifier";
+    /// An imported source that the compiler rejects all the same: a limit of the importer.
+    XmlOutputRejected = "E0311", Error, "imported source does not compile";
     /// A leaf declared and never used.
     UnusedLeaf = "W0201", Warning, "unused leaf";
     /// A name that does not follow the naming style.
@@ -154,6 +158,8 @@ codes! {
     UnreachableUse = "W0230", Warning, "leaf use never ticked";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
+    /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.
+    XmlRenamed = "W0210", Warning, "imported under another name";
     /// A leaf that no `<TreeNodesModel>` declares: it is imported as an action.
     XmlUndeclaredLeaf = "W0301", Warning, "leaf not in the model";
     /// A port without a type in the model: it is imported as `&str`.

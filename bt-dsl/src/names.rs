@@ -36,6 +36,10 @@ pub const RESERVED: &[&str] = &[
     "false",
 ];
 
+/// Words that begin an item, besides the ones in [`RESERVED`]: the parser starts a new
+/// item at them, so they cannot name a leaf or a tree either.
+pub const ITEM_KEYWORDS: &[&str] = &["import", "assert"];
+
 /// Rust's strict and reserved keywords: they cannot name a method, parameter or type.
 pub const RUST_KEYWORDS: &[&str] = &[
     "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",

@@ -146,3 +146,18 @@ fn export_refuses_a_character_xml_cannot_hold_and_writes_nothing() {
     let xml = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
     assert!(xml.contains(r#"text="a&#9;b&#10;c&#13;d""#), "{xml}");
 }
+
+#[test]
+fn import_refuses_a_leaves_name_that_is_not_an_identifier() {
+    for leaves in ["", "a b", "self", "X { action pwn } tree Y"] {
+        let assert = btc()
+            .args(["import", "--leaves", leaves])
+            .arg(fixture("with_model.xml"))
+            .assert()
+            .code(1);
+        let output = assert.get_output();
+        assert!(output.stdout.is_empty(), "{leaves:?}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains("E0310"), "{leaves:?}: {stderr}");
+    }
+}

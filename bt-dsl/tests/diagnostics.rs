@@ -4,7 +4,8 @@
 //! A fixture is a `.bt` source, compiled with its properties proved, or a BehaviorTree.CPP `.xml` document,
 //! imported; a `.bt` fixture whose name has `-export-` in it is exported too, and
 //! shows the errors and warnings of `btc export`. Its first line names the codes it must produce: `// expect: E0101`,
-//! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->`. Review a wording change by reading the `.snap` diff
+//! `// expect: E0101 W0201`, or in XML `<!-- expect: E0301 -->` (then a second line
+//! `<!-- leaves: NAME -->` imports it as `btc import --leaves NAME` does). Review a wording change by reading the `.snap` diff
 //! (`cargo insta review`).
 
 use std::collections::BTreeSet;
@@ -62,6 +63,17 @@ fn expected(path: &Path, source: &str) -> Vec<String> {
         .collect()
 }
 
+/// The leaves trait name an XML fixture is imported with: `Leaves`, or what a second
+/// line `<!-- leaves: NAME -->` says (as `btc import --leaves NAME`).
+fn leaves_name(source: &str) -> &str {
+    source
+        .lines()
+        .nth(1)
+        .and_then(|line| line.strip_prefix("<!-- leaves: "))
+        .and_then(|rest| rest.strip_suffix(" -->"))
+        .unwrap_or("Leaves")
+}
+
 #[test]
 fn fixtures_render_as_in_their_snapshots() {
     let paths = fixtures();
@@ -72,7 +84,7 @@ fn fixtures_render_as_in_their_snapshots() {
         let file_name = path.file_name().expect("a file name").to_string_lossy();
         // A fixture may import files beside it; each diagnostic is shown in its file.
         let (diagnostics, sources) = if is_xml(&path) {
-            let diagnostics = bt_dsl::xml::import(&source, "Leaves").diagnostics;
+            let diagnostics = bt_dsl::xml::import(&source, leaves_name(&source)).diagnostics;
             (diagnostics, Sources::new(&file_name, &path, &source))
         } else {
             let (compilation, sources) =

@@ -79,7 +79,30 @@ const UNSUPPORTED: &[&str] = &[
 
 /// Converts the BehaviorTree.CPP 4 document `xml` to the language; the leaves trait
 /// is called `leaves_name`, since the XML has no such name.
+///
+/// The text it gives without errors is a source that compiles: a name that is not an
+/// identifier is an error (E0310 for `leaves_name`, E0307 for an ID), a name made up
+/// from an ID that another name already has (`HaltFoo` beside the action `foo`, whose
+/// halt hook is `halt_foo`) gets a number and a warning (W0210), and the text is then
+/// compiled, anything the compiler still rejects becoming an error (E0311).
 pub fn import(xml: &str, leaves_name: &str) -> Import {
+    if !valid_name(leaves_name) {
+        return Import {
+            text: String::new(),
+            diagnostics: vec![
+                Diagnostic::new(
+                    Code::XmlLeavesName,
+                    format!("`{leaves_name}` cannot name the leaves trait"),
+                    0..0,
+                    "nothing imported",
+                )
+                .with_help(
+                    "the leaves trait is a Rust trait: name it with an identifier that is not a \
+                     keyword, such as `Leaves`",
+                ),
+            ],
+        };
+    }
     let options = ParsingOptions {
         allow_dtd: false,
         ..ParsingOptions::default()
@@ -110,8 +133,16 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
         leaf_index: HashMap::new(),
         has_model: false,
         trees: HashMap::new(),
+        names: Names::default(),
+        origins: Vec::new(),
     };
+    importer
+        .names
+        .claim_exact(leaves_name, "the leaves trait".to_owned());
     let text = importer.document(&doc, leaves_name);
+    if !importer.diagnostics.iter().any(Diagnostic::is_error) {
+        importer.check_output(&text, tag_span(doc.root_element()));
+    }
     let mut diagnostics = importer.diagnostics;
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
     Import { text, diagnostics }
@@ -209,6 +240,62 @@ struct Leaf {
     kind: LeafKind,
     name: String,
     ports: Vec<Port>,
+    /// Where it is declared: its model entry, or its first use.
+    span: Span,
+}
+
+/// The names the imported source declares in its one namespace, the leaves trait,
+/// trees, leaves, the start and halt hooks of actions, with what each one is, so that a
+/// name made up from an ID can avoid them.
+#[derive(Default)]
+struct Names {
+    taken: HashMap<String, String>,
+}
+
+impl Names {
+    /// Takes `name` as it is, for `what`.
+    fn claim_exact(&mut self, name: &str, what: String) {
+        self.taken.entry(name.to_owned()).or_insert(what);
+    }
+
+    /// Takes `wanted` for `what` when it (and for an action its hooks) is free, else the
+    /// first of `wanted2`, `wanted3`, ... (`wanted_2`, ... with `separator` `_`) that is:
+    /// the name taken, and what held `wanted` when it was not free.
+    fn claim(
+        &mut self,
+        wanted: &str,
+        separator: &str,
+        action: bool,
+        what: &str,
+    ) -> (String, Option<String>) {
+        let hooks = |name: &str| -> Vec<String> {
+            if action {
+                vec![format!("start_{name}"), format!("halt_{name}")]
+            } else {
+                Vec::new()
+            }
+        };
+        let clash = |names: &Self, name: &str| {
+            std::iter::once(name.to_owned())
+                .chain(hooks(name))
+                .find_map(|n| names.taken.get(&n).map(|held| format!("`{n}` is {held}")))
+        };
+        let first = clash(self, wanted);
+        let mut name = wanted.to_owned();
+        let mut n = 2;
+        while clash(self, &name).is_some() {
+            name = format!("{wanted}{separator}{n}");
+            n += 1;
+        }
+        self.taken.insert(name.clone(), what.to_owned());
+        for hook in hooks(&name) {
+            self.taken.insert(
+                hook,
+                format!("the start or halt hook of the action `{name}`"),
+            );
+        }
+        (name, first)
+    }
 }
 
 struct Port {
@@ -225,7 +312,8 @@ struct Port {
 enum Out {
     Control(String, Vec<Out>),
     Decorator(String, Box<Out>),
-    Use(String, Vec<String>),
+    /// A leaf or tree use, its arguments, and the element it comes from.
+    Use(String, Vec<String>, Span),
     /// What could not be converted, said in a comment.
     Missing(String),
 }
@@ -238,6 +326,10 @@ struct Importer {
     has_model: bool,
     /// XML tree ID to our tree name.
     trees: HashMap<String, String>,
+    names: Names,
+    /// Where the printed text came from: byte ranges of the text, in order and not
+    /// overlapping, and the XML spans they were made from.
+    origins: Vec<(Span, Span)>,
 }
 
 /// `<` and the tag's name as written, prefix included (`<bt:Sequence`).
@@ -258,15 +350,13 @@ fn elements<'a, 'input>(node: Node<'a, 'input>) -> impl Iterator<Item = Node<'a,
     node.children().filter(Node::is_element)
 }
 
-/// A name that can be written as a leaf, parameter or tree name: an identifier that is
-/// neither a Rust keyword nor one of ours.
+/// A name that can be written as a leaf, parameter, tree or trait name: what the
+/// generated code can use as it is ([`names::is_rust_identifier`]) and not one of our
+/// keywords.
 fn valid_name(name: &str) -> bool {
-    let mut chars = name.chars();
-    chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
-        && chars.all(|c| c.is_alphanumeric() || c == '_')
-        && name != "_"
-        && !names::RUST_KEYWORDS.contains(&name)
+    names::is_rust_identifier(name)
         && !names::RESERVED.contains(&name)
+        && !names::ITEM_KEYWORDS.contains(&name)
 }
 
 impl Importer {
@@ -328,9 +418,9 @@ impl Importer {
             }
         }
         let mut bodies = Vec::new();
-        for (tree, (name, _)) in trees.iter().zip(&names) {
+        for (tree, (name, span)) in trees.iter().zip(&names) {
             let body = self.tree_body(*tree);
-            bodies.push((name.clone(), body));
+            bodies.push((name.clone(), span.clone(), body));
         }
         if trees.is_empty() {
             self.error(
@@ -420,7 +510,7 @@ impl Importer {
             for port in elements(entry) {
                 match port.tag_name().name() {
                     "input_port" => {
-                        if let Some(port) = self.port(port, id) {
+                        if let Some(port) = self.port(port, id, &ports) {
                             ports.push(port);
                         }
                     }
@@ -445,7 +535,7 @@ impl Importer {
         }
     }
 
-    fn port(&mut self, port: Node<'_, '_>, id: &str) -> Option<Port> {
+    fn port(&mut self, port: Node<'_, '_>, id: &str, others: &[Port]) -> Option<Port> {
         let Some(xml_name) = port.attribute("name") else {
             self.error(
                 Code::XmlStructure,
@@ -455,16 +545,7 @@ impl Importer {
             );
             return None;
         };
-        let name = names::to_snake_case(xml_name);
-        if !valid_name(&name) {
-            self.error(
-                Code::XmlBadName,
-                format!("port `{xml_name}` of `{id}` cannot be a parameter name"),
-                tag_span(port),
-                "not an identifier, or a keyword",
-            );
-            return None;
-        }
+        let name = self.param_name(xml_name, id, tag_span(port), others)?;
         let ty = match port.attribute("type") {
             Some(ty) => match rust_type(ty) {
                 Some(ty) => ty,
@@ -496,25 +577,79 @@ impl Importer {
         })
     }
 
+    /// The parameter name for the port `xml_name` of `id`, beside the ports `others`:
+    /// `None`, with E0307, when it cannot be one.
+    fn param_name(
+        &mut self,
+        xml_name: &str,
+        id: &str,
+        span: Span,
+        others: &[Port],
+    ) -> Option<String> {
+        let wanted = names::to_snake_case(xml_name);
+        if !valid_name(&wanted) {
+            self.error(
+                Code::XmlBadName,
+                format!("port `{xml_name}` of `{id}` cannot be a parameter name"),
+                span,
+                "not an identifier, or a keyword",
+            );
+            return None;
+        }
+        let mut name = wanted.clone();
+        let mut n = 2;
+        while others.iter().any(|port| port.name == name) {
+            name = format!("{wanted}_{n}");
+            n += 1;
+        }
+        if name != wanted {
+            self.renamed(
+                &format!("port `{xml_name}` of `{id}`"),
+                &name,
+                format!("`{id}` has another port named `{wanted}`"),
+                span,
+            );
+        }
+        Some(name)
+    }
+
+    /// W0210: what the XML calls `what` is imported as `name`, since `clash`.
+    fn renamed(&mut self, what: &str, name: &str, clash: String, span: Span) {
+        self.error(
+            Code::XmlRenamed,
+            format!("{what} is imported as `{name}`"),
+            span,
+            "renamed",
+        )
+        .help = Some(format!("the name it would get is taken: {clash}"));
+    }
+
     fn add_leaf(&mut self, id: &str, kind: LeafKind, ports: Vec<Port>, span: Span) -> usize {
-        let name = names::to_snake_case(id);
-        if !valid_name(&name) {
+        let wanted = names::to_snake_case(id);
+        let name = if valid_name(&wanted) {
+            let what = format!("the leaf from ID `{id}`");
+            let (name, clash) = self
+                .names
+                .claim(&wanted, "_", kind == LeafKind::Action, &what);
+            if let Some(clash) = clash {
+                self.renamed(&format!("`{id}`"), &name, clash, span.clone());
+            }
+            name
+        } else {
             self.error(
                 Code::XmlBadName,
                 format!("`{id}` cannot be a leaf name"),
                 span.clone(),
                 "not an identifier, or a keyword",
             );
-        } else if let Some(other) = self.leaves.iter().find(|leaf| leaf.name == name) {
-            let other = other.name.clone();
-            self.error(
-                Code::XmlBadName,
-                format!("`{id}` and another ID both become the leaf name `{other}`"),
-                span.clone(),
-                "same name",
-            );
-        }
-        self.leaves.push(Leaf { kind, name, ports });
+            wanted
+        };
+        self.leaves.push(Leaf {
+            kind,
+            name,
+            ports,
+            span,
+        });
         self.leaf_index.insert(id.to_owned(), self.leaves.len() - 1);
         self.leaves.len() - 1
     }
@@ -527,30 +662,26 @@ impl Importer {
                 tag_span(tree),
                 "needs `ID=\"...\"`",
             );
-            return format!("Tree{}", taken.len() + 1);
+            let wanted = format!("Tree{}", taken.len() + 1);
+            return self.names.claim(&wanted, "_", false, "a tree").0;
         };
-        let name = names::to_upper_camel_case(id);
-        if !valid_name(&name) {
+        let wanted = names::to_upper_camel_case(id);
+        let name = if valid_name(&wanted) {
+            let what = format!("the tree from ID `{id}`");
+            let (name, clash) = self.names.claim(&wanted, "", false, &what);
+            if let Some(clash) = clash {
+                self.renamed(&format!("`{id}`"), &name, clash, tag_span(tree));
+            }
+            name
+        } else {
             self.error(
                 Code::XmlBadName,
                 format!("`{id}` cannot be a tree name"),
                 tag_span(tree),
                 "not an identifier, or a keyword",
             );
-        } else if let Some((_, span)) = taken.iter().find(|(other, _)| *other == name) {
-            let span = span.clone();
-            self.error(
-                Code::XmlBadName,
-                format!("two trees become `{name}`"),
-                tag_span(tree),
-                "this one",
-            )
-            .labels
-            .push(crate::diagnostic::Label {
-                span,
-                message: "and this one".into(),
-            });
-        }
+            wanted
+        };
         self.trees.insert(id.to_owned(), name.clone());
         for attribute in tree.attributes() {
             if attribute.name() != "ID" {
@@ -927,7 +1058,7 @@ impl Importer {
             return Out::Missing(format!("line {line}: <SubTree> without ID"));
         };
         match self.trees.get(id) {
-            Some(name) => Out::Use(name.clone(), Vec::new()),
+            Some(name) => Out::Use(name.clone(), Vec::new(), tag_span(el)),
             None => {
                 self.error(
                     Code::XmlStructure,
@@ -953,15 +1084,19 @@ impl Importer {
             Some(&index) => index,
             None => {
                 // Without a model entry, the first use decides the ports, all strings.
-                let ports = ports_given
-                    .iter()
-                    .map(|a| Port {
-                        xml_name: a.name().to_owned(),
-                        name: names::to_snake_case(a.name()),
-                        ty: "&str".into(),
-                        default: None,
-                    })
-                    .collect();
+                let mut ports: Vec<Port> = Vec::new();
+                for attribute in &ports_given {
+                    if let Some(name) =
+                        self.param_name(attribute.name(), id, attribute.range(), &ports)
+                    {
+                        ports.push(Port {
+                            xml_name: attribute.name().to_owned(),
+                            name,
+                            ty: "&str".into(),
+                            default: None,
+                        });
+                    }
+                }
                 let kind = hint.unwrap_or(LeafKind::Action);
                 let where_ = if self.has_model {
                     "is not in the `<TreeNodesModel>`"
@@ -1056,10 +1191,39 @@ impl Importer {
                 el.tag_name().name()
             ));
         }
-        Out::Use(name, args)
+        Out::Use(name, args, span)
     }
 
-    fn print(&self, leaves_name: &str, trees: &[(String, Out)]) -> String {
+    /// Compiles `text`, the source imported without errors, and turns every error the
+    /// compiler still finds into E0311 at the XML it came from (`fallback` when nothing
+    /// in particular), so that no source `btc check` rejects is given without an error.
+    fn check_output(&mut self, text: &str, fallback: Span) {
+        let compilation = crate::compile(text);
+        let lines = crate::codegen::LineIndex::new(text);
+        for diagnostic in compilation.diagnostics.iter().filter(|d| d.is_error()) {
+            let at = diagnostic.span().start;
+            let i = self.origins.partition_point(|(out, _)| out.end <= at);
+            let span = match self.origins.get(i) {
+                Some((out, xml)) if out.start <= at => xml.clone(),
+                _ => fallback.clone(),
+            };
+            let (line, column) = lines.line_col(at);
+            self.error(
+                Code::XmlOutputRejected,
+                format!(
+                    "the imported source does not compile: {} {}",
+                    diagnostic.code, diagnostic.message
+                ),
+                span,
+                "imported from here",
+            )
+            .help = Some(format!(
+                "the printed source has the error at line {line}, column {column}; `btc check` shows it there"
+            ));
+        }
+    }
+
+    fn print(&mut self, leaves_name: &str, trees: &[(String, Span, Out)]) -> String {
         let mut out = String::new();
         if !self.leaves.is_empty() {
             let _ = writeln!(out, "leaves {leaves_name} {{");
@@ -1068,6 +1232,7 @@ impl Importer {
                     LeafKind::Condition => "condition",
                     LeafKind::Action => "action",
                 };
+                let start = out.len();
                 let _ = write!(out, "    {kind} {}", leaf.name);
                 if !leaf.ports.is_empty() {
                     let params: Vec<String> = leaf
@@ -1077,29 +1242,34 @@ impl Importer {
                         .collect();
                     let _ = write!(out, "({})", params.join(", "));
                 }
+                self.origins.push((start..out.len(), leaf.span.clone()));
                 out.push('\n');
             }
             out.push_str("}\n");
         }
-        for (name, body) in trees {
+        for (name, span, body) in trees {
             if !out.is_empty() {
                 out.push('\n');
             }
-            let _ = write!(out, "tree {name} {{\n    ");
-            print_node(&mut out, body, 1);
+            let start = out.len();
+            let _ = write!(out, "tree {name} {{");
+            self.origins.push((start..out.len(), span.clone()));
+            out.push_str("\n    ");
+            print_node(&mut out, &mut self.origins, body, 1);
             out.push_str("\n}\n");
         }
         out
     }
 }
 
-fn print_node(out: &mut String, node: &Out, depth: usize) {
+/// Prints `node` at `depth`, noting in `origins` where each use came from.
+fn print_node(out: &mut String, origins: &mut Vec<(Span, Span)>, node: &Out, depth: usize) {
     match node {
         Out::Control(keyword, children) => {
             let _ = writeln!(out, "{keyword} {{");
             for child in children {
                 out.push_str(&"    ".repeat(depth + 1));
-                print_node(out, child, depth + 1);
+                print_node(out, origins, child, depth + 1);
                 out.push('\n');
             }
             out.push_str(&"    ".repeat(depth));
@@ -1107,14 +1277,20 @@ fn print_node(out: &mut String, node: &Out, depth: usize) {
         }
         Out::Decorator(keyword, child) => {
             let _ = write!(out, "{keyword} ");
-            print_node(out, child, depth);
+            print_node(out, origins, child, depth);
         }
-        Out::Use(name, args) if args.is_empty() => out.push_str(name),
-        Out::Use(name, args) => {
-            let _ = write!(out, "{name}({})", args.join(", "));
+        Out::Use(name, args, span) => {
+            let start = out.len();
+            out.push_str(name);
+            if !args.is_empty() {
+                let _ = write!(out, "({})", args.join(", "));
+            }
+            origins.push((start..out.len(), span.clone()));
         }
         Out::Missing(what) => {
-            let _ = write!(out, "/* not imported: {} */", what.replace("*/", "* /"));
+            // Neither an end nor a nested start of a comment may come through.
+            let what = what.replace("*/", "* /").replace("/*", "/ *");
+            let _ = write!(out, "/* not imported: {what} */");
         }
     }
 }
@@ -1232,11 +1408,16 @@ fn argument(value: &str, ty: &str) -> Result<String, String> {
                 Ok(syn::Lit::Str(_) | syn::Lit::Char(_) | syn::Lit::Bool(_)) => digits == v,
                 _ => false,
             };
+            // Not `self` or `Self`: arguments are evaluated inside the generated tree.
             let path = digits == v
                 && syn::parse_str::<syn::Path>(v).is_ok_and(|path| {
                     path.segments
                         .iter()
                         .all(|s| matches!(s.arguments, syn::PathArguments::None))
+                        && path
+                            .segments
+                            .first()
+                            .is_some_and(|s| s.ident != "self" && s.ident != "Self")
                 });
             if literal || path {
                 Ok(v.to_owned())
