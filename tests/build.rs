@@ -20,7 +20,7 @@ fn main() {
         let trees: String = chunk.iter().map(|case| case.trees.as_str()).collect();
         let _ = writeln!(
             out,
-            "mod g{group} {{\n    use ::bt_tests::diff::Scripted;\n\n    ::bt_runtime::bt! {{\n{}\n{trees}    }}\n\n{}\n}}\n",
+            "// Random trees have dead children and unused leaves and parameters: the\n// checker's warnings, which `bt!` gives as rustc's `deprecated` warnings.\n#[allow(deprecated)]\nmod g{group} {{\n    use ::bt_tests::diff::Scripted;\n\n    ::bt_runtime::bt! {{\n{}\n{trees}    }}\n\n{}\n}}\n",
             random_trees::leaves_block(),
             random_trees::leaves_impl("Scripted"),
         );

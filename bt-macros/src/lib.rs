@@ -4,7 +4,7 @@
 //! [`bt_dsl::sources::compile_file`] and generate code with
 //! [`bt_dsl::codegen::generate`]. Errors become `compile_error!`s at the tokens they are
 //! about, next to a skeleton of the items so that the code using them still
-//! type-checks. Warnings are not reported by the macros: `btc check` shows them.
+//! type-checks. Warnings become rustc warnings at their tokens (see [`warning`]).
 //! Every file read is `include_str!`ed, so that cargo rebuilds when one changes.
 //!
 //! The runtime's `bt!` and `bt_file!` call these with their own `$crate` and a `;` before
@@ -42,26 +42,20 @@ pub fn bt(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     let root = manifest_dir().join("bt!");
     let (compilation, sources) =
         sources::compile_file("bt!", &root, &rendered.text, &mut FileSystem);
-    let errors = |diagnostics: &[Diagnostic]| {
-        diagnostics
-            .iter()
-            .filter(|d| d.is_error())
-            .map(|d| {
-                let (first, last) = rendered.ends(&sources.root_span(&d.span()));
-                let (file, local) = sources.localize(d);
-                let message = match file {
-                    0 => inline_message(d, &rendered),
-                    _ => render_plain(&local, &sources.files[file].name, sources.file_text(file)),
-                };
-                compile_error(&message, first, last)
-            })
-            .collect::<TokenStream>()
+    let report = |d: &Diagnostic| {
+        let (first, last) = rendered.ends(&sources.root_span(&d.span()));
+        let (file, local) = sources.localize(d);
+        let message = match file {
+            0 => inline_message(d, &rendered),
+            _ => render_plain(&local, &sources.files[file].name, sources.file_text(file)),
+        };
+        (message, first, last)
     };
     let spans = Imported {
         root: &rendered,
         sources: &sources,
     };
-    codegen::with_runtime(runtime, || expand(compilation, &sources, &spans, errors)).into()
+    codegen::with_runtime(runtime, || expand(compilation, &sources, &spans, report)).into()
 }
 
 fn manifest_dir() -> PathBuf {
@@ -92,22 +86,16 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
         }
     };
     let (compilation, sources) = sources::compile_file(&relative, &path, &source, &mut FileSystem);
-    let errors = |diagnostics: &[Diagnostic]| {
-        diagnostics
-            .iter()
-            .filter(|d| d.is_error())
-            .map(|d| {
-                let (file, local) = sources.localize(d);
-                let name = &sources.files[file].name;
-                compile_error(
-                    &render_plain(&local, name, sources.file_text(file)),
-                    span,
-                    span,
-                )
-            })
-            .collect::<TokenStream>()
+    let report = |d: &Diagnostic| {
+        let (file, local) = sources.localize(d);
+        let name = &sources.files[file].name;
+        (
+            render_plain(&local, name, sources.file_text(file)),
+            span,
+            span,
+        )
     };
-    codegen::with_runtime(runtime, || expand(compilation, &sources, &sources, errors)).into()
+    codegen::with_runtime(runtime, || expand(compilation, &sources, &sources, report)).into()
 }
 
 /// The runtime's path before the first top-level `;` of `input` (the runtime's macros
@@ -128,21 +116,39 @@ fn runtime_path(input: TokenStream) -> (TokenStream, TokenStream) {
 }
 
 /// The generated code of `compilation` once its `assert` items are proved, or its errors
-/// (a refuted property among them, at the property) and a skeleton; after it, an
-/// `include_str!` of every file imported, so that cargo rebuilds when one changes.
+/// (a refuted property among them, at the property) and a skeleton; its warnings; after
+/// it, an `include_str!` of every file imported, so that cargo rebuilds when one changes.
+/// `report` gives a diagnostic's message and the spans of its first and last tokens.
 fn expand(
     compilation: Compilation,
     sources: &Sources,
     spans: &dyn SpanMap,
-    errors: impl Fn(&[Diagnostic]) -> TokenStream,
+    report: impl Fn(&Diagnostic) -> (String, Span, Span),
 ) -> TokenStream {
     let compilation = bt_dsl::with_proofs(compilation);
     let source = &sources.text;
+    let warnings: TokenStream = compilation
+        .diagnostics
+        .iter()
+        .filter(|d| !d.is_error())
+        .map(|d| {
+            let (message, first, _) = report(d);
+            warning(d.code.as_str(), &message, first)
+        })
+        .collect();
     let code = match compilation.program {
         Some(program) if !compilation.has_errors() => codegen::generate(&program, source, spans),
         _ => {
             let (file, _) = bt_dsl::parse::parse(source, bt_dsl::MAX_DEPTH);
-            let errors = errors(&compilation.diagnostics);
+            let errors: TokenStream = compilation
+                .diagnostics
+                .iter()
+                .filter(|d| d.is_error())
+                .map(|d| {
+                    let (message, first, last) = report(d);
+                    compile_error(&message, first, last)
+                })
+                .collect();
             let skeleton = codegen::skeleton(&file, spans);
             quote! { #errors #skeleton }
         }
@@ -155,7 +161,26 @@ fn expand(
         .map(|file| file.path.to_string_lossy().into_owned());
     quote! {
         #(const _: &::core::primitive::str = ::core::include_str!(#tracked);)*
+        #warnings
         #code
+    }
+}
+
+/// A warning of the checker as a rustc warning: the use, at `at`, of a
+/// constant deprecated with the message as its note, the one way a proc macro has to
+/// warn on stable Rust. rustc prints ``use of deprecated constant `_::W0201`:
+/// message [W0201]`` at the token; `#[allow(deprecated)]` on the module or function
+/// around the macro call silences it (rustc ignores lint attributes on the call itself).
+fn warning(code: &str, message: &str, at: Span) -> TokenStream {
+    let name = proc_macro2::Ident::new(code, at);
+    let def = proc_macro2::Ident::new(code, Span::call_site());
+    quote! {
+        const _: () = {
+            #[deprecated(note = #message)]
+            #[allow(non_upper_case_globals)]
+            const #def: () = ();
+            let _ = #name;
+        };
     }
 }
 

@@ -1,6 +1,9 @@
 //! The runtime and the generated code build in a `#![no_std]` crate (`tests/no_std`,
 //! a dependency of this crate), and the tree built there runs as the same tree built
 //! here, with `std`, does.
+// The tree has a dead child on purpose, like the one of `tests/no_std` (W0203, a rustc
+// warning from `bt!`).
+#![allow(deprecated)]
 
 use bt_runtime::Status;
 

@@ -263,6 +263,8 @@ mod pick_and_place {
     }
 }
 
+// `d` is declared and never used (W0201, a rustc warning from `bt!`).
+#[allow(deprecated)]
 mod kinds {
     use super::*;
 

@@ -5,6 +5,9 @@
 //! [`run`].
 #![no_std]
 #![warn(missing_docs)]
+// `Inner`'s `step` is never ticked (W0203, a rustc warning from `bt!`): the tree is built
+// for the node kinds it holds, not to be useful.
+#![allow(deprecated)]
 
 use bt_runtime::Status;
 
