@@ -123,6 +123,9 @@ fn leaf_text(decl: &LeafDecl, index: &Index, occurrence: &Occurrence) -> String 
             "An action of `{trait_name}`: the method `{name}` returns a `Status` at every tick of a use; `start_{name}` is called first at each start of a use, `halt_{name}` when the use is halted while Running."
         ),
     };
+    if decl.kind == LeafKind::Condition {
+        meaning.push_str(&effects_on(index, name));
+    }
     if let Some(state) = &decl.state {
         meaning.push_str(&format!(
             " Each use keeps a `{0}`, set to `{0}::default()` at each start and passed to the three methods.",
@@ -168,6 +171,30 @@ fn leaf_text(decl: &LeafDecl, index: &Index, occurrence: &Occurrence) -> String 
         ),
         index_doc(index, decl.span.start),
     )
+}
+
+/// Which actions' success makes the condition `name` true or false, as a sentence
+/// (nothing when none does).
+fn effects_on(index: &Index, name: &str) -> String {
+    let by = |negated: bool| {
+        let actions: Vec<String> = index
+            .leaf_decls()
+            .filter(|d| {
+                d.ensures
+                    .iter()
+                    .any(|l| l.negated == negated && l.use_.name.name == name)
+            })
+            .map(|d| format!("`{}`", d.name.name))
+            .collect();
+        actions.join(", ")
+    };
+    let mut said = String::new();
+    for (actions, value) in [(by(false), "true"), (by(true), "false")] {
+        if !actions.is_empty() {
+            said.push_str(&format!(" The success of {actions} makes it {value}."));
+        }
+    }
+    said
 }
 
 /// A use as the canonical layout writes it: `at(goal)`, `close`.

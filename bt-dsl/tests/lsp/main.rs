@@ -107,6 +107,7 @@ fn a_whole_session() {
         "referencesProvider",
         "documentSymbolProvider",
         "documentFormattingProvider",
+        "documentRangeFormattingProvider",
     ] {
         assert_eq!(caps[provider], true, "{provider}");
     }
@@ -445,6 +446,60 @@ fn tree_parameters_hover_definition_references_rename() {
     let edit = client.call("textDocument/rename", params);
     let renamed = apply_edits(source, edit["changes"][URI].as_array().unwrap());
     assert_eq!(renamed, source.replace("GoTo", "Visit"));
+}
+
+#[test]
+fn range_formatting_lays_out_the_items_the_range_touches() {
+    let source =
+        "// é🦀\ntree   A { sequence { a b } }\ntree B {fallback{a /* é🦀 */ b}}\ntree   C { a }\n";
+    let mut client = Client::initialized();
+    open(&mut client, URI, source);
+    client.diagnostics(URI);
+    let format = |client: &mut Client, start: (u32, u32), end: (u32, u32)| {
+        client.request(
+            "textDocument/rangeFormatting",
+            json!({"textDocument": {"uri": URI},
+                   "range": {"start": position(start.0, start.1), "end": position(end.0, end.1)},
+                   "options": {"tabSize": 4, "insertSpaces": true}}),
+        )
+    };
+    // The line of `B`, selected whole as editors do: `B` alone changes.
+    let line = find(source, "tree B", 0, 0);
+    let response = format(&mut client, line, (line.0 + 1, 0));
+    let formatted = apply_edits(source, response["result"].as_array().unwrap());
+    assert_eq!(
+        formatted,
+        source.replace(
+            "tree B {fallback{a /* é🦀 */ b}}",
+            "tree B {\n    fallback {\n        a /* é🦀 */\n        b\n    }\n}"
+        ),
+        "{response}"
+    );
+    // A cursor in `A`, with the range given end first: `A` alone.
+    let cursor = find(source, "sequence", 0, 2);
+    let response = format(&mut client, (cursor.0, cursor.1 + 3), cursor);
+    let formatted = apply_edits(source, response["result"].as_array().unwrap());
+    assert!(
+        formatted.starts_with("// é🦀\ntree A {\n    sequence {\n"),
+        "{formatted}"
+    );
+    assert!(formatted.ends_with("tree B {fallback{a /* é🦀 */ b}}\ntree   C { a }\n"));
+    // A broken item in the range is refused; the others can still be formatted.
+    let broken = source.replace("a /*", "a ( /*");
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": URI, "version": 2}, "contentChanges": [{"text": broken}]}),
+    );
+    client.diagnostics(URI);
+    let response = format(&mut client, line, (line.0 + 1, 0));
+    assert_eq!(response["error"]["code"], -32803, "{response}");
+    let response = format(
+        &mut client,
+        find(&broken, "C {", 0, 0),
+        find(&broken, "C {", 0, 0),
+    );
+    let formatted = apply_edits(&broken, response["result"].as_array().unwrap());
+    assert!(formatted.ends_with("tree C {\n    a\n}\n"), "{formatted}");
 }
 
 #[test]

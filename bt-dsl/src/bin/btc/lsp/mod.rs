@@ -531,6 +531,19 @@ impl<W: Write> Server<W> {
                     Err(errors) => Err(unformattable(&errors)),
                 }
             }
+            "textDocument/rangeFormatting" => {
+                let p: lsp::DocumentRangeFormattingParams = params(raw)?;
+                let doc = self.document(&p.text_document.uri)?;
+                let range = doc.offset(p.range.start)..doc.offset(p.range.end);
+                // A range given end first is the same range.
+                let range = range.start.min(range.end)..range.start.max(range.end);
+                match ide::range_formatting(&doc.text.text, range) {
+                    Ok(edit) => Ok(to_value(
+                        edit.iter().map(|e| text_edit(doc, e)).collect::<Vec<_>>(),
+                    )),
+                    Err(errors) => Err(unformattable(&errors)),
+                }
+            }
             "textDocument/completion" => {
                 let p: lsp::CompletionParams = params(raw)?;
                 let (at, offset) = self.at(&p.text_document_position)?;
@@ -708,6 +721,7 @@ fn initialize_result() -> lsp::InitializeResult {
             })),
             document_symbol_provider: Some(lsp::OneOf::Left(true)),
             document_formatting_provider: Some(lsp::OneOf::Left(true)),
+            document_range_formatting_provider: Some(lsp::OneOf::Left(true)),
             completion_provider: Some(lsp::CompletionOptions::default()),
             ..lsp::ServerCapabilities::default()
         },
@@ -731,7 +745,7 @@ fn unformattable(errors: &[bt_dsl::Diagnostic]) -> Failure {
     (
         ErrorCode::RequestFailed,
         format!(
-            "the document has syntax errors, so it is left as it is: {}",
+            "the text to format has syntax errors, so it is left as it is: {}",
             errors[0].message
         ),
     )
