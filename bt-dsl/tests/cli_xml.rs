@@ -55,7 +55,7 @@ fn import_exits_0_with_warnings_and_1_with_errors() {
         .code(1);
     let output = bad.get_output();
     // The draft is still printed.
-    assert!(String::from_utf8_lossy(&output.stdout).contains("tree Sub {"));
+    assert!(String::from_utf8_lossy(&output.stdout).contains("tree Sub(place: &str) {"));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
         stderr.contains("E0303") && stderr.contains("unsupported.xml:6:7"),

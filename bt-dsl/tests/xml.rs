@@ -264,7 +264,7 @@ fn a_parallel_without_counts_needs_all_its_children() {
         "{:?}",
         imported.diagnostics
     );
-    assert!(imported.text.contains("parallel(2)"), "{}", imported.text);
+    assert!(imported.text.contains("parallel*(2)"), "{}", imported.text);
 }
 
 #[test]
@@ -309,4 +309,225 @@ fn export_tree_parameters_as_subtree_ports() {
             .count(),
         2
     );
+}
+
+/// Whether `node` or a node under it is a `parallel` without memory, which exports to a
+/// `<Parallel>` that imports as `parallel*`: the one construct a round trip changes.
+fn has_plain_parallel(node: &Node) -> bool {
+    matches!(node, Node::Parallel { memory: false, children, .. } if children.len() > 1)
+        || node.children().iter().any(has_plain_parallel)
+}
+
+/// The names of the leaves `node` uses, through the trees it uses.
+fn used_leaves(program: &Program, node: &Node, out: &mut std::collections::BTreeSet<String>) {
+    match node {
+        Node::Leaf { decl, .. } => {
+            out.insert(program.leaf(*decl).name.name.clone());
+        }
+        Node::Subtree { tree, .. } => used_leaves(program, &program.trees[*tree].root, out),
+        _ => {}
+    }
+    for child in node.children() {
+        used_leaves(program, child, out);
+    }
+}
+
+/// Export, import, compile: each tree of each source then ticks exactly as before under
+/// the interpreter, on several scripts (the clock stepping when there is one).
+#[test]
+fn round_trips_tick_the_same() {
+    use bt_dsl::interpret::{Script, Ticks, run_script};
+    let examples = format!("{}/../examples/trees", env!("CARGO_MANIFEST_DIR"));
+    let mut sources = vec![
+        fixture("timing_and_parameters.bt"),
+        fixture("pick_and_place.bt"),
+        fixture("every_construct.bt"),
+    ];
+    for entry in std::fs::read_dir(&examples).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|ext| ext == "bt") {
+            sources.push(std::fs::read_to_string(path).unwrap());
+        }
+    }
+    let mut compared = 0;
+    for source in sources {
+        let original = program(&source);
+        if original.trees.iter().any(|t| has_plain_parallel(&t.root)) {
+            continue;
+        }
+        let leaves = original
+            .leaves
+            .as_ref()
+            .map_or("Leaves", |l| l.name.name.as_str());
+        let exported = xml::export(&original, None).unwrap();
+        let imported = xml::import(&exported, leaves);
+        assert!(
+            !imported.has_errors(),
+            "{}",
+            render_all(&imported, &exported)
+        );
+        let back = program(&imported.text);
+        let clock = original
+            .leaves
+            .as_ref()
+            .and_then(|l| l.clock.as_ref())
+            .map(|clock| clock.name.clone());
+        for statuses in [&["R", "S"][..], &["F"], &["R", "R", "F", "S", "R"], &["S"]] {
+            for (_, tree) in original.source_trees().filter(|(_, t)| !t.is_template()) {
+                // Conditions are never Running: theirs fail where the actions run.
+                let mut used = std::collections::BTreeSet::new();
+                used_leaves(&original, &tree.root, &mut used);
+                let mut entries: Vec<String> = Vec::new();
+                for decl in original
+                    .leaves
+                    .iter()
+                    .flat_map(|l| &l.decls)
+                    .filter(|d| used.contains(&d.name.name))
+                {
+                    let list: Vec<String> = statuses
+                        .iter()
+                        .map(|s| match (decl.kind, *s) {
+                            (bt_dsl::ast::LeafKind::Condition, "R") => "\"F\"".to_owned(),
+                            (_, s) => format!("\"{s}\""),
+                        })
+                        .collect();
+                    entries.push(format!("\"{}\": [{}]", decl.name.name, list.join(",")));
+                }
+                if let Some(clock) = &clock {
+                    entries.push(format!(r#""{clock}": "700ms""#));
+                }
+                let script = format!("{{{}}}", entries.join(", "));
+                let script = Script::parse(&script).unwrap();
+                let name = &tree.name.name;
+                let before = run_script(&original, name, &script, Ticks::Exactly(12)).unwrap();
+                let after = run_script(&back, name, &script, Ticks::Exactly(12))
+                    .unwrap_or_else(|e| panic!("{name}: {e:?}\n{}", imported.text));
+                let json = |records: &[bt_dsl::interpret::TickRecord]| {
+                    records.iter().map(|r| r.to_json()).collect::<Vec<_>>()
+                };
+                assert_eq!(json(&after), json(&before), "{name}\n{}", imported.text);
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 12, "only {compared} runs compared");
+}
+
+#[test]
+fn timeout_and_delay_import_with_a_clock_whose_name_is_free() {
+    let source = r#"<root BTCPP_format="4"><BehaviorTree ID="Main"><Sequence>
+        <Timeout msec="250"><Action ID="now"/></Timeout>
+        <Delay delay_msec="0"><Action ID="wave"/></Delay>
+    </Sequence></BehaviorTree></root>"#;
+    let imported = xml::import(source, "Leaves");
+    assert!(!imported.has_errors(), "{}", render_all(&imported, source));
+    for line in ["clock now_2", "timeout(250ms) now", "delay(0ms) wave"] {
+        assert!(imported.text.contains(line), "{}", imported.text);
+    }
+    program(&imported.text);
+}
+
+#[test]
+fn parallel_imports_as_parallel_with_memory() {
+    let source = r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Parallel success_count="1" failure_count="2"><Action ID="walk"/><Action ID="talk"/></Parallel>
+    </BehaviorTree></root>"#;
+    let imported = xml::import(source, "Leaves");
+    assert!(!imported.has_errors(), "{}", render_all(&imported, source));
+    assert!(
+        imported.text.contains("parallel*(1) {"),
+        "{}",
+        imported.text
+    );
+}
+
+/// What cannot be imported of timing nodes and subtree ports: each an error at its
+/// attribute or element.
+#[test]
+fn bad_durations_and_blackboard_ports_are_errors_where_they_stand() {
+    let cases = [
+        (
+            r#"<Timeout msec="-5"><A/></Timeout>"#,
+            bt_dsl::Code::XmlBadValue,
+            r#"msec="-5""#,
+        ),
+        (
+            r#"<Timeout msec="1.5"><A/></Timeout>"#,
+            bt_dsl::Code::XmlBadValue,
+            r#"msec="1.5""#,
+        ),
+        (
+            r#"<Delay delay_msec="soon"><A/></Delay>"#,
+            bt_dsl::Code::XmlBadValue,
+            r#"delay_msec="soon""#,
+        ),
+        (
+            r#"<Delay><A/></Delay>"#,
+            bt_dsl::Code::XmlBadValue,
+            "<Delay",
+        ),
+        (
+            r#"<Timeout msec="{t}"><A/></Timeout>"#,
+            bt_dsl::Code::XmlBlackboard,
+            r#"msec="{t}""#,
+        ),
+        (
+            r#"<SubTree ID="Sub" p="{target}"/>"#,
+            bt_dsl::Code::XmlBlackboard,
+            r#"p="{target}""#,
+        ),
+        (
+            r#"<Sequence><SubTree ID="Sub" p="1"/><SubTree ID="Sub"/></Sequence>"#,
+            bt_dsl::Code::XmlPortMismatch,
+            r#"<SubTree"#,
+        ),
+        (
+            r#"<SubTree ID="Sub" p="1" _autoremap="true"/>"#,
+            bt_dsl::Code::XmlBlackboard,
+            r#"_autoremap="true""#,
+        ),
+    ];
+    for (body, code, at) in cases {
+        let source = format!(
+            r#"<root BTCPP_format="4"><BehaviorTree ID="Main">{body}</BehaviorTree><BehaviorTree ID="Sub"><A x="{{p}}"/></BehaviorTree></root>"#
+        );
+        let imported = xml::import(&source, "Leaves");
+        let found = imported
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == code)
+            .map(|d| &source[d.span()])
+            .collect::<Vec<_>>();
+        assert!(
+            found.contains(&at),
+            "{body}: {found:?}\n{}",
+            render_all(&imported, &source)
+        );
+        assert!(imported.has_errors(), "{body}");
+    }
+}
+
+#[test]
+fn subtree_ports_become_tree_parameters() {
+    let source = r#"<root BTCPP_format="4">
+        <BehaviorTree ID="Main"><Sequence>
+            <SubTree ID="go_to" place="Kitchen" speed="2"/>
+            <SubTree ID="go_to" place="Desk" speed="3"/>
+        </Sequence></BehaviorTree>
+        <BehaviorTree ID="go_to"><Navigate goal="{place}" speed="{speed}"/></BehaviorTree>
+        <TreeNodesModel><Action ID="Navigate">
+            <input_port name="goal" type="std::string"/><input_port name="speed" type="int"/>
+        </Action></TreeNodesModel>
+    </root>"#;
+    let imported = xml::import(source, "Leaves");
+    assert!(!imported.has_errors(), "{}", render_all(&imported, source));
+    for line in [
+        "tree GoTo(place: &str, speed: i32) {",
+        "navigate(place, speed)",
+        r#"GoTo("Kitchen", 2)"#,
+        r#"GoTo("Desk", 3)"#,
+    ] {
+        assert!(imported.text.contains(line), "{}", imported.text);
+    }
+    program(&imported.text);
 }

@@ -47,7 +47,6 @@ const SCRIPT_ATTRIBUTES: &[&str] = &[
 const UNSUPPORTED: &[&str] = &[
     "AlwaysFailure",
     "AlwaysSuccess",
-    "Delay",
     "EntryUpdated",
     "IfThenElse",
     "KeepRunningUntilFailure",
@@ -70,7 +69,6 @@ const UNSUPPORTED: &[&str] = &[
     "Switch4",
     "Switch5",
     "Switch6",
-    "Timeout",
     "UnsetBlackboard",
     "WaitValueUpdate",
     "WasEntryUpdated",
@@ -135,6 +133,9 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
         trees: HashMap::new(),
         names: Names::default(),
         origins: Vec::new(),
+        params: HashMap::new(),
+        current: None,
+        clock: false,
     };
     importer
         .names
@@ -330,6 +331,23 @@ struct Importer {
     /// Where the printed text came from: byte ranges of the text, in order and not
     /// overlapping, and the XML spans they were made from.
     origins: Vec<(Span, Span)>,
+    /// XML tree ID to the parameters of that tree: the ports its `<SubTree>` uses set.
+    params: HashMap<String, Vec<TreeParam>>,
+    /// The XML ID of the tree being converted.
+    current: Option<String>,
+    /// Whether a timing node was imported, so that the leaves block needs a clock.
+    clock: bool,
+}
+
+/// A parameter of an imported tree: a port that `<SubTree>` uses of it set.
+struct TreeParam {
+    /// The port's name in the XML.
+    xml_name: String,
+    /// The parameter's name.
+    name: String,
+    /// Its Rust type: that of the first leaf port in the tree that reads it (`{name}`),
+    /// else `&str`.
+    ty: String,
 }
 
 /// `<` and the tag's name as written, prefix included (`<bt:Sequence`).
@@ -417,11 +435,25 @@ impl Importer {
                 }
             }
         }
+        self.tree_params(&trees);
         let mut bodies = Vec::new();
         for (tree, (name, span)) in trees.iter().zip(&names) {
+            self.current = tree.attribute("ID").map(str::to_owned);
             let body = self.tree_body(*tree);
-            bodies.push((name.clone(), span.clone(), body));
+            let params = self.current.as_ref().and_then(|id| self.params.get(id));
+            let header = match params {
+                Some(params) if !params.is_empty() => {
+                    let params: Vec<String> = params
+                        .iter()
+                        .map(|p| format!("{}: {}", p.name, p.ty))
+                        .collect();
+                    format!("{name}({})", params.join(", "))
+                }
+                _ => name.clone(),
+            };
+            bodies.push((header, span.clone(), body));
         }
+        self.current = None;
         if trees.is_empty() {
             self.error(
                 Code::XmlStructure,
@@ -699,6 +731,139 @@ impl Importer {
         name
     }
 
+    /// The parameters of each tree of `trees`: the ports its `<SubTree>` uses set, in the
+    /// order they are first met, each typed by the first leaf port in the tree that reads
+    /// it as `{port}` (or the parameter of a tree it passes it on to), else `&str`.
+    fn tree_params(&mut self, trees: &[Node<'_, '_>]) {
+        let is_port = |name: &str| {
+            !matches!(name, "ID" | "name" | "_autoremap") && !SCRIPT_ATTRIBUTES.contains(&name)
+        };
+        for tree in trees {
+            for use_ in tree
+                .descendants()
+                .filter(|n| n.is_element() && n.tag_name().name() == "SubTree")
+            {
+                let Some(id) = use_
+                    .attribute("ID")
+                    .filter(|id| self.trees.contains_key(*id))
+                else {
+                    continue;
+                };
+                for attribute in use_.attributes().filter(|a| is_port(a.name())) {
+                    let known = self.params.get(id).is_some_and(|params| {
+                        params.iter().any(|p| p.xml_name == attribute.name())
+                    });
+                    if known {
+                        continue;
+                    }
+                    let others: Vec<Port> = self
+                        .params
+                        .get(id)
+                        .map(|params| {
+                            params
+                                .iter()
+                                .map(|p| Port {
+                                    xml_name: p.xml_name.clone(),
+                                    name: p.name.clone(),
+                                    ty: String::new(),
+                                    default: None,
+                                })
+                                .collect()
+                        })
+                        .unwrap_or_default();
+                    if let Some(name) =
+                        self.param_name(attribute.name(), id, attribute.range(), &others)
+                    {
+                        self.params
+                            .entry(id.to_owned())
+                            .or_default()
+                            .push(TreeParam {
+                                xml_name: attribute.name().to_owned(),
+                                name,
+                                ty: String::new(),
+                            });
+                    }
+                }
+            }
+        }
+        // Types, from the leaves that read a parameter, then passed on through uses until
+        // nothing changes (a tree reads its parameter only through the tree it passes it to).
+        for _ in 0..=trees.len() {
+            let mut changed = false;
+            for tree in trees {
+                let Some(id) = tree.attribute("ID") else {
+                    continue;
+                };
+                let Some(params) = self.params.get(id) else {
+                    continue;
+                };
+                let untyped: Vec<(usize, String)> = params
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| p.ty.is_empty())
+                    .map(|(i, p)| (i, p.xml_name.clone()))
+                    .collect();
+                for (i, port) in untyped {
+                    let reference = format!("{{{port}}}");
+                    let ty = tree.descendants().filter(Node::is_element).find_map(|el| {
+                        let attribute = el.attributes().find(|a| a.value().trim() == reference)?;
+                        self.port_type(el, attribute.name())
+                    });
+                    if let Some(ty) = ty {
+                        self.params.get_mut(id).expect("has parameters")[i].ty = ty;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        for param in self.params.values_mut().flatten() {
+            if param.ty.is_empty() {
+                param.ty = "&str".to_owned();
+            }
+        }
+    }
+
+    /// The Rust type of the port `port` of the node `el` when it is known: a leaf's
+    /// from the model, a tree's parameter once typed; `&str` for a leaf without a model.
+    fn port_type(&self, el: Node<'_, '_>, port: &str) -> Option<String> {
+        let tag = el.tag_name().name();
+        if tag == "SubTree" {
+            let params = self.params.get(el.attribute("ID")?)?;
+            let param = params.iter().find(|p| p.xml_name == port)?;
+            return (!param.ty.is_empty()).then(|| param.ty.clone());
+        }
+        if elements(el).next().is_some() {
+            return None;
+        }
+        let id = if matches!(tag, "Action" | "Condition") {
+            el.attribute("ID")?
+        } else {
+            tag
+        };
+        match self.leaf_index.get(id) {
+            Some(&index) => self.leaves[index]
+                .ports
+                .iter()
+                .find(|p| p.xml_name == port)
+                .map(|p| p.ty.clone()),
+            None => Some("&str".to_owned()),
+        }
+    }
+
+    /// The parameter of the tree being converted that the port value `value` reads
+    /// (`{place}`), if it is one.
+    fn param_read(&self, value: &str) -> Option<String> {
+        let key = value.trim().strip_prefix('{')?.strip_suffix('}')?;
+        let params = self.params.get(self.current.as_ref()?)?;
+        params
+            .iter()
+            .find(|p| p.xml_name == key)
+            .map(|p| p.name.clone())
+    }
+
     fn tree_body(&mut self, tree: Node<'_, '_>) -> Out {
         let children: Vec<_> = elements(tree).collect();
         if children.len() != 1 {
@@ -781,6 +946,20 @@ impl Importer {
                 match self.count(el, "num_attempts") {
                     Some(n) => self.decorator(el, format!("retry({n})"), depth),
                     None => Out::Missing(format!("line {line}: <RetryUntilSuccessful>")),
+                }
+            }
+            "Timeout" => {
+                handled.push("msec");
+                match self.millis(el, "msec") {
+                    Some(ms) => self.decorator(el, format!("timeout({ms}ms)"), depth),
+                    None => Out::Missing(format!("line {line}: <Timeout>")),
+                }
+            }
+            "Delay" => {
+                handled.push("delay_msec");
+                match self.millis(el, "delay_msec") {
+                    Some(ms) => self.decorator(el, format!("delay({ms}ms)"), depth),
+                    None => Out::Missing(format!("line {line}: <Delay>")),
                 }
             }
             "Repeat" => {
@@ -912,7 +1091,7 @@ impl Importer {
         let success = read(self, "success_count", -1);
         let failure = read(self, "failure_count", 1);
         let (Some(success), Some(failure)) = (success, failure) else {
-            return Out::Control("parallel(1)".into(), children);
+            return Out::Control("parallel*(1)".into(), children);
         };
         if failure != n - success + 1 {
             self.error(
@@ -935,7 +1114,8 @@ impl Importer {
                 "out of range",
             );
         }
-        Out::Control(format!("parallel({success})"), children)
+        // BehaviorTree.CPP's `Parallel` does not tick a finished child again: `parallel*`.
+        Out::Control(format!("parallel*({success})"), children)
     }
 
     fn decorator(&mut self, el: Node<'_, '_>, keyword: String, depth: usize) -> Out {
@@ -1010,6 +1190,43 @@ impl Importer {
         }
     }
 
+    /// A duration in whole milliseconds, for `timeout` and `delay`, which then need the
+    /// clock.
+    fn millis(&mut self, el: Node<'_, '_>, name: &str) -> Option<u64> {
+        let Some(attribute) = el.attributes().find(|a| a.name() == name) else {
+            self.error(
+                Code::XmlBadValue,
+                format!("`<{}>` without `{name}`", el.tag_name().name()),
+                tag_span(el),
+                "needs a duration in milliseconds",
+            );
+            return None;
+        };
+        if is_blackboard(attribute.value()) {
+            self.blackboard_value(&attribute);
+            return None;
+        }
+        match attribute.value().trim().parse::<u64>() {
+            Ok(ms) => {
+                self.clock = true;
+                Some(ms)
+            }
+            Err(_) => {
+                self.error(
+                    Code::XmlBadValue,
+                    format!("`{name}` must be a whole number of milliseconds"),
+                    attribute.range(),
+                    "not a duration",
+                )
+                .help = Some(format!(
+                    "write `{name}=\"250\"`: a whole number from 0 to {}",
+                    u64::MAX
+                ));
+                None
+            }
+        }
+    }
+
     fn blackboard_value(&mut self, attribute: &roxmltree::Attribute<'_, '_>) {
         self.error(
             Code::XmlBlackboard,
@@ -1024,24 +1241,9 @@ impl Importer {
         .help = Some("arguments are constants here; a value that changes belongs to the type implementing the leaves".into());
     }
 
+    /// A `<SubTree>`: a use of the tree, its ports (set at some use) the arguments.
     fn subtree(&mut self, el: Node<'_, '_>) -> Out {
         let line = el.document().text_pos_at(el.range().start).row;
-        for attribute in el.attributes() {
-            if !matches!(attribute.name(), "ID" | "name" | "_autoremap")
-                && !SCRIPT_ATTRIBUTES.contains(&attribute.name())
-            {
-                self.error(
-                    Code::XmlBlackboard,
-                    format!(
-                        "SubTree port remapping `{}=\"{}\"` has no equivalent",
-                        attribute.name(),
-                        attribute.value()
-                    ),
-                    attribute.range(),
-                    "not imported",
-                );
-            }
-        }
         let handled: Vec<&str> = el
             .attributes()
             .map(|a| a.name())
@@ -1057,16 +1259,92 @@ impl Importer {
             );
             return Out::Missing(format!("line {line}: <SubTree> without ID"));
         };
-        match self.trees.get(id) {
-            Some(name) => Out::Use(name.clone(), Vec::new(), tag_span(el)),
-            None => {
+        let Some(name) = self.trees.get(id).cloned() else {
+            self.error(
+                Code::XmlStructure,
+                format!("no `<BehaviorTree ID=\"{id}\">` in this document"),
+                tag_span(el),
+                "unknown tree",
+            );
+            return Out::Missing(format!("line {line}: <SubTree ID=\"{id}\">"));
+        };
+        let params: Vec<(String, String)> = self
+            .params
+            .get(id)
+            .map(|params| {
+                params
+                    .iter()
+                    .map(|p| (p.xml_name.clone(), p.ty.clone()))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let mut args = Vec::new();
+        let mut ok = true;
+        for (port, ty) in &params {
+            let Some(attribute) = el.attributes().find(|a| a.name() == port) else {
                 self.error(
-                    Code::XmlStructure,
-                    format!("no `<BehaviorTree ID=\"{id}\">` in this document"),
+                    Code::XmlPortMismatch,
+                    format!("this use of `{id}` does not set its port `{port}`"),
                     tag_span(el),
-                    "unknown tree",
-                );
-                Out::Missing(format!("line {line}: <SubTree ID=\"{id}\">"))
+                    "port missing",
+                )
+                .help = Some(format!(
+                    "another `<SubTree ID=\"{id}\">` sets it, so `{name}` has a parameter for it"
+                ));
+                ok = false;
+                continue;
+            };
+            let what = format!("port `{port}` of `<SubTree ID=\"{id}\">`");
+            match self.value(
+                attribute.value(),
+                attribute.range(),
+                Some(&attribute),
+                ty,
+                &what,
+            ) {
+                Some(arg) => args.push(arg),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            return Out::Missing(format!(
+                "line {line}: <SubTree ID=\"{id}\"> with ports that do not convert"
+            ));
+        }
+        Out::Use(name, args, tag_span(el))
+    }
+
+    /// The argument for the port value `value` of type `ty` (at `span`; `given` when the
+    /// node sets it, not a default): the parameter it reads (`{place}` in a tree whose
+    /// uses set `place`), or the literal converted; `None` after an error.
+    fn value(
+        &mut self,
+        value: &str,
+        span: Span,
+        given: Option<&roxmltree::Attribute<'_, '_>>,
+        ty: &str,
+        what: &str,
+    ) -> Option<String> {
+        if let Some(param) = self.param_read(value) {
+            return Some(param);
+        }
+        if is_blackboard(value) {
+            if let Some(attribute) = given {
+                self.blackboard_value(attribute);
+            }
+            return None;
+        }
+        match argument(value, ty) {
+            Ok(arg) => Some(arg),
+            Err(reason) => {
+                self.error(
+                    Code::XmlBadValue,
+                    format!("`{value}` cannot be an argument of type `{ty}` for {what}"),
+                    span,
+                    "cannot convert",
+                )
+                .help = Some(reason);
+                None
             }
         }
     }
@@ -1149,27 +1427,10 @@ impl Importer {
                     continue;
                 }
             };
-            if is_blackboard(&value) {
-                if let Some(a) = given {
-                    self.blackboard_value(a);
-                }
-                ok = false;
-                continue;
-            }
-            match argument(&value, ty) {
-                Ok(arg) => args.push(arg),
-                Err(reason) => {
-                    self.error(
-                        Code::XmlBadValue,
-                        format!(
-                            "`{value}` cannot be an argument of type `{ty}` for port `{xml_name}`"
-                        ),
-                        value_span,
-                        "cannot convert",
-                    )
-                    .help = Some(reason);
-                    ok = false;
-                }
+            let what = format!("port `{xml_name}`");
+            match self.value(&value, value_span, given, ty, &what) {
+                Some(arg) => args.push(arg),
+                None => ok = false,
             }
         }
         for extra in ports_given
@@ -1225,7 +1486,11 @@ impl Importer {
 
     fn print(&mut self, leaves_name: &str, trees: &[(String, Span, Out)]) -> String {
         let mut out = String::new();
-        if !self.leaves.is_empty() {
+        // A method of the trait like the leaves: a name none of theirs has.
+        let clock = self
+            .clock
+            .then(|| self.names.claim("now", "_", false, "the clock").0);
+        if !self.leaves.is_empty() || clock.is_some() {
             let _ = writeln!(out, "leaves {leaves_name} {{");
             for leaf in &self.leaves {
                 let kind = match leaf.kind {
@@ -1244,6 +1509,9 @@ impl Importer {
                 }
                 self.origins.push((start..out.len(), leaf.span.clone()));
                 out.push('\n');
+            }
+            if let Some(clock) = clock {
+                let _ = writeln!(out, "    clock {clock}");
             }
             out.push_str("}\n");
         }
@@ -1302,9 +1570,7 @@ fn is_blackboard(value: &str) -> bool {
 
 fn unsupported_help(kind: &str) -> &'static str {
     match kind {
-        "Delay" | "Sleep" | "Timeout" => {
-            "time is the leaves' business here: write an action that waits or times out"
-        }
+        "Sleep" => "write an action that waits, or a `delay(D)` around the action that comes after",
         "Script" | "ScriptCondition" | "SetBlackboard" | "UnsetBlackboard" | "Precondition" => {
             "there is no blackboard or script: write a leaf"
         }
