@@ -35,6 +35,8 @@ pub mod names;
 pub mod parse;
 pub mod report;
 pub mod resolve;
+#[cfg(feature = "cli")]
+pub mod rust_file;
 pub mod select;
 pub mod sources;
 #[cfg(feature = "cli")]

@@ -71,3 +71,19 @@ pub(crate) fn char_or_lifetime_end(source: &str, i: usize) -> usize {
         _ => i + 1,
     }
 }
+
+/// Whether a word (a name or keyword) starts at `i`.
+pub(crate) fn is_word_start(source: &str, i: usize) -> bool {
+    source[i..]
+        .chars()
+        .next()
+        .is_some_and(|c| c == '_' || c.is_alphabetic())
+}
+
+/// The end of the word that starts at `i`.
+pub(crate) fn word_end(source: &str, i: usize) -> usize {
+    source[i..]
+        .char_indices()
+        .find(|&(_, c)| !(c == '_' || c.is_alphanumeric()))
+        .map_or(source.len(), |(j, _)| i + j)
+}

@@ -234,9 +234,9 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
                 depth = depth.saturating_sub(1);
                 i += 1;
             }
-            _ if is_word_start(source, i) => {
+            _ if scan::is_word_start(source, i) => {
                 open_braces.token(start);
-                i = word_end(source, i);
+                i = scan::word_end(source, i);
                 let word = &source[start..i];
                 let begins_item = match word {
                     "pub" => true,
@@ -284,20 +284,6 @@ pub fn split(source: &str, max_depth: usize) -> Vec<Chunk> {
         chunks.push(current);
     }
     chunks
-}
-
-fn is_word_start(source: &str, i: usize) -> bool {
-    source[i..]
-        .chars()
-        .next()
-        .is_some_and(|c| c == '_' || c.is_alphabetic())
-}
-
-fn word_end(source: &str, i: usize) -> usize {
-    source[i..]
-        .char_indices()
-        .find(|&(_, c)| !(c == '_' || c.is_alphanumeric()))
-        .map_or(source.len(), |(j, _)| i + j)
 }
 
 #[cfg(test)]

@@ -23,7 +23,8 @@ use crate::input::{self, Sink};
 #[derive(Debug, clap::Args)]
 #[command(after_long_help = AFTER_HELP)]
 pub struct CheckArgs {
-    /// The `.bt` files; `-` reads standard input.
+    /// The `.bt` files, or `.rs` files: the bodies of their `bt!` calls and the files
+    /// their `bt_file!` calls name; `-` reads standard input.
     #[arg(required = true, value_name = "FILE")]
     pub files: Vec<PathBuf>,
     /// How to write diagnostics.
@@ -69,7 +70,12 @@ pub fn main(args: CheckArgs) -> ExitCode {
     let mut err = Sink::stderr();
     let mut totals = Totals::default();
     for path in &args.files {
-        let print = |diagnostic: &bt_dsl::Diagnostic, source: &input::Source| {
+        let Ok(loaded) = input::load(path) else {
+            totals.unreadable += 1;
+            continue;
+        };
+        totals.files += 1;
+        for (diagnostic, source) in loaded.iter().flat_map(|loaded| &loaded.reports) {
             match diagnostic.severity() {
                 Severity::Error => totals.errors += 1,
                 Severity::Warning => totals.warnings += 1,
@@ -80,10 +86,6 @@ pub fn main(args: CheckArgs) -> ExitCode {
                     out.line(&report::render_json(diagnostic, &source.name, &source.text))
                 }
             }
-        };
-        match input::load(path, print) {
-            Ok(_) => totals.files += 1,
-            Err(_) => totals.unreadable += 1,
         }
     }
     err.line(&summary(&totals));

@@ -8,7 +8,7 @@ use crate::input;
 /// The arguments of `btc export`.
 #[derive(Debug, clap::Args)]
 pub struct ExportArgs {
-    /// The `.bt` file; `-` reads standard input.
+    /// The `.bt` file, or a `.rs` file with `bt!` calls; `-` reads standard input.
     pub file: PathBuf,
     /// Write BehaviorTree.CPP 4 XML (the only format so far).
     #[arg(long, required = true)]
@@ -28,7 +28,7 @@ pub fn main(args: ExportArgs) -> ExitCode {
     let style = args.color.style();
     let input::Compiled {
         source, program, ..
-    } = match input::compile(&args.file, style) {
+    } = match input::compile_tree(&args.file, style, args.tree.as_deref()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };

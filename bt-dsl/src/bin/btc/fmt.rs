@@ -13,7 +13,8 @@ pub struct FmtArgs {
     /// Rewrite nothing: name the files that would change, and exit 1 if any would.
     #[arg(long)]
     pub check: bool,
-    /// The `.bt` files; `-` reads standard input and writes standard output.
+    /// The `.bt` files; `-` reads standard input and writes standard output. With
+    /// `--check`, also `.rs` files: the bodies of their `bt!` calls are checked.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     #[command(flatten)]
@@ -36,6 +37,9 @@ pub fn main(args: FmtArgs) -> ExitCode {
 /// Formats the file at `path`, or checks it, writing on `out` what goes to standard
 /// output; the exit code for it.
 fn one(path: &Path, check: bool, style: Style, out: &mut Sink<std::io::Stdout>) -> u8 {
+    if input::is_rust(path) {
+        return rust(path, check, style, out);
+    }
     let source = match input::open(path) {
         Ok(source) => source,
         Err(failure) => return failure.code(),
@@ -72,4 +76,76 @@ fn one(path: &Path, check: bool, style: Style, out: &mut Sink<std::io::Stdout>) 
             input::TROUBLE
         }
     }
+}
+
+/// `fmt --check` on a Rust file: names `file:line` for each `bt!` call whose body is not
+/// in the canonical layout, indented as a whole. Rust files are not rewritten: the
+/// layout of the code around a call is rustfmt's business.
+fn rust(path: &Path, check: bool, style: Style, out: &mut Sink<std::io::Stdout>) -> u8 {
+    if !check {
+        Sink::stderr().line(&format!(
+            "btc: `{}`: fmt rewrites `.bt` files only; `fmt --check` checks the `bt!` calls of a Rust file",
+            input::name(path)
+        ));
+        return input::TROUBLE;
+    }
+    let units = match input::units(path) {
+        Ok(units) => units,
+        Err(failure) => return failure.code(),
+    };
+    let mut code = input::OK;
+    // A `bt_file!`'s file is checked as a `.bt` file is.
+    for unit in units {
+        let shown = input::Source {
+            name: unit.name.clone(),
+            text: unit.shown.clone(),
+        };
+        let body = match unit.line {
+            Some(_) => dedent(&unit.text),
+            None => unit.text.clone(),
+        };
+        match bt_dsl::format::format(&unit.text) {
+            Ok(formatted) if formatted == body => {}
+            Ok(_) => {
+                match unit.line {
+                    Some(line) => out.line(&format!("{}:{line}", unit.name)),
+                    None => out.line(&unit.name),
+                }
+                code = code.max(input::FOUND);
+            }
+            Err(diagnostics) => {
+                input::print_diagnostics(&diagnostics, &shown, style);
+                code = code.max(input::FOUND);
+            }
+        }
+    }
+    code
+}
+
+/// `text` without its leading and trailing blank lines, without the indentation its
+/// lines share, and with a final line break: how a formatted body reads once the call
+/// around it is taken away.
+fn dedent(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().map(str::trim_end).collect();
+    let first = lines
+        .iter()
+        .position(|l| !l.is_empty())
+        .unwrap_or(lines.len());
+    let last = lines
+        .iter()
+        .rposition(|l| !l.is_empty())
+        .map_or(first, |l| l + 1);
+    let lines = &lines[first..last.max(first)];
+    let indent = lines
+        .iter()
+        .filter(|l| !l.is_empty())
+        .map(|l| l.len() - l.trim_start().len())
+        .min()
+        .unwrap_or(0);
+    let mut body = String::new();
+    for line in lines {
+        body.push_str(line.get(indent..).unwrap_or(""));
+        body.push('\n');
+    }
+    body
 }

@@ -19,7 +19,7 @@ pub enum GraphFormat {
 /// The arguments of `btc graph`.
 #[derive(Debug, clap::Args)]
 pub struct GraphArgs {
-    /// The `.bt` file; `-` reads standard input.
+    /// The `.bt` file, or a `.rs` file with `bt!` calls; `-` reads standard input.
     pub file: PathBuf,
     /// The tree to draw; without it, the only tree, or every tree as a cluster.
     #[arg(long)]
@@ -34,7 +34,7 @@ pub struct GraphArgs {
 /// Runs `btc graph`: the diagram on standard output; diagnostics on stderr and exit 1
 /// when the file has errors; exit 2 when it cannot be read or has no such tree.
 pub fn main(args: GraphArgs) -> ExitCode {
-    let program = match input::compile(&args.file, args.color.style()) {
+    let program = match input::compile_tree(&args.file, args.color.style(), args.tree.as_deref()) {
         Ok(compiled) => compiled.program,
         Err(failure) => return failure.into(),
     };

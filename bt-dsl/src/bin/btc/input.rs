@@ -7,7 +7,7 @@
 //! be read or written, a tree that does not exist, a script that does not fit.
 
 use std::io::{IsTerminal, Read, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bt_dsl::report::{self, Style};
@@ -88,6 +88,9 @@ pub struct Loaded {
     pub sources: Sources,
     /// What compiling it gave.
     pub compilation: Compilation,
+    /// Its diagnostics in source order, each with the file it is about and offsets into
+    /// that file.
+    pub reports: Vec<(Diagnostic, Source)>,
 }
 
 /// A source read and compiled without errors.
@@ -106,6 +109,8 @@ pub struct Compiled {
 pub enum Failure {
     /// The file could not be read.
     Unreadable,
+    /// A Rust file holds no `bt!` call, or several, where a command needs one.
+    Ambiguous,
     /// The source has this many errors.
     Errors(usize),
 }
@@ -114,7 +119,7 @@ impl Failure {
     /// The exit code: [`TROUBLE`] for an unreadable file, [`FOUND`] for errors.
     pub fn code(self) -> u8 {
         match self {
-            Failure::Unreadable => TROUBLE,
+            Failure::Unreadable | Failure::Ambiguous => TROUBLE,
             Failure::Errors(_) => FOUND,
         }
     }
@@ -135,40 +140,167 @@ pub fn open(path: &Path) -> Result<Source, Failure> {
     })
 }
 
-/// Reads `path` (or standard input for `-`) as [`open`] does and compiles it with the
-/// files it imports, handing every diagnostic to `report` in source order, with the
-/// file it is about and offsets into that file.
-pub fn load(path: &Path, mut report: impl FnMut(&Diagnostic, &Source)) -> Result<Loaded, Failure> {
+/// One source in the language that a path given to a command holds: a `.bt` file, or in
+/// a Rust file the body of a `bt!` call, or the file a `bt_file!` call names.
+pub struct Unit {
+    /// The name in reports.
+    pub name: String,
+    /// The path that imports are relative to.
+    pub path: PathBuf,
+    /// The text to compile: for a `bt!` call, the Rust file with everything but the
+    /// call's body blanked, so that offsets, lines and columns are the Rust file's.
+    pub text: String,
+    /// The text that reports show: the Rust file itself for a `bt!` call.
+    pub shown: String,
+    /// For a `bt!` call, the line of the call in the Rust file.
+    pub line: Option<usize>,
+}
+
+/// Whether `path` names a Rust file, whose `bt!` and `bt_file!` calls commands work on.
+pub fn is_rust(path: &Path) -> bool {
+    path.extension().is_some_and(|ext| ext == "rs")
+}
+
+/// The sources `path` holds (see [`Unit`]), read as [`open`] reads: a `.rs` file gives
+/// one per `bt!` call and one per `bt_file!` call, whose path is relative to the
+/// directory of the nearest `Cargo.toml` above the file, as the macro's is.
+pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
     let source = open(path)?;
-    let (compilation, sources) =
-        bt_dsl::sources::compile_file(&source.name, path, &source.text, &mut FileSystem);
-    for diagnostic in &compilation.diagnostics {
-        let (file, local) = sources.localize(diagnostic);
-        let at_fault = Source {
-            name: sources.files[file].name.clone(),
-            text: sources.file_text(file).to_owned(),
-        };
-        report(&local, &at_fault);
+    if !is_rust(path) {
+        return Ok(vec![Unit {
+            name: source.name,
+            path: path.to_owned(),
+            shown: source.text.clone(),
+            text: source.text,
+            line: None,
+        }]);
     }
-    Ok(Loaded {
-        source,
-        sources,
-        compilation,
-    })
+    let manifest_dir = path
+        .ancestors()
+        .skip(1)
+        .find(|dir| dir.join("Cargo.toml").is_file())
+        .or_else(|| path.parent())
+        .unwrap_or(Path::new(""))
+        .to_owned();
+    let mut units = Vec::new();
+    for call in bt_dsl::rust_file::calls(&source.text) {
+        let (line, column) = bt_dsl::report::line_col(&source.text, call.path.start);
+        match call.kind {
+            bt_dsl::rust_file::Macro::Inline => units.push(Unit {
+                name: source.name.clone(),
+                path: manifest_dir.join("bt!"),
+                text: bt_dsl::rust_file::masked(&source.text, call.body.clone()),
+                shown: source.text.clone(),
+                line: Some(line),
+            }),
+            bt_dsl::rust_file::Macro::File => {
+                let Some(relative) = call.file_path(&source.text) else {
+                    Sink::stderr().line(&format!(
+                        "btc: `{}`:{line}:{column}: cannot read the path in this `bt_file!` \
+                         (a string literal without escapes)",
+                        source.name
+                    ));
+                    return Err(Failure::Unreadable);
+                };
+                let file = manifest_dir.join(relative);
+                let read = open(&file)?;
+                units.push(Unit {
+                    name: read.name,
+                    path: file,
+                    shown: read.text.clone(),
+                    text: read.text,
+                    line: None,
+                });
+            }
+        }
+    }
+    Ok(units)
+}
+
+/// Reads `path` (or standard input for `-`) as [`units`] does and compiles each source
+/// with the files it imports.
+pub fn load(path: &Path) -> Result<Vec<Loaded>, Failure> {
+    let mut loaded = Vec::new();
+    for unit in units(path)? {
+        let (compilation, sources) =
+            bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem);
+        let reports = compilation
+            .diagnostics
+            .iter()
+            .map(|diagnostic| {
+                let (file, local) = sources.localize(diagnostic);
+                let text = match file {
+                    0 => unit.shown.clone(),
+                    _ => sources.file_text(file).to_owned(),
+                };
+                let name = sources.files[file].name.clone();
+                (local, Source { name, text })
+            })
+            .collect();
+        // The text the program's spans are offsets into, with the file shown first.
+        let text = format!("{}{}", unit.shown, &sources.text[unit.text.len()..]);
+        loaded.push(Loaded {
+            source: Source {
+                name: unit.name,
+                text,
+            },
+            sources,
+            compilation,
+            reports,
+        });
+    }
+    Ok(loaded)
 }
 
 /// Reads and compiles `path` as [`load`] does, printing every diagnostic on stderr in
 /// `style`; the checked program, or [`Failure::Errors`] when the source has errors.
 pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
+    compile_tree(path, style, None)
+}
+
+/// Compiles `path` as [`compile`] does: its only source, or of the sources of a Rust
+/// file the one that defines `tree` ([`Failure::Ambiguous`] when there are several, or
+/// none).
+pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Compiled, Failure> {
     let mut err = Sink::stderr();
+    let loaded = load(path)?;
+    let defines = |loaded: &Loaded| {
+        tree.is_none_or(|tree| {
+            let tree_named = |t: &bt_dsl::ir::Tree| t.name.name == tree;
+            match &loaded.compilation.program {
+                Some(program) => program.trees.iter().any(tree_named),
+                // A source with errors: whether it seems to declare the tree.
+                None => loaded.sources.text.contains(tree),
+            }
+        })
+    };
+    // With one source, the command itself says when it has no such tree.
+    let mut candidates: Vec<Loaded> = match loaded.len() {
+        1 => loaded,
+        _ => loaded.into_iter().filter(defines).collect(),
+    };
+    if candidates.len() != 1 {
+        let file = name(path);
+        err.line(&match (candidates.len(), tree) {
+            (0, Some(tree)) => {
+                format!("btc: no `bt!` or `bt_file!` call in `{file}` defines the tree `{tree}`")
+            }
+            (0, None) => format!("btc: `{file}` has no `bt!` or `bt_file!` call"),
+            (n, _) => format!(
+                "btc: `{file}` has {n} `bt!` or `bt_file!` calls: choose one with --tree NAME"
+            ),
+        });
+        return Err(Failure::Ambiguous);
+    }
+    for (diagnostic, source) in &candidates[0].reports {
+        err.text(&human(diagnostic, source, style));
+    }
     let Loaded {
-        mut source,
+        source,
         sources,
         compilation,
-    } = load(path, |diagnostic, source| {
-        err.text(&human(diagnostic, source, style));
-    })?;
-    source.text.clone_from(&sources.text);
+        ..
+    } = candidates.remove(0);
     match compilation.program {
         Some(program) => Ok(Compiled {
             source,
