@@ -35,9 +35,13 @@ fn main() {
                     .iter()
                     .map(|(key, _, letters)| format!("({key:?}, {letters:?})"))
                     .collect();
+                let clock = match &script.clock {
+                    Some(times) => format!("Some(&{times:?})"),
+                    None => "None".to_owned(),
+                };
                 let _ = writeln!(
                     table,
-                    "            ::bt_tests::diff::Script {{ json: {:?}, lists: &[{}], halt_after: {:?} }},",
+                    "            ::bt_tests::diff::Script {{ json: {:?}, lists: &[{}], halt_after: {:?}, clock: {clock} }},",
                     script.to_json(),
                     lists.join(", "),
                     script.halt_after,

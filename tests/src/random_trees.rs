@@ -45,10 +45,29 @@ pub struct LeafDecl {
     pub condition: bool,
     /// Its parameters.
     pub params: &'static [Param],
+    /// Whether it is an action with a per-use state ([`STATE`]).
+    pub state: bool,
 }
+
+/// The per-use state type of the actions that have one: the number of ticks of the
+/// use since its start, which the scripted leaves count and let change what they return.
+pub const STATE: &str = "u32";
+
+/// The clock of the leaves block, which the timing nodes read.
+pub const CLOCK: &str = "now";
+
+/// The durations of `timeout` and `delay`, in milliseconds: a script's clock moves by
+/// 0 to 8 ms a tick, so that some deadlines pass in a tick and some take several.
+pub const DURATIONS_MS: &[u64] = &[0, 1, 3, 6, 10];
+
+/// How far a script's clock may move between two ticks, in milliseconds, each as likely:
+/// irregularly, and sometimes not at all.
+pub const CLOCK_STEPS_MS: &[u64] = &[0, 0, 1, 1, 2, 3, 5, 8];
 
 /// The leaves every tree draws from: conditions and actions, with and without arguments.
 pub const LEAVES: &[LeafDecl] = &[
+    stateful("s0", &[]),
+    stateful("s1", &[("x", "i32", &["-2", "0", "5"])]),
     leaf("c0", true, &[]),
     leaf("c1", true, &[]),
     leaf("c2", true, &[]),
@@ -73,6 +92,16 @@ const fn leaf(name: &'static str, condition: bool, params: &'static [Param]) -> 
         name,
         condition,
         params,
+        state: false,
+    }
+}
+
+const fn stateful(name: &'static str, params: &'static [Param]) -> LeafDecl {
+    LeafDecl {
+        name,
+        condition: false,
+        params,
+        state: true,
     }
 }
 
@@ -126,6 +155,8 @@ pub struct ScriptSpec {
     pub entries: Vec<(String, bool, String)>,
     /// After which tick, if any, the whole tree is halted from outside.
     pub halt_after: Option<usize>,
+    /// The time of the clock at each tick, in milliseconds, when the tree reads it.
+    pub clock: Option<Vec<u64>>,
 }
 
 impl ScriptSpec {
@@ -136,6 +167,11 @@ impl ScriptSpec {
             let sep = if i == 0 { "" } else { "," };
             let list: Vec<String> = letters.chars().map(|c| format!("\"{c}\"")).collect();
             let _ = write!(out, "{sep}\n  \"{key}\": [{}]", list.join(","));
+        }
+        if let Some(times) = &self.clock {
+            let sep = if self.entries.is_empty() { "" } else { "," };
+            let list: Vec<String> = times.iter().map(|t| format!("\"{t}ms\"")).collect();
+            let _ = write!(out, "{sep}\n  \"{CLOCK}\": [{}]", list.join(","));
         }
         out.push_str("\n}");
         out
@@ -179,23 +215,34 @@ pub fn leaves_block() -> String {
         } else {
             format!("({})", params.join(", "))
         };
-        let _ = writeln!(out, "    {kind} {}{params}", decl.name);
+        let state = if decl.state {
+            format!(" state {STATE}")
+        } else {
+            String::new()
+        };
+        let _ = writeln!(out, "    {kind} {}{params}{state}", decl.name);
     }
+    let _ = writeln!(out, "    clock {CLOCK}");
     out.push('}');
     out
 }
 
 /// The Rust text of `impl DiffLeaves for Scripted`: every leaf answers from the script
-/// under its call text, and every halt is recorded under it.
+/// under its call text, every start and halt is recorded under it, and so is every read
+/// of the clock.
 pub fn leaves_impl(recorder: &str) -> String {
     let mut out = format!("impl {TRAIT} for {recorder} {{\n");
     for decl in LEAVES {
-        let params: Vec<String> = decl
+        let mut params: Vec<String> = decl
             .params
             .iter()
             .map(|(name, ty, _)| format!(", {name}: {ty}"))
             .collect();
+        if decl.state {
+            params.insert(0, format!(", state: &mut {STATE}"));
+        }
         let params = params.concat();
+        let state = if decl.state { "Some(state)" } else { "None" };
         // The call text, as the interpreter writes it: `grip(1, true)`.
         let text = if decl.params.is_empty() {
             format!("{:?}", decl.name)
@@ -216,14 +263,22 @@ pub fn leaves_impl(recorder: &str) -> String {
         } else {
             let _ = writeln!(
                 out,
-                "    fn {name}(&mut self{params}) -> ::bt_runtime::Status {{ self.action({text}) }}"
+                "    fn {name}(&mut self{params}) -> ::bt_runtime::Status {{ self.action({text}, {state}) }}"
             );
             let _ = writeln!(
                 out,
-                "    fn halt_{name}(&mut self{params}) {{ self.halt({text}) }}"
+                "    fn start_{name}(&mut self{params}) {{ self.start({text}, {state}) }}"
+            );
+            let _ = writeln!(
+                out,
+                "    fn halt_{name}(&mut self{params}) {{ self.halt({text}, {state}) }}"
             );
         }
     }
+    let _ = writeln!(
+        out,
+        "    fn {CLOCK}(&mut self) -> ::core::time::Duration {{ self.now() }}"
+    );
     out.push('}');
     out
 }
@@ -241,6 +296,12 @@ pub struct Nodes {
     pub parallel: bool,
     /// `retry(n)` and `repeat(n)`.
     pub loops: bool,
+    /// `parallel*(M)`.
+    pub memory_parallel: bool,
+    /// `timeout(D)` and `delay(D)`.
+    pub timing: bool,
+    /// Uses of the actions with a per-use state.
+    pub states: bool,
 }
 
 impl Nodes {
@@ -248,6 +309,9 @@ impl Nodes {
     pub const ALL: Nodes = Nodes {
         parallel: true,
         loops: true,
+        memory_parallel: true,
+        timing: true,
+        states: true,
     };
 }
 
@@ -279,6 +343,8 @@ struct Uses {
     /// The subtrees used, by index among the case's subtrees, with the argument of each
     /// use of a subtree with a parameter (`p` when it passes its own parameter on).
     subtrees: BTreeSet<(usize, Option<String>)>,
+    /// Whether the tree's own nodes hold a `timeout` or a `delay`.
+    timing: bool,
 }
 
 /// The parameter a subtree may take, and what the uses pass it: the values of the
@@ -344,7 +410,10 @@ fn case(rng: &mut Rng, index: usize, nodes: Nodes, wide: bool) -> CaseSpec {
     let mut keys: Vec<(String, bool)> = Vec::new();
     let mut pending: Vec<(&Uses, Option<String>)> = vec![(&used, None)];
     let mut seen = BTreeSet::new();
+    // Whether the tree reads the clock: it or a subtree it reaches has a timing node.
+    let mut reads_clock = false;
     while let Some((u, arg)) = pending.pop() {
+        reads_clock |= u.timing;
         let bind = |text: &str| match &arg {
             Some(arg) => text.replace("(p)", &format!("({arg})")),
             None => text.to_owned(),
@@ -365,7 +434,9 @@ fn case(rng: &mut Rng, index: usize, nodes: Nodes, wide: bool) -> CaseSpec {
             }
         }
     }
-    let scripts = (0..SCRIPTS_PER_CASE).map(|_| script(rng, &keys)).collect();
+    let scripts = (0..SCRIPTS_PER_CASE)
+        .map(|_| script(rng, &keys, reads_clock))
+        .collect();
     CaseSpec {
         tree,
         trees: text,
@@ -440,23 +511,33 @@ impl TreeGen<'_> {
         };
         let children: Vec<String> = (0..n).map(|_| self.node(level + 1, depth)).collect();
         let parallel = if self.nodes.parallel { 4 } else { 0 };
-        let head = match self.rng.weighted(&[5, 5, 3, 3, parallel]) {
+        let memory_parallel = if self.nodes.memory_parallel { 2 } else { 0 };
+        let head = match self.rng.weighted(&[5, 5, 3, 3, parallel, memory_parallel]) {
             0 => "sequence".to_owned(),
             1 => "fallback".to_owned(),
             2 => "sequence*".to_owned(),
             3 => "fallback*".to_owned(),
-            _ => format!("parallel({})", 1 + self.rng.below(n)),
+            4 => format!("parallel({})", 1 + self.rng.below(n)),
+            _ => format!("parallel*({})", 1 + self.rng.below(n)),
         };
         format!("{head} {{ {} }}", children.join(" "))
     }
 
     fn decorator(&mut self, level: usize, depth: usize) -> String {
-        let head = match self.rng.below(if self.nodes.loops { 5 } else { 3 }) {
+        let loops = if self.nodes.loops { 1 } else { 0 };
+        let timing = if self.nodes.timing { 1 } else { 0 };
+        let head = match self.rng.weighted(&[1, 1, 1, loops, loops, timing, timing]) {
             0 => "invert".to_owned(),
             1 => "force_success".to_owned(),
             2 => "force_failure".to_owned(),
             3 => format!("retry({})", 1 + self.rng.below(3)),
-            _ => format!("repeat({})", 1 + self.rng.below(3)),
+            4 => format!("repeat({})", 1 + self.rng.below(3)),
+            kind => {
+                self.uses.timing = true;
+                let ms = DURATIONS_MS[self.rng.below(DURATIONS_MS.len())];
+                let name = if kind == 5 { "timeout" } else { "delay" };
+                format!("{name}({ms}ms)")
+            }
         };
         let child = self.node(level + 1, depth);
         format!("{head} {child}")
@@ -475,7 +556,11 @@ impl TreeGen<'_> {
             self.uses.subtrees.insert((k, Some(arg.to_owned())));
             return format!("{name}({arg})");
         }
-        let decl = LEAVES[self.rng.below(LEAVES.len())];
+        let decls: Vec<&LeafDecl> = LEAVES
+            .iter()
+            .filter(|decl| self.nodes.states || !decl.state)
+            .collect();
+        let decl = *decls[self.rng.below(decls.len())];
         let text = if decl.params.is_empty() {
             decl.name.to_owned()
         } else {
@@ -509,8 +594,9 @@ impl TreeGen<'_> {
 }
 
 /// A script for `keys`: each list leans towards some statuses, so that some leaves
-/// mostly run, some mostly succeed, some mostly fail.
-fn script(rng: &mut Rng, keys: &[(String, bool)]) -> ScriptSpec {
+/// mostly run, some mostly succeed, some mostly fail; with `reads_clock`, the times of
+/// the clock, from 0 ms, moved on by [`CLOCK_STEPS_MS`] at each tick.
+fn script(rng: &mut Rng, keys: &[(String, bool)], reads_clock: bool) -> ScriptSpec {
     const ACTION_LEANINGS: [[usize; 3]; 6] = [
         [1, 1, 1],
         [2, 1, 3],
@@ -538,8 +624,20 @@ fn script(rng: &mut Rng, keys: &[(String, bool)]) -> ScriptSpec {
         })
         .collect();
     let halt_after = rng.chance(1, 2).then(|| 1 + rng.below(TICKS - 1));
+    let clock = reads_clock.then(|| {
+        let mut time = 0;
+        (0..TICKS)
+            .map(|tick| {
+                if tick > 0 {
+                    time += CLOCK_STEPS_MS[rng.below(CLOCK_STEPS_MS.len())];
+                }
+                time
+            })
+            .collect()
+    });
     ScriptSpec {
         entries,
         halt_after,
+        clock,
     }
 }

@@ -1,7 +1,7 @@
 //! Exported trees run in the real BehaviorTree.CPP 4 and tick as the interpreter does.
 //!
-//! Every tree of every example and every random tree of the differential test
-//! (`bt_tests::random_trees`) is exported with `bt_dsl::xml::export`, loaded into
+//! Every tree of every example and random trees of the differential test's generator
+//! (`bt_tests::random_trees`, without timing nodes and states: see `FOR_BTCPP`) is exported with `bt_dsl::xml::export`, loaded into
 //! BehaviorTree.CPP through its Python bindings (PyPI `behaviortreepy`, in a virtual
 //! environment under `target/`, made on first use) by `tests/btcpp/harness.py`, and
 //! ticked with scripted leaves; the interpreter runs the same tree against the same
@@ -174,6 +174,7 @@ fn random_script(uses: &[(String, bool)], rng: &mut Rng, halt: bool) -> Script {
         json: leak(json).as_str(),
         lists: Box::leak(lists.into_boxed_slice()),
         halt_after: halt.then(|| 1 + rng.below(TICKS)),
+        clock: None,
     }
 }
 
@@ -209,15 +210,27 @@ fn example_cases() -> Vec<Case> {
     cases
 }
 
-/// The random trees of the differential test, which use every node; and [`PLAIN_CASES`]
-/// without `parallel`, `retry` and `repeat`, the nodes that differ, so that many trees
+/// The nodes of the random trees here: no `timeout` or `delay`, whose clock is the wall
+/// clock in BehaviorTree.CPP and a script's in the interpreter, and no actions with a
+/// per-use state, which the differential test's leaves let change what they return
+/// (BehaviorTree.CPP's scripted leaves have no state).
+const FOR_BTCPP: Nodes = Nodes {
+    timing: false,
+    states: false,
+    ..Nodes::ALL
+};
+
+/// The random trees of the differential test, with the nodes of [`FOR_BTCPP`]; and [`PLAIN_CASES`]
+/// without `parallel`, `parallel*`, `retry` and `repeat`, the nodes that differ, so that many trees
 /// are compared tick by tick.
 fn random_cases() -> Vec<Case> {
     let plain = Nodes {
         parallel: false,
+        memory_parallel: false,
         loops: false,
+        ..FOR_BTCPP
     };
-    let specs = random_trees::cases()
+    let specs = random_trees::cases_from(random_trees::SEED, random_trees::CASES, FOR_BTCPP)
         .into_iter()
         .map(|spec| ("random", spec));
     let plain_specs = random_trees::cases_from(PLAIN_SEED, PLAIN_CASES, plain)
@@ -245,6 +258,7 @@ fn random_cases() -> Vec<Case> {
                         json: leak(script.to_json()).as_str(),
                         lists: Box::leak(lists.into_boxed_slice()),
                         halt_after: script.halt_after,
+                        clock: None,
                     }
                 })
                 .collect(),

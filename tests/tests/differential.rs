@@ -1,12 +1,16 @@
 //! Differential tests: random trees compiled by `bt!` and run by the interpreter must
-//! agree on every tick — the root's status, the leaves ticked and their order, the halts
-//! and their order — against random scripts. The trees and scripts come from a fixed
-//! seed (`bt_tests::random_trees`); `build.rs` writes them into `bt!` calls.
+//! agree on every tick — the root's status and every event in order: the leaves ticked
+//! with what they returned, the start hooks with the per-use states they were given, the
+//! halts, the clock reads, and what the observer was told — against random scripts with
+//! irregular clocks. The trees and scripts come from a fixed seed
+//! (`bt_tests::random_trees`); `build.rs` writes them into `bt!` calls. When runs
+//! disagree, the smallest disagreeing tree is reported.
 
 use std::collections::BTreeMap;
 
+use bt_dsl::interpret::Status;
 use bt_dsl::ir::{Decorator, Node, Program};
-use bt_tests::diff::{StepKind, check};
+use bt_tests::diff::{Event, StepKind, check};
 use bt_tests::random_trees;
 
 include!(concat!(env!("OUT_DIR"), "/differential.rs"));
@@ -15,6 +19,9 @@ include!(concat!(env!("OUT_DIR"), "/differential.rs"));
 fn generated_code_and_interpreter_agree_on_every_tick() {
     let mut failures = Vec::new();
     let (mut runs, mut ticks, mut halts, mut nodes) = (0, 0, 0, 0);
+    let (mut starts, mut clock_reads, mut restarted_states) = (0, 0, 0);
+    // Timeouts that failed and delays that held their child back.
+    let (mut expired, mut waited) = (0, 0);
     let mut roots: BTreeMap<char, usize> = BTreeMap::new();
     for case in CASES {
         for script in 0..case.scripts.len() {
@@ -23,31 +30,65 @@ fn generated_code_and_interpreter_agree_on_every_tick() {
                 Ok(steps) => {
                     for step in &steps {
                         halts += step.halted.len();
-                        nodes += step.nodes.len();
+                        for event in &step.events {
+                            match event {
+                                Event::Start(_, state) => {
+                                    starts += 1;
+                                    restarted_states += usize::from(state.is_some());
+                                }
+                                Event::Clock(_) => clock_reads += 1,
+                                Event::Returned(label, status) => {
+                                    expired += usize::from(
+                                        label.starts_with("timeout(") && *status == Status::Failure,
+                                    );
+                                    waited += usize::from(
+                                        label.starts_with("delay(") && *status == Status::Running,
+                                    );
+                                }
+                                _ => {}
+                            }
+                        }
+                        nodes += step.events.iter().filter(|e| !e.is_leaf_event()).count();
                         if let (StepKind::Tick(_), Some(status)) = (step.kind, step.status) {
                             ticks += 1;
                             *roots.entry(status.letter()).or_default() += 1;
                         }
                     }
                 }
-                Err(report) => failures.push(report),
+                Err(mismatch) => failures.push(mismatch),
             }
         }
     }
     println!(
-        "{} trees, {runs} runs, {ticks} ticks compared, {nodes} observer events, {halts} halts; \
+        "{} trees, {runs} runs, {ticks} ticks compared, {nodes} observer events, {halts} halts, \
+         {starts} starts ({restarted_states} with a state), {clock_reads} clock reads, \
+         {expired} timeouts failing, {waited} delays waiting; \
          roots: {roots:?}",
         CASES.len()
     );
-    if let Some(first) = failures.first() {
+    if let Some(smallest) = failures.iter().min_by_key(|m| m.size) {
         panic!(
-            "{} of {runs} runs disagree; the first:\n{first}",
-            failures.len()
+            "{} of {runs} runs disagree; the smallest tree:\n{}",
+            failures.len(),
+            smallest.report
         );
     }
     // The runs must exercise what they compare.
     assert!(ticks >= random_trees::CASES * random_trees::TICKS);
     assert!(halts > runs, "few halts: {halts} in {runs} runs");
+    assert!(starts > 2 * runs, "few starts: {starts} in {runs} runs");
+    assert!(
+        restarted_states > runs / 2,
+        "few starts of uses with a state: {restarted_states} in {runs} runs"
+    );
+    assert!(
+        clock_reads > runs,
+        "few clock reads: {clock_reads} in {runs} runs"
+    );
+    assert!(
+        expired > runs / 4 && waited > runs / 4,
+        "{expired} {waited}"
+    );
     assert!(
         nodes > 5 * ticks,
         "few observer events: {nodes} in {ticks} ticks"
@@ -97,6 +138,7 @@ fn cover(
         Node::Leaf { decl, args, .. } => {
             let decl = program.leaf(*decl);
             match (decl.kind, args.is_empty()) {
+                (bt_dsl::ast::LeafKind::Action, _) if decl.state.is_some() => "action with a state",
                 (bt_dsl::ast::LeafKind::Condition, true) => "condition",
                 (bt_dsl::ast::LeafKind::Condition, false) => "condition with arguments",
                 (bt_dsl::ast::LeafKind::Action, true) => "action",
@@ -151,7 +193,8 @@ fn the_cases_cover_every_node_kind() {
         assert!(
             case.scripts
                 .iter()
-                .all(|s| s.lists.len() == s.json.matches("\": [").count())
+                .all(|s| s.lists.len() + usize::from(s.clock.is_some())
+                    == s.json.matches("\": [").count())
         );
     }
     println!("{cov:?}; {deep} trees of depth 4 or more");
@@ -161,6 +204,10 @@ fn the_cases_cover_every_node_kind() {
         "fallback",
         "fallback*",
         "parallel",
+        "parallel*",
+        "timeout",
+        "delay",
+        "action with a state",
         "invert",
         "force_success",
         "force_failure",

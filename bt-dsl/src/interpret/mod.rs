@@ -196,6 +196,12 @@ pub trait Observer {
     fn halted(&mut self, node: &Node, depth: usize) {
         let _ = (node, depth);
     }
+
+    /// The action use `node` started: right after its start hook was called, before its
+    /// tick (as `bt_runtime::Observer::on_start` in generated code).
+    fn started(&mut self, node: &Node, depth: usize) {
+        let _ = (node, depth);
+    }
 }
 
 /// Two observers watching one run, the first told first.
@@ -213,6 +219,11 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
     fn halted(&mut self, node: &Node, depth: usize) {
         self.0.halted(node, depth);
         self.1.halted(node, depth);
+    }
+
+    fn started(&mut self, node: &Node, depth: usize) {
+        self.0.started(node, depth);
+        self.1.started(node, depth);
     }
 }
 
@@ -365,6 +376,7 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                     LeafKind::Action => {
                         if started {
                             self.leaves.start(call);
+                            self.observer.started(node, depth);
                         }
                         self.leaves.action(call)
                     }
