@@ -104,12 +104,14 @@ impl fmt::Display for ExploreError {
         match self {
             ExploreError::TooManyStates { tree, limit } => write!(
                 f,
-                "tree `{tree}` has more than {limit} reachable states: the exploration stopped there"
+                "tree `{tree}` has more than {}: the exploration stopped there",
+                counted(*limit, "reachable state")
             ),
             ExploreError::TooManyOutcomes { tree, limit } => write!(
                 f,
-                "a node of tree `{tree}` has more than {limit} distinct outcomes from one state: \
-                 the exploration stopped there"
+                "a node of tree `{tree}` has more than {} from one state: \
+                 the exploration stopped there",
+                counted(*limit, "distinct outcome")
             ),
             ExploreError::Unsupported { tree, node } => write!(
                 f,
@@ -117,17 +119,28 @@ impl fmt::Display for ExploreError {
             ),
             ExploreError::TooManyConditions { tree, limit } => write!(
                 f,
-                "tree `{tree}` has more than {limit} conditions to follow: the property is not decided"
+                "tree `{tree}` has more than {} to follow: the property is not decided",
+                counted(*limit, "condition")
             ),
             ExploreError::TooManyPairs { tree, limit } => write!(
                 f,
-                "tree `{tree}` has more than {limit} (state, world) pairs: convergence is not decided"
+                "tree `{tree}` has more than {}: convergence is not decided",
+                counted(*limit, "(state, world) pair")
             ),
         }
     }
 }
 
 impl std::error::Error for ExploreError {}
+
+/// `n` and `thing`, in the plural unless `n` is 1: `1 tick`, `3 ticks`.
+pub(crate) fn counted(n: usize, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
+    }
+}
 
 /// A tree state between ticks: `(node, value)` for every flat node that holds state,
 /// sorted by node. An action use holds 1 while Running; a `retry`/`repeat` holds its

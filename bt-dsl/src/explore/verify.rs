@@ -269,9 +269,9 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
                         Diagnostic::new(
                             Code::PropertyRefuted,
                             format!(
-                                "`{}` does not hold for tree `{name}`; counterexample ({} ticks, a `btc run` script): {}",
+                                "`{}` does not hold for tree `{name}`; counterexample ({}, a `btc run` script): {}",
                                 verdict.property,
-                                counterexample.ticks.len(),
+                                super::counted(counterexample.ticks.len(), "tick"),
                                 counterexample.script_json()
                             ),
                             verdict.span.clone(),
