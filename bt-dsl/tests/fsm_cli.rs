@@ -96,3 +96,32 @@ fn a_source_with_errors_is_exit_1() {
         .assert()
         .code(1);
 }
+
+#[test]
+fn timing_nodes_and_parallel_star_in_every_format() {
+    let dir = std::env::temp_dir().join(format!("btc-fsm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("door.bt");
+    std::fs::write(
+        &file,
+        "leaves L { clock now condition door_open action open_door action beep }
+         tree T { parallel*(2) { fallback { door_open timeout(5s) open_door } delay(1s) beep } }",
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let out = btc().args(args).arg(&file).assert().code(0);
+        String::from_utf8(out.get_output().stdout.clone()).unwrap()
+    };
+    let stats: serde_json::Value =
+        serde_json::from_str(&run(&["fsm", "--stats", "--format", "json"])).unwrap();
+    // idle; the delay waiting, with open_door Running beside it or with the fallback's
+    // Success kept; open_door; beep (the fallback kept); open_door and beep.
+    assert_eq!(stats["states"], 6, "{stats}");
+    let dot = run(&["fsm"]);
+    assert!(dot.contains("delay(1s) waiting"), "{dot}");
+    assert!(dot.contains("timeout(5s) expired"), "{dot}");
+    let mermaid = run(&["fsm", "--format", "mermaid"]);
+    assert!(mermaid.contains("¬delay(1s) passed"), "{mermaid}");
+    let json: serde_json::Value = serde_json::from_str(&run(&["fsm", "--format", "json"])).unwrap();
+    assert_eq!(json["states"].as_array().unwrap().len(), 6);
+}

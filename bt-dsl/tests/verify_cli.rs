@@ -145,3 +145,79 @@ fn the_exploration_limit_and_usage_errors_exit_2() {
         .code(2);
     btc().args(["verify", "/nonexistent/x.bt"]).assert().code(2);
 }
+
+/// A door that opens within a timeout while a beep waits for a delay, both in a
+/// `parallel*`, then `enter`.
+const DOOR: &str = "leaves L {
+    clock now
+    condition door_open
+    action open_door
+    action enter
+    action beep
+}
+
+tree T {
+    sequence {
+        parallel*(2) {
+            fallback { door_open timeout(5s) open_door }
+            delay(1s) beep
+        }
+        enter
+    }
+}
+
+assert T {
+    enter requires door_open
+}
+";
+
+#[test]
+fn a_counterexample_through_timing_nodes_gives_the_clock_that_btc_run_replays() {
+    let file = temp("door.bt", DOOR);
+    let out = btc()
+        .args(["verify", "--format", "json"])
+        .arg(&file)
+        .assert()
+        .code(1);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let counterexample = &report["properties"][0]["counterexample"];
+    // door_open succeeds on tick 1 and parallel* keeps it; on tick 2 the delay has
+    // passed, one second on, and the sequence reaches `enter` without asking again.
+    assert_eq!(
+        counterexample["script"]["now"],
+        serde_json::json!(["0ms", "1s"])
+    );
+    assert!(
+        counterexample.get("realisable").is_none(),
+        "{counterexample}"
+    );
+    let ticks = counterexample["ticks"].as_u64().unwrap();
+    let script = temp(
+        "door-counterexample.json",
+        &counterexample["script"].to_string(),
+    );
+    let out = btc()
+        .args(["run", "--json", "--ticks", &ticks.to_string(), "--script"])
+        .arg(&script)
+        .arg(&file)
+        .assert()
+        .code(0);
+    let records = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let last: serde_json::Value = serde_json::from_str(records.lines().last().unwrap()).unwrap();
+    let ticked: Vec<&str> = last["ticked"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect();
+    assert!(ticked.contains(&"enter"), "{records}");
+    assert!(!ticked.contains(&"door_open"), "{records}");
+    // The text says which way time went.
+    let out = btc().arg("verify").arg(&file).assert().code(1);
+    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(
+        text.contains("tick 2: delay(1s) passed, beep → S, enter → F"),
+        "{text}"
+    );
+}

@@ -16,10 +16,12 @@ pub enum FlatKind {
         /// The result on which the next child is ticked.
         go_on: crate::interpret::Status,
     },
-    /// `parallel(threshold)`.
+    /// `parallel(threshold)`, or `parallel*(threshold)` with `memory`.
     Parallel {
         /// How many children must succeed.
         threshold: usize,
+        /// The memory form: a finished child keeps its result until the node finishes.
+        memory: bool,
     },
     /// A decorator.
     Decorator(Decorator),
@@ -98,8 +100,11 @@ impl<'p> Flat<'p> {
                 memory: *memory,
                 go_on: crate::interpret::Status::Failure,
             },
-            Node::Parallel { threshold, .. } => FlatKind::Parallel {
+            Node::Parallel {
+                threshold, memory, ..
+            } => FlatKind::Parallel {
                 threshold: *threshold,
+                memory: *memory,
             },
             Node::Decorator { kind, .. } => FlatKind::Decorator(*kind),
             Node::Leaf { decl, args, span } => {
@@ -137,6 +142,14 @@ impl<'p> Flat<'p> {
         self.nodes[id].children = children;
         self.nodes[id].end = self.nodes.len();
         id
+    }
+
+    /// Whether node `id` is Running in a state with `entries`: whether it or anything
+    /// below it holds state.
+    pub fn is_running(&self, id: usize, entries: &[(usize, u32)]) -> bool {
+        let end = self.nodes[id].end;
+        let from = entries.partition_point(|&(node, _)| node < id);
+        entries.get(from).is_some_and(|&(node, _)| node < end)
     }
 
     /// A short description of flat node `id`, as `btc graph` labels it.

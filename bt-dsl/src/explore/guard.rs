@@ -7,13 +7,25 @@ use std::rc::Rc;
 use super::count::Count;
 use crate::interpret::Status;
 
-/// One result seen on a path: leaf use number `use_` returned `status`.
+/// One result seen on a path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Lit {
-    /// The index of the use in [`super::Exploration::uses`].
-    pub use_: usize,
-    /// What it returned.
-    pub status: Status,
+pub enum Lit {
+    /// Leaf use number `use_` returned `status`.
+    Leaf {
+        /// The index of the use in [`super::Flat::uses`].
+        use_: usize,
+        /// What it returned.
+        status: Status,
+    },
+    /// The timing node at flat node `node`, resumed, found its time passed (a timeout
+    /// expired, a waiting delay passes) or not. Deadlines are abstracted (LANGUAGE.md
+    /// §6): either way is a path.
+    Time {
+        /// The flat node of the `timeout` or `delay`.
+        node: usize,
+        /// Whether its time had passed.
+        passed: bool,
+    },
 }
 
 /// A set of paths: each path is the sequence of results that it saw, in tick order.

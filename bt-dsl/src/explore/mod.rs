@@ -2,9 +2,13 @@
 //! as LANGUAGE.md §6 defines them, for `btc fsm`, `btc verify` and the proofs of `bt!`.
 //!
 //! Between ticks a tree's behaviour depends only on its state: which action uses are
-//! Running and the count of each Running `retry`/`repeat` (the index of a Running memory
-//! node is the position of its Running child, so it needs no entry of its own). One tick
-//! from a state is a path: the results its leaf uses returned. The explorer never walks
+//! Running, the count of each Running `retry`/`repeat`, which Running `delay`s still
+//! wait and the finished children (with their results) of each Running `parallel*`
+//! (the index of a Running memory node is the position of its Running child, and a
+//! timeout is Running exactly when its child is, so they need no entries of their own).
+//! One tick from a state is a path: the results its leaf uses returned and, for each
+//! resumed `timeout` and waiting `delay`, whether its time had passed (deadlines are
+//! abstracted, as §6 prescribes: either way is a path). The explorer never walks
 //! paths one by one: [`transfer`] computes, node by node, what a node can return from a
 //! state, with which next state, guarded by which [`Guard`] (an and/or graph of results
 //! that shares its parts), and counts paths by dynamic programming over those guards.
@@ -12,6 +16,7 @@
 //! Exploration is bounded by [`Limits`]: past them it stops with an [`ExploreError`],
 //! never hangs or exhausts memory.
 
+mod clock;
 mod count;
 mod flatten;
 mod guard;
@@ -74,14 +79,6 @@ pub enum ExploreError {
         /// The limit that was reached.
         limit: usize,
     },
-    /// A node the explorer has no transfer function for yet (`timeout`, `delay`,
-    /// `parallel*`): exploring it as something else would give wrong counts.
-    Unsupported {
-        /// The tree explored.
-        tree: String,
-        /// The node, as written: `timeout(2s)`, `parallel*(2)`.
-        node: String,
-    },
     /// More condition uses than convergence enumerates worlds for, or more literals
     /// than `requires` follows.
     TooManyConditions {
@@ -113,10 +110,6 @@ impl fmt::Display for ExploreError {
                  the exploration stopped there",
                 counted(*limit, "distinct outcome")
             ),
-            ExploreError::Unsupported { tree, node } => write!(
-                f,
-                "tree `{tree}` has a `{node}`, which the explorer cannot explore yet"
-            ),
             ExploreError::TooManyConditions { tree, limit } => write!(
                 f,
                 "tree `{tree}` has more than {} to follow: the property is not decided",
@@ -143,8 +136,10 @@ pub(crate) fn counted(n: usize, thing: &str) -> String {
 }
 
 /// A tree state between ticks: `(node, value)` for every flat node that holds state,
-/// sorted by node. An action use holds 1 while Running; a `retry`/`repeat` holds its
-/// count while Running and the count is not zero.
+/// sorted by node, then value. An action use holds 1 while Running; a `retry`/`repeat`
+/// holds its count while Running and the count is not zero; a `delay` holds 1 while it
+/// waits; a Running `parallel*` holds one value per child that finished, saying which
+/// and with what result.
 pub type StateEntries = Vec<(usize, u32)>;
 
 /// One reachable tree state.
@@ -237,14 +232,54 @@ impl<'p> Exploration<'p> {
         &self.program.trees[self.tree].name.name
     }
 
-    /// One result as a literal: `c` / `¬c` for a condition, `a=S` / `a=F` / `a=R` for an action.
+    /// One result as a literal: `c` / `¬c` for a condition, `a=S` / `a=F` / `a=R` for an
+    /// action, `timeout(2s) expired` / `¬timeout(2s) expired` and `delay(1s) passed` /
+    /// `¬delay(1s) passed` for the way time went.
     pub fn lit_text(&self, lit: Lit) -> String {
-        let use_ = &self.flat.uses[lit.use_];
-        match (use_.kind, lit.status) {
-            (LeafKind::Condition, Status::Success) => use_.text.clone(),
-            (LeafKind::Condition, _) => format!("¬{}", use_.text),
-            (LeafKind::Action, status) => format!("{}={}", use_.text, status.letter()),
+        match lit {
+            Lit::Leaf { use_, status } => {
+                let use_ = &self.flat.uses[use_];
+                match (use_.kind, status) {
+                    (LeafKind::Condition, Status::Success) => use_.text.clone(),
+                    (LeafKind::Condition, _) => format!("¬{}", use_.text),
+                    (LeafKind::Action, status) => format!("{}={}", use_.text, status.letter()),
+                }
+            }
+            Lit::Time { node, passed } => {
+                let event = self.time_event(node);
+                if passed { event } else { format!("¬{event}") }
+            }
         }
+    }
+
+    /// One result as a run shows it: `object_close → F`, `timeout(2s) expired`,
+    /// `delay(1s) not passed`.
+    pub fn result_text(&self, lit: Lit) -> String {
+        match lit {
+            Lit::Leaf { use_, status } => {
+                format!("{} → {}", self.flat.uses[use_].text, status.letter())
+            }
+            Lit::Time { node, passed: true } => self.time_event(node),
+            Lit::Time {
+                node,
+                passed: false,
+            } => {
+                let mut event = self.time_event(node);
+                let last = event.rfind(' ').map_or(0, |at| at + 1);
+                event.insert_str(last, "not ");
+                event
+            }
+        }
+    }
+
+    /// What passing time does to the timing node at flat node `node`: `timeout(2s)
+    /// expired`, `delay(1s) passed`.
+    fn time_event(&self, node: usize) -> String {
+        let word = match self.flat.nodes[node].kind {
+            FlatKind::Decorator(crate::ir::Decorator::Timeout(_)) => "expired",
+            _ => "passed",
+        };
+        format!("{} {word}", self.flat.label(node))
     }
 
     /// The root results some path reaches from some reachable state, in the order
@@ -300,7 +335,7 @@ pub fn explore(
     while at < states.len() {
         let outcomes = transfer.tick(flat.root, &states[at])?;
         let mut targets: Vec<(Target, Vec<Guard>)> = Vec::new();
-        for outcome in outcomes {
+        for outcome in outcomes.iter() {
             let target = match outcome.status {
                 Status::Success => Target::Success,
                 Status::Failure => Target::Failure,
@@ -315,7 +350,7 @@ pub fn explore(
                         }
                         let new = states.len();
                         index.insert(outcome.next.clone(), new);
-                        states.push(outcome.next);
+                        states.push(outcome.next.clone());
                         // The transition that reaches it is the one about to be pushed
                         // for this target, numbered below.
                         reached_by.push(Some(usize::MAX));
@@ -324,8 +359,8 @@ pub fn explore(
                 },
             };
             match targets.iter_mut().find(|(known, _)| *known == target) {
-                Some((_, guards)) => guards.push(outcome.guard),
-                None => targets.push((target, vec![outcome.guard])),
+                Some((_, guards)) => guards.push(outcome.guard.clone()),
+                None => targets.push((target, vec![outcome.guard.clone()])),
             }
         }
         for (target, guards) in targets {
@@ -355,17 +390,37 @@ pub fn explore(
     })
 }
 
-/// Names each state by its Running actions (`idle` when none), adding the counts of
-/// Running `retry`/`repeat` nodes where two states would share a name, and a number
-/// where they still would.
+/// An entry of a state that is not a Running action, for a state's name: `retry(3):1`
+/// (a count), `delay(1s) waiting`, `parallel*(2): a=S` (a finished child's result).
+fn entry_text(flat: &Flat<'_>, node: usize, value: u32) -> String {
+    let label = flat.label(node);
+    match flat.nodes[node].kind {
+        FlatKind::Decorator(crate::ir::Decorator::Delay(_)) => format!("{label} waiting"),
+        FlatKind::Parallel { .. } => {
+            let (child, status) = transfer::finished_child(value);
+            let child = flat.nodes[node].children[child];
+            format!("{label}: {}={}", flat.label(child), status.letter())
+        }
+        _ => format!("{label}:{value}"),
+    }
+}
+
+/// Names each state by its Running actions and waiting delays (`idle` when none),
+/// adding the counts of Running `retry`/`repeat` nodes and the finished children of
+/// Running `parallel*` nodes where two states would share a name, and a number where
+/// they still would.
 fn name_states(flat: &Flat<'_>, states: Vec<StateEntries>) -> Vec<State> {
     let base: Vec<String> = states
         .iter()
         .map(|entries| {
-            let actions: Vec<&str> = entries
+            // A waiting delay is Running as an action is: its time is passing.
+            let actions: Vec<String> = entries
                 .iter()
-                .filter_map(|&(node, _)| match flat.nodes[node].kind {
-                    FlatKind::Leaf { use_ } => Some(flat.uses[use_].text.as_str()),
+                .filter_map(|&(node, value)| match flat.nodes[node].kind {
+                    FlatKind::Leaf { use_ } => Some(flat.uses[use_].text.clone()),
+                    FlatKind::Decorator(crate::ir::Decorator::Delay(_)) => {
+                        Some(entry_text(flat, node, value))
+                    }
                     _ => None,
                 })
                 .collect();
@@ -384,8 +439,13 @@ fn name_states(flat: &Flat<'_>, states: Vec<StateEntries>) -> Vec<State> {
             }
             let counts: Vec<String> = states[i]
                 .iter()
-                .filter(|&&(node, _)| !matches!(flat.nodes[node].kind, FlatKind::Leaf { .. }))
-                .map(|&(node, value)| format!("{}:{value}", flat.label(node)))
+                .filter(|&&(node, _)| {
+                    !matches!(
+                        flat.nodes[node].kind,
+                        FlatKind::Leaf { .. } | FlatKind::Decorator(crate::ir::Decorator::Delay(_))
+                    )
+                })
+                .map(|&(node, value)| entry_text(flat, node, value))
                 .collect();
             if counts.is_empty() {
                 base[i].clone()

@@ -2,6 +2,8 @@
 //! interpreter run over every path, tick after tick, up to a depth, on random trees.
 
 use super::*;
+use std::time::Duration;
+
 use crate::interpret::{Interpreter, LeafCall, Leaves, Status};
 
 pub(super) const PICK_AND_PLACE: &str = "leaves M {
@@ -146,6 +148,82 @@ fn the_outcome_limit_stops_a_wide_parallel() {
     ));
 }
 
+fn counts(source: &str) -> (usize, usize, u128, Vec<String>) {
+    let program = program(source);
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let stats = exploration.stats();
+    let names = exploration.states.iter().map(|s| s.name.clone()).collect();
+    (
+        stats.states,
+        stats.transitions,
+        stats.paths.to_u128().unwrap(),
+        names,
+    )
+}
+
+const TIMED: &str = "leaves L { clock now condition c action a action b }";
+
+#[test]
+fn a_resumed_timeout_may_or_may_not_have_expired() {
+    // idle: a=S, a=F, a=R. Running a: expired (Failure), or not and a=S, a=F, a=R.
+    let (states, transitions, paths, names) =
+        counts(&format!("{TIMED} tree T {{ timeout(1s) a }}"));
+    assert_eq!((states, transitions, paths), (2, 6, 3 + 4));
+    assert_eq!(names, ["idle", "a"]);
+    let program = program(&format!("{TIMED} tree T {{ timeout(1s) a }}"));
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let to_failure = exploration
+        .transitions
+        .iter()
+        .find(|t| t.from == 1 && t.to == Target::Failure)
+        .unwrap();
+    let lit = |l| exploration.lit_text(l);
+    assert_eq!(
+        to_failure.guard.formula(16, &lit),
+        "timeout(1s) expired ∨ ¬timeout(1s) expired ∧ a=F"
+    );
+}
+
+#[test]
+fn a_timeout_of_zero_expires_on_every_resume() {
+    let (states, transitions, paths, _) = counts(&format!("{TIMED} tree T {{ timeout(0ms) a }}"));
+    assert_eq!((states, transitions, paths), (2, 4, 3 + 1));
+}
+
+#[test]
+fn a_waiting_delay_may_or_may_not_pass() {
+    // idle: waiting (one path). Waiting: still (¬passed), or passed and a=S, a=F, a=R.
+    // Running a: a=S, a=F, a=R, without looking at the time again.
+    let (states, transitions, paths, names) = counts(&format!("{TIMED} tree T {{ delay(1s) a }}"));
+    assert_eq!((states, transitions, paths), (3, 1 + 4 + 3, 1 + 4 + 3));
+    assert_eq!(names, ["idle", "delay(1s) waiting", "a"]);
+    // `delay(0ms)` ticks its child at once: it is its child.
+    let (states, transitions, paths, _) = counts(&format!("{TIMED} tree T {{ delay(0ms) a }}"));
+    assert_eq!((states, transitions, paths), (2, 6, 6));
+}
+
+#[test]
+fn a_parallel_star_keeps_its_finished_children_results() {
+    // From idle (and from both Running) 9 paths; with one child kept, 3.
+    let (states, _, paths, names) = counts(&format!("{TIMED} tree T {{ parallel*(2) {{ a b }} }}"));
+    assert_eq!((states, paths), (4, 9 + 3 + 3 + 9));
+    assert_eq!(names, ["idle", "b", "a", "a, b"]);
+    // A name says what is kept where two states would share one.
+    let (_, _, _, names) =
+        counts("leaves L { action a action b action d } tree T { parallel*(2) { a b d } }");
+    assert!(
+        names.contains(&"b [parallel*(2): a=S, parallel*(2): d=F]".to_owned())
+            && names.contains(&"b [parallel*(2): a=F, parallel*(2): d=S]".to_owned()),
+        "{names:?}"
+    );
+    // Without memory a finished child is ticked again: 9 paths from every state.
+    let (states, _, paths, _) = counts(&format!("{TIMED} tree T {{ parallel(2) {{ a b }} }}"));
+    assert_eq!((states, paths), (4, 4 * 9));
+    // With threshold 1 a failure is kept too: b Running after a=F.
+    let (_, _, _, names) = counts(&format!("{TIMED} tree T {{ parallel*(1) {{ a b }} }}"));
+    assert!(names.contains(&"b".to_owned()), "{names:?}");
+}
+
 // ---- the brute force ----
 
 /// Leaves that follow a list of choices (an index into the results a leaf can return)
@@ -155,7 +233,13 @@ struct Chooser {
     arities: Vec<usize>,
     at: usize,
     ticked: Vec<String>,
+    /// The time the clock last gave.
+    clock: Duration,
 }
+
+/// Past every duration the random trees use: a clock that jumps by it lets every
+/// deadline pass, one that stands still lets none but those of zero pass.
+pub(super) const JUMP: Duration = Duration::from_secs(3600);
 
 impl Chooser {
     fn choose(&mut self, arity: usize) -> usize {
@@ -192,30 +276,60 @@ impl Leaves for Chooser {
         self.ticked.push(leaf.text());
         [Status::Success, Status::Failure, Status::Running][self.choose(3)]
     }
+
+    /// A clock that stands still or jumps past every deadline: with one timing node in
+    /// the tree, every way time can go for it.
+    fn now(&mut self) -> Duration {
+        if self.choose(2) == 1 {
+            self.clock += JUMP;
+        }
+        self.clock
+    }
 }
 
-/// What the interpreter does over every run of `ticks` ticks: how many runs there are,
-/// the root results seen in the last tick, and the leaves ticked.
+/// What a run did, node by node: each node's result and each halt, tick after tick.
+/// Runs that differ only in clock readings that changed nothing (on a timing node's
+/// start) do the same, so they are one path.
+#[derive(Default)]
+pub(super) struct Events(pub(super) Vec<(usize, u8)>);
+
+impl crate::interpret::Observer for Events {
+    fn exit(&mut self, node: &crate::ir::Node, _: usize, status: Status) {
+        self.0
+            .push((std::ptr::from_ref(node) as usize, status.letter() as u8));
+    }
+
+    fn halted(&mut self, node: &crate::ir::Node, _: usize) {
+        self.0.push((std::ptr::from_ref(node) as usize, b'h'));
+    }
+}
+
+/// What the interpreter does over every run of `ticks` ticks: how many different runs
+/// there are, the root results seen in the last tick, and the leaves ticked.
 fn brute_force(program: &Program, ticks: usize) -> (u128, Vec<Status>, Vec<String>) {
     let mut chooser = Chooser {
         choices: Vec::new(),
         arities: Vec::new(),
         at: 0,
         ticked: Vec::new(),
+        clock: Duration::ZERO,
     };
-    let mut runs = 0u128;
+    let mut runs = std::collections::HashSet::new();
     let mut results = Vec::new();
     loop {
         chooser.at = 0;
+        chooser.clock = Duration::ZERO;
         let mut interpreter = Interpreter::new(program, 0);
         let mut last = Status::Running;
+        let mut events = Events::default();
         for _ in 0..ticks {
-            last = interpreter.tick(&mut chooser);
+            last = interpreter.tick_with(&mut chooser, &mut events);
+            events.0.push((0, b'|'));
         }
         // Choices past the ones this run used belong to no run: drop them.
         chooser.choices.truncate(chooser.at);
         chooser.arities.truncate(chooser.at);
-        runs += 1;
+        runs.insert(events.0);
         if !results.contains(&last) {
             results.push(last);
         }
@@ -227,7 +341,7 @@ fn brute_force(program: &Program, ticks: usize) -> (u128, Vec<Status>, Vec<Strin
     ticked.sort();
     ticked.dedup();
     results.sort_by_key(|s| s.letter());
-    (runs, results, ticked)
+    (runs.len() as u128, results, ticked)
 }
 
 /// What the FSM predicts: the runs of `ticks` ticks (walks weighted by paths, a finished
@@ -280,14 +394,16 @@ impl Rng {
     }
 }
 
-pub(super) fn random_node(rng: &mut Rng, depth: usize, out: &mut String) {
+/// A random node of at most depth 3 over the leaves of [`RANDOM_LEAVES`], with at most
+/// `*timers` timing nodes (the count goes down as they are written).
+pub(super) fn random_node(rng: &mut Rng, depth: usize, out: &mut String, timers: &mut usize) {
     let leaf = depth >= 3 || rng.below(3) == 0;
     if leaf {
         let names = ["c0", "c1", "a0", "a1", "a2", "set(1)", "set(2)"];
         out.push_str(names[rng.below(names.len())]);
         return;
     }
-    match rng.below(7) {
+    match rng.below(9) {
         0..=3 => {
             let keyword = ["sequence", "fallback", "sequence*", "fallback*"][rng.below(4)];
             let children = 1 + rng.below(3);
@@ -295,42 +411,61 @@ pub(super) fn random_node(rng: &mut Rng, depth: usize, out: &mut String) {
             out.push_str(" {");
             for _ in 0..children {
                 out.push(' ');
-                random_node(rng, depth + 1, out);
+                random_node(rng, depth + 1, out, timers);
             }
             out.push_str(" }");
         }
-        4 => {
+        4 | 7 => {
             let children = 1 + rng.below(3);
-            out.push_str(&format!("parallel({}) {{", 1 + rng.below(children)));
+            let star = if rng.below(2) == 0 { "" } else { "*" };
+            out.push_str(&format!("parallel{star}({}) {{", 1 + rng.below(children)));
             for _ in 0..children {
                 out.push(' ');
-                random_node(rng, depth + 1, out);
+                random_node(rng, depth + 1, out, timers);
             }
             out.push_str(" }");
         }
-        5 => {
+        8 if *timers > 0 => {
+            *timers -= 1;
+            let timing = ["timeout", "delay"][rng.below(2)];
+            let duration = ["0ms", "1s", "2s"][rng.below(3)];
+            out.push_str(&format!("{timing}({duration}) "));
+            random_node(rng, depth + 1, out, timers);
+        }
+        5 | 8 => {
             let decorator = ["invert", "force_success", "force_failure"][rng.below(3)];
             out.push_str(decorator);
             out.push(' ');
-            random_node(rng, depth + 1, out);
+            random_node(rng, depth + 1, out, timers);
         }
         _ => {
             let decorator = ["retry", "repeat"][rng.below(2)];
             out.push_str(&format!("{decorator}({}) ", 1 + rng.below(3)));
-            random_node(rng, depth + 1, out);
+            random_node(rng, depth + 1, out, timers);
         }
     }
 }
+
+/// The leaves block of the random trees.
+pub(super) const RANDOM_LEAVES: &str = "leaves L { clock now condition c0 condition c1 \
+    action a0 action a1 action a2 action set(x: u8) }";
 
 #[test]
 fn the_explorer_agrees_with_the_interpreter_over_every_path() {
     let mut rng = Rng(0x00B7_E7A1_0000_0012);
     let mut compared = 0;
-    for case in 0..300 {
+    let mut timed = 0;
+    for case in 0..400 {
         let mut body = String::new();
-        random_node(&mut rng, 0, &mut body);
+        // One timing node at most: a clock that stands or jumps gives every way time can
+        // go for one deadline, and the counts must agree exactly. With several (every
+        // fourth case) the abstraction of §6 has paths that no clock gives, so the
+        // interpreter's runs must be among the explorer's.
+        let several = case % 4 == 3;
+        let mut timers = if several { 3 } else { 1 };
+        random_node(&mut rng, 0, &mut body, &mut timers);
         let source = format!(
-            "leaves L {{ condition c0 condition c1 action a0 action a1 action a2 action set(x: u8) }}
+            "{RANDOM_LEAVES}
              tree T {{ {body} }}
              tree Unused {{ sequence {{ c0 c1 a0 a1 a2 set(1) set(2) }} }}"
         );
@@ -352,12 +487,33 @@ fn the_explorer_agrees_with_the_interpreter_over_every_path() {
             .map(|s| exploration.way_to(s).len())
             .max()
             .unwrap_or(0);
+        if program.reads_clock(0) {
+            timed += 1;
+        }
         for ticks in 1..=4 {
             let (runs, results) = predicted(&exploration, ticks);
-            if runs > 20_000 {
+            // The brute force also tries both ways of the clock on every tick that reads it.
+            let tries = if program.reads_clock(0) {
+                runs << ticks
+            } else {
+                runs
+            };
+            if tries > 8_000 {
                 break;
             }
             let (brute_runs, brute_results, brute_ticked) = brute_force(&program, ticks);
+            if several {
+                assert!(brute_runs <= runs, "case {case}, {ticks} ticks: {body}");
+                assert!(
+                    brute_results.iter().all(|r| results.contains(r)),
+                    "case {case}, {ticks} ticks: {body}"
+                );
+                assert!(
+                    brute_ticked.iter().all(|t| used.contains(t)),
+                    "case {case}: {body}"
+                );
+                continue;
+            }
             assert_eq!(runs, brute_runs, "case {case}, {ticks} ticks: {body}");
             assert_eq!(results, brute_results, "case {case}, {ticks} ticks: {body}");
             if ticks > deepest {
@@ -372,4 +528,5 @@ fn the_explorer_agrees_with_the_interpreter_over_every_path() {
         }
     }
     assert!(compared > 500, "only {compared} comparisons");
+    assert!(timed > 60, "only {timed} trees with timing nodes");
 }

@@ -7,6 +7,7 @@
 //! that a node halts hold no state afterwards, so halting is dropping their entries.
 
 use std::collections::HashMap;
+use std::rc::Rc;
 
 use super::flatten::{Flat, FlatKind};
 use super::guard::{Guard, Lit};
@@ -14,6 +15,7 @@ use super::{ExploreError, StateEntries};
 use crate::ast::LeafKind;
 use crate::interpret::Status;
 use crate::ir::Decorator;
+use std::time::Duration;
 
 /// One way a node's tick can end.
 #[derive(Debug, Clone)]
@@ -26,13 +28,21 @@ pub struct Outcome {
     pub guard: Guard,
 }
 
-/// The transfer functions of one flat tree, and which uses they have ticked.
+/// The transfer functions of one flat tree, which uses they have ticked, and what they
+/// have computed so far.
 pub struct Transfer<'f, 'p> {
     flat: &'f Flat<'p>,
     max_outcomes: usize,
     tree: &'f str,
     ticked: Vec<bool>,
+    /// For each node, its outcomes by its part of the state: a node's tick depends on
+    /// nothing else, and most nodes are in the same part (often none) in many states.
+    memo: Vec<HashMap<StateEntries, Rc<Vec<Outcome>>>>,
 }
+
+/// A Running `delay` whose time has not passed: the one entry of its own it holds (once
+/// its child runs, the child's entries say the delay is over).
+const WAITING: u32 = 1;
 
 impl<'f, 'p> Transfer<'f, 'p> {
     /// Transfer functions for `flat`, stopping past `max_outcomes` outcomes of one node.
@@ -42,6 +52,7 @@ impl<'f, 'p> Transfer<'f, 'p> {
             max_outcomes,
             tree,
             ticked: vec![false; flat.uses.len()],
+            memo: vec![HashMap::new(); flat.nodes.len()],
         }
     }
 
@@ -56,12 +67,16 @@ impl<'f, 'p> Transfer<'f, 'p> {
         &mut self,
         id: usize,
         state: &[(usize, u32)],
-    ) -> Result<Vec<Outcome>, ExploreError> {
+    ) -> Result<Rc<Vec<Outcome>>, ExploreError> {
+        let local = part(self.flat, id, state);
+        if let Some(known) = self.memo[id].get(local) {
+            return Ok(known.clone());
+        }
         let node = &self.flat.nodes[id];
         let outcomes = match node.kind {
             FlatKind::Leaf { use_ } => {
                 self.ticked[use_] = true;
-                let lit = |status| Guard::lit(Lit { use_, status });
+                let lit = |status| Guard::lit(Lit::Leaf { use_, status });
                 let mut outs = vec![
                     outcome(Status::Success, Vec::new(), lit(Status::Success)),
                     outcome(Status::Failure, Vec::new(), lit(Status::Failure)),
@@ -75,18 +90,14 @@ impl<'f, 'p> Transfer<'f, 'p> {
                 }
                 outs
             }
-            FlatKind::Subtree => self.tick(node.children[0], state)?,
-            FlatKind::Sequence { memory, go_on } => self.sequence(id, memory, go_on, state)?,
-            FlatKind::Parallel { threshold } => {
-                if let crate::ir::Node::Parallel { memory: true, .. } = node.node {
-                    return Err(self.unsupported(crate::ir::Node::parallel_text(true, threshold)));
-                }
-                self.parallel(id, threshold, state)?
+            FlatKind::Subtree => self.tick(node.children[0], local)?.to_vec(),
+            FlatKind::Sequence { memory, go_on } => self.sequence(id, memory, go_on, local)?,
+            FlatKind::Parallel { threshold, memory } => {
+                self.parallel(id, threshold, memory, local)?
             }
-            FlatKind::Decorator(kind) if kind.is_timing() => {
-                return Err(self.unsupported(kind.text()));
-            }
-            FlatKind::Decorator(kind) => self.decorator(id, kind, state)?,
+            FlatKind::Decorator(Decorator::Timeout(limit)) => self.timeout(id, limit, local)?,
+            FlatKind::Decorator(Decorator::Delay(wait)) => self.delay(id, wait, local)?,
+            FlatKind::Decorator(kind) => self.decorator(id, kind, local)?,
         };
         let merged = merge(outcomes);
         if merged.len() > self.max_outcomes {
@@ -95,6 +106,8 @@ impl<'f, 'p> Transfer<'f, 'p> {
                 limit: self.max_outcomes,
             });
         }
+        let merged = Rc::new(merged);
+        self.memo[id].insert(local.to_vec(), merged.clone());
         Ok(merged)
     }
 
@@ -123,7 +136,7 @@ impl<'f, 'p> Transfer<'f, 'p> {
             let Some(before) = go_on_paths.take() else {
                 break;
             };
-            for out in self.tick(child, state)? {
+            for out in self.tick(child, state)?.iter() {
                 let guard = before.then(&out.guard);
                 if out.status == go_on {
                     // A finished child holds no state: every way of going on is one outcome.
@@ -132,7 +145,7 @@ impl<'f, 'p> Transfer<'f, 'p> {
                         None => guard,
                     });
                 } else {
-                    outs.push(outcome(out.status, out.next, guard));
+                    outs.push(outcome(out.status, out.next.clone(), guard));
                 }
             }
         }
@@ -143,28 +156,45 @@ impl<'f, 'p> Transfer<'f, 'p> {
     }
 
     /// A parallel: every child, left to right; the counts of results decide. When it
-    /// finishes, the children still Running are halted.
+    /// finishes, the children still Running are halted. The memory form does not tick a
+    /// child that finished while it runs: the child's result is an entry of the
+    /// parallel's own, [`finished`], and still counts.
     fn parallel(
         &mut self,
         id: usize,
         threshold: usize,
+        memory: bool,
         state: &[(usize, u32)],
     ) -> Result<Vec<Outcome>, ExploreError> {
         let children = &self.flat.nodes[id].children;
-        // (successes, failures, next entries) -> paths so far.
-        let mut combos: Vec<((usize, usize, StateEntries), Guard)> =
-            vec![((0, 0, Vec::new()), Guard::truth())];
-        for &child in children {
-            let outs = self.tick(child, state)?;
-            let mut next: Vec<((usize, usize, StateEntries), Vec<Guard>)> = Vec::new();
-            let mut at: HashMap<(usize, usize, StateEntries), usize> = HashMap::new();
-            for ((succeeded, failed, entries), guard) in &combos {
-                for out in &outs {
+        let kept: Vec<u32> = part(self.flat, id, state)
+            .iter()
+            .take_while(|&&(node, _)| node == id)
+            .map(|&(_, code)| code)
+            .collect();
+        // (successes, failures, finished children's entries, next entries) -> paths so far.
+        type Key = (usize, usize, StateEntries, StateEntries);
+        let mut combos: Vec<(Key, Guard)> = vec![((0, 0, Vec::new(), Vec::new()), Guard::truth())];
+        for (index, &child) in children.iter().enumerate() {
+            let outs = match kept.iter().find_map(|&code| finished_result(code, index)) {
+                // Not ticked: it finished earlier, and its result counts as if it had.
+                Some(status) => Rc::new(vec![outcome(status, Vec::new(), Guard::truth())]),
+                None => self.tick(child, state)?,
+            };
+            let mut next: Vec<(Key, Vec<Guard>)> = Vec::new();
+            let mut at: HashMap<Key, usize> = HashMap::new();
+            for ((succeeded, failed, done, entries), guard) in &combos {
+                for out in outs.iter() {
+                    let mut done = done.clone();
                     let mut entries = entries.clone();
                     entries.extend_from_slice(&out.next);
+                    if memory && out.status.is_finished() {
+                        done.push((id, finished(index, out.status)));
+                    }
                     let key = (
                         succeeded + usize::from(out.status == Status::Success),
                         failed + usize::from(out.status == Status::Failure),
+                        done,
                         entries,
                     );
                     let guard = guard.then(&out.guard);
@@ -191,16 +221,74 @@ impl<'f, 'p> Transfer<'f, 'p> {
         let n = children.len();
         Ok(combos
             .into_iter()
-            .map(|((succeeded, failed, entries), guard)| {
+            .map(|((succeeded, failed, mut done, entries), guard)| {
                 if succeeded >= threshold {
                     outcome(Status::Success, Vec::new(), guard)
                 } else if failed > n - threshold {
                     outcome(Status::Failure, Vec::new(), guard)
                 } else {
-                    outcome(Status::Running, entries, guard)
+                    done.extend(entries);
+                    outcome(Status::Running, done, guard)
                 }
             })
             .collect())
+    }
+
+    /// `timeout(limit)`: on a start, its child; on a resume, either the deadline has
+    /// passed (the child is halted, Failure) or not (the child). A timeout is Running
+    /// exactly when its child is, so it needs no entry of its own. `timeout(0ms)` always
+    /// expires on a resume: the clock never goes back.
+    fn timeout(
+        &mut self,
+        id: usize,
+        limit: Duration,
+        state: &[(usize, u32)],
+    ) -> Result<Vec<Outcome>, ExploreError> {
+        let child = self.flat.nodes[id].children[0];
+        if !self.is_running(child, state) {
+            return Ok(self.tick(child, state)?.to_vec());
+        }
+        if limit.is_zero() {
+            return Ok(vec![outcome(Status::Failure, Vec::new(), Guard::truth())]);
+        }
+        let time = |passed| Guard::lit(Lit::Time { node: id, passed });
+        let mut outs = vec![outcome(Status::Failure, Vec::new(), time(true))];
+        let early = time(false);
+        outs.extend(
+            self.tick(child, state)?
+                .iter()
+                .map(|out| outcome(out.status, out.next.clone(), early.then(&out.guard))),
+        );
+        Ok(outs)
+    }
+
+    /// `delay(wait)`: on a start, Running and [`WAITING`] (or, for `delay(0ms)`, its
+    /// child at once); while waiting, either the time has passed (its child) or not
+    /// (still waiting); once its child runs, the child.
+    fn delay(
+        &mut self,
+        id: usize,
+        wait: Duration,
+        state: &[(usize, u32)],
+    ) -> Result<Vec<Outcome>, ExploreError> {
+        let child = self.flat.nodes[id].children[0];
+        let waiting = value(id, state) == WAITING;
+        if !waiting && (wait.is_zero() || self.is_running(child, state)) {
+            return Ok(self.tick(child, state)?.to_vec());
+        }
+        let still = |guard| outcome(Status::Running, vec![(id, WAITING)], guard);
+        if !waiting {
+            return Ok(vec![still(Guard::truth())]);
+        }
+        let time = |passed| Guard::lit(Lit::Time { node: id, passed });
+        let mut outs = vec![still(time(false))];
+        let passed = time(true);
+        outs.extend(
+            self.tick(child, state)?
+                .iter()
+                .map(|out| outcome(out.status, out.next.clone(), passed.then(&out.guard))),
+        );
+        Ok(outs)
     }
 
     /// A decorator: its child's outcomes, mapped. `retry`/`repeat` keep their count in
@@ -214,14 +302,14 @@ impl<'f, 'p> Transfer<'f, 'p> {
         let count = value(id, state);
         let child = self.flat.nodes[id].children[0];
         let mut outs = Vec::new();
-        for out in self.tick(child, state)? {
+        for out in self.tick(child, state)?.iter() {
             let (status, next) = match (kind, out.status) {
                 (_, Status::Running) => {
                     let mut next = Vec::with_capacity(out.next.len() + 1);
                     if count > 0 {
                         next.push((id, count));
                     }
-                    next.extend(out.next);
+                    next.extend_from_slice(&out.next);
                     (Status::Running, next)
                 }
                 (Decorator::Invert, Status::Success) => (Status::Failure, Vec::new()),
@@ -230,26 +318,17 @@ impl<'f, 'p> Transfer<'f, 'p> {
                 (Decorator::ForceFailure, _) => (Status::Failure, Vec::new()),
                 (Decorator::Retry(n), status) => again(id, status, Status::Failure, n, count),
                 (Decorator::Repeat(n), status) => again(id, status, Status::Success, n, count),
-                // Refused in `tick` before they get here.
+                // `tick` hands them to their own transfer functions.
                 (Decorator::Timeout(_) | Decorator::Delay(_), status) => (status, Vec::new()),
             };
-            outs.push(outcome(status, next, out.guard));
+            outs.push(outcome(status, next, out.guard.clone()));
         }
         Ok(outs)
     }
 
-    fn unsupported(&self, node: String) -> ExploreError {
-        ExploreError::Unsupported {
-            tree: self.tree.to_owned(),
-            node,
-        }
-    }
-
-    /// Whether node `id` is Running in `state`: whether anything below it holds state.
+    /// Whether node `id` is Running in `state`.
     fn is_running(&self, id: usize, state: &[(usize, u32)]) -> bool {
-        let end = self.flat.nodes[id].end;
-        let from = state.partition_point(|&(node, _)| node < id);
-        state.get(from).is_some_and(|&(node, _)| node < end)
+        self.flat.is_running(id, state)
     }
 }
 
@@ -272,6 +351,42 @@ fn again(
     } else {
         (status, Vec::new())
     }
+}
+
+/// The entries of `state` that belong to node `id` and the nodes below it.
+fn part<'s>(flat: &Flat<'_>, id: usize, state: &'s [(usize, u32)]) -> &'s [(usize, u32)] {
+    let end = flat.nodes[id].end;
+    let from = state.partition_point(|&(node, _)| node < id);
+    let to = from + state[from..].partition_point(|&(node, _)| node < end);
+    &state[from..to]
+}
+
+/// The entry value of a `parallel*` for its child number `index` having finished with
+/// `status`: odd for Success, even for Failure, so that entries sort by child.
+fn finished(index: usize, status: Status) -> u32 {
+    let index = u32::try_from(index).expect("a checked tree has fewer children than u32::MAX / 2");
+    2 * index + if status == Status::Success { 1 } else { 2 }
+}
+
+/// The result that entry value `code` of a `parallel*` keeps for child `index`, if it is
+/// that child's.
+fn finished_result(code: u32, index: usize) -> Option<Status> {
+    let child = (code - 1) / 2;
+    let status = if code % 2 == 1 {
+        Status::Success
+    } else {
+        Status::Failure
+    };
+    (child as usize == index).then_some(status)
+}
+
+/// Which child of a `parallel*` entry value `code` is for, and its result.
+pub fn finished_child(code: u32) -> (usize, Status) {
+    let child = ((code - 1) / 2) as usize;
+    (
+        child,
+        finished_result(code, child).expect("the code is the child's"),
+    )
 }
 
 /// The value node `id` holds in `state`, 0 when none.

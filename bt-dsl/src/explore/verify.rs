@@ -3,6 +3,7 @@
 //! that `btc run` replays.
 
 use std::collections::{HashMap, VecDeque};
+use std::time::Duration;
 
 use super::fsm::json_string;
 use super::walk::{Monitor, Walk};
@@ -10,7 +11,7 @@ use super::{Exploration, ExploreError, FlatKind, Limits, Lit, Target, explore};
 use crate::ast::{LeafKind, Span};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::interpret::{Status, canonical, leaf_uses};
-use crate::ir::{EffectArg, LeafRef, Program, PropertyKind};
+use crate::ir::{Decorator, EffectArg, LeafRef, Program, PropertyKind};
 
 /// Convergence enumerates the worlds explicitly: at most this many distinct condition
 /// uses in the tree.
@@ -59,10 +60,17 @@ pub struct Counterexample {
     pub worlds: Option<Vec<Vec<(String, bool)>>>,
     /// The script: for each leaf key of the tree, its statuses in order.
     pub script: Vec<(String, Vec<Status>)>,
+    /// For a tree that reads the clock: the clock's name and the time of each tick.
+    pub clock: Option<(String, Vec<Duration>)>,
+    /// Whether the clock's times make every timing node go as the ticks say. The
+    /// abstraction of deadlines (LANGUAGE.md §6) admits orders of deadlines that no
+    /// clock gives; such a counterexample is false for the abstraction only.
+    pub realisable: bool,
 }
 
 impl Counterexample {
-    fn new(exploration: &Exploration<'_>, ticks: Vec<Vec<Lit>>) -> Counterexample {
+    /// The counterexample of `ticks`: for each, the state it starts from and its results.
+    fn new(exploration: &Exploration<'_>, ticks: Vec<(usize, Vec<Lit>)>) -> Counterexample {
         let uses = leaf_uses(exploration.program, exploration.tree);
         let mut script: Vec<(String, Vec<Status>)> = uses
             .into_iter()
@@ -73,10 +81,17 @@ impl Counterexample {
             .enumerate()
             .map(|(i, (text, _))| (canonical(text), i))
             .collect();
-        for lit in ticks.iter().flatten() {
-            let text = canonical(&exploration.flat.uses[lit.use_].text);
+        for (use_, status) in ticks
+            .iter()
+            .flat_map(|(_, lits)| lits)
+            .filter_map(|lit| match *lit {
+                Lit::Leaf { use_, status } => Some((use_, status)),
+                Lit::Time { .. } => None,
+            })
+        {
+            let text = canonical(&exploration.flat.uses[use_].text);
             if let Some(&i) = index.get(&text) {
-                script[i].1.push(lit.status);
+                script[i].1.push(status);
             }
         }
         // A leaf no tick reaches still needs a key: any status will do.
@@ -85,10 +100,26 @@ impl Counterexample {
                 statuses.push(Status::Failure);
             }
         }
+        let program = exploration.program;
+        let clock_name = program
+            .leaves
+            .as_ref()
+            .and_then(|leaves| leaves.clock.as_ref())
+            .filter(|_| program.reads_clock(exploration.tree))
+            .map(|clock| clock.name.clone());
+        let (clock, realisable) = match clock_name {
+            Some(name) => {
+                let (times, realisable) = super::clock::times(exploration, &ticks);
+                (Some((name, times)), realisable)
+            }
+            None => (None, true),
+        };
         Counterexample {
-            ticks,
+            ticks: ticks.into_iter().map(|(_, lits)| lits).collect(),
             worlds: None,
             script,
+            clock,
+            realisable,
         }
     }
 
@@ -104,12 +135,20 @@ impl Counterexample {
                     .collect();
                 format!("{}: [{}]", json_string(key), statuses.join(", "))
             })
+            .chain(self.clock.iter().map(|(name, times)| {
+                let times: Vec<String> = times
+                    .iter()
+                    .map(|&t| json_string(&crate::resolve::duration::text(t)))
+                    .collect();
+                format!("{}: [{}]", json_string(name), times.join(", "))
+            }))
             .collect();
         format!("{{{}}}", entries.join(", "))
     }
 
     /// The counterexample as JSON: `{"script": {..}, "ticks": K}`, with `"world"` (one
-    /// object of condition values per tick) for convergence.
+    /// object of condition values per tick) for convergence, and `"realisable": false`
+    /// when no clock makes the timing nodes go as the ticks say.
     pub fn to_json(&self) -> String {
         let mut out = format!(
             "{{\"script\": {}, \"ticks\": {}",
@@ -128,6 +167,9 @@ impl Counterexample {
                 })
                 .collect();
             out.push_str(&format!(", \"world\": [{}]", worlds.join(", ")));
+        }
+        if !self.realisable {
+            out.push_str(", \"realisable\": false");
         }
         out.push('}');
         out
@@ -277,9 +319,16 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
                             verdict.span.clone(),
                             "refuted",
                         )
-                        .with_help(format!(
-                            "`btc verify FILE --tree {name}` explains it; `btc run` replays the script"
-                        )),
+                        .with_help(if counterexample.realisable {
+                            format!(
+                                "`btc verify FILE --tree {name}` explains it; `btc run` replays the script"
+                            )
+                        } else {
+                            format!(
+                                "no clock gives these deadlines in this order, so no run shows it: \
+                                 `btc verify FILE --tree {name}` explains it"
+                            )
+                        }),
                     );
                 }
             }
@@ -302,7 +351,10 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
 }
 
 /// Whether use `use_` of the exploration is one that `leaf` names.
-fn names(exploration: &Exploration<'_>, leaf: &LeafRef, use_: usize) -> bool {
+fn names(exploration: &Exploration<'_>, leaf: &LeafRef, lit: Lit) -> bool {
+    let Lit::Leaf { use_, .. } = lit else {
+        return false;
+    };
     let use_ = &exploration.flat.uses[use_];
     use_.decl == leaf.decl
         && leaf
@@ -311,12 +363,16 @@ fn names(exploration: &Exploration<'_>, leaf: &LeafRef, use_: usize) -> bool {
             .is_none_or(|call| canonical(call) == canonical(&use_.text))
 }
 
-/// The ticks along a shortest way from the initial state to `state`.
-fn way_to(exploration: &Exploration<'_>, state: usize) -> Vec<Vec<Lit>> {
+/// The ticks along a shortest way from the initial state to `state`, each with the
+/// state it starts from.
+fn way_to(exploration: &Exploration<'_>, state: usize) -> Vec<(usize, Vec<Lit>)> {
     exploration
         .way_to(state)
         .iter()
-        .map(|&t| exploration.transitions[t].guard.witness())
+        .map(|&t| {
+            let transition = &exploration.transitions[t];
+            (transition.from, transition.guard.witness())
+        })
         .collect()
 }
 
@@ -335,7 +391,10 @@ impl Monitor for Requires<'_, '_> {
 
     fn step(&self, mut state: u32, lit: Lit) -> Option<u32> {
         let all = (1u32 << self.conditions.len()) - 1;
-        if names(self.exploration, self.leaf, lit.use_) && state & all != all {
+        let Lit::Leaf { status, .. } = lit else {
+            return Some(state);
+        };
+        if names(self.exploration, self.leaf, lit) && state & all != all {
             state |= VIOLATED;
         }
         for (j, (negated, condition)) in self.conditions.iter().enumerate() {
@@ -344,7 +403,7 @@ impl Monitor for Requires<'_, '_> {
             } else {
                 Status::Success
             };
-            if lit.status == wanted && names(self.exploration, condition, lit.use_) {
+            if status == wanted && names(self.exploration, condition, lit) {
                 state |= 1 << j;
             }
         }
@@ -373,10 +432,11 @@ fn requires(
         let ends = walk.reach(&transition.guard, 0);
         if let Some(&bad) = ends.iter().find(|&&end| end & VIOLATED != 0) {
             let mut ticks = way_to(exploration, transition.from);
-            ticks.push(
+            ticks.push((
+                transition.from,
                 walk.path(&transition.guard, 0, bad)
                     .expect("a path reaches it"),
-            );
+            ));
             return Ok(Some(Counterexample::new(exploration, ticks)));
         }
     }
@@ -396,8 +456,14 @@ fn exclusive(exploration: &Exploration<'_>, refs: &[LeafRef]) -> Option<Countere
         let clash = refs.iter().enumerate().any(|(i, a)| {
             refs.iter().enumerate().skip(i + 1).any(|(_, b)| {
                 running.iter().any(|&u| {
-                    names(exploration, a, u)
-                        && running.iter().any(|&v| v != u && names(exploration, b, v))
+                    let lit = |use_| Lit::Leaf {
+                        use_,
+                        status: Status::Running,
+                    };
+                    names(exploration, a, lit(u))
+                        && running
+                            .iter()
+                            .any(|&v| v != u && names(exploration, b, lit(v)))
                 })
             })
         });
@@ -410,7 +476,8 @@ fn exclusive(exploration: &Exploration<'_>, refs: &[LeafRef]) -> Option<Countere
 
 /// The convergence model of §6 over one tree state: the world is a bit per condition
 /// use; a condition returns its bit; an action never fails, returns R or S on a start
-/// and S on a resume, and its success sets the bits of its effects at once.
+/// and S on a resume, and its success sets the bits of its effects at once; a timeout
+/// never expires and a waiting delay passes.
 struct World<'e> {
     /// The world bit of each use that is a condition.
     bit: &'e [Option<u32>],
@@ -418,21 +485,25 @@ struct World<'e> {
     effects: &'e [Vec<(u32, bool)>],
     /// Whether each use is Running in the tree state the tick starts from.
     running: Vec<bool>,
+    /// Whether each flat node is a `timeout`.
+    timeout: &'e [bool],
 }
 
 impl Monitor for World<'_> {
     type State = u32;
 
     fn step(&self, world: u32, lit: Lit) -> Option<u32> {
-        match self.bit[lit.use_] {
-            Some(bit) => {
-                ((world >> bit & 1 == 1) == (lit.status == Status::Success)).then_some(world)
-            }
-            None => match lit.status {
+        let (use_, status) = match lit {
+            Lit::Leaf { use_, status } => (use_, status),
+            Lit::Time { node, passed } => return (passed != self.timeout[node]).then_some(world),
+        };
+        match self.bit[use_] {
+            Some(bit) => ((world >> bit & 1 == 1) == (status == Status::Success)).then_some(world),
+            None => match status {
                 Status::Failure => None,
-                Status::Running if self.running[lit.use_] => None,
+                Status::Running if self.running[use_] => None,
                 Status::Running => Some(world),
-                Status::Success => Some(self.effects[lit.use_].iter().fold(
+                Status::Success => Some(self.effects[use_].iter().fold(
                     world,
                     |world, &(bit, value)| {
                         if value {
@@ -518,9 +589,15 @@ fn converges(exploration: &Exploration<'_>) -> Result<Option<Counterexample>, Ex
         })
         .collect();
     let worlds = 1u32 << vars.len();
+    let timeout: Vec<bool> = flat
+        .nodes
+        .iter()
+        .map(|node| matches!(node.kind, FlatKind::Decorator(Decorator::Timeout(_))))
+        .collect();
     let monitor = |state: usize| World {
         bit: &bit,
         effects: &effects,
+        timeout: &timeout,
         running: {
             let mut running = vec![false; flat.uses.len()];
             for &(node, _) in &exploration.states[state].entries {
@@ -651,7 +728,10 @@ fn converges(exploration: &Exploration<'_>) -> Result<Option<Counterexample>, Ex
         let world_monitor = monitor(state);
         let mut walk = Walk::new(&world_monitor);
         let guard = &exploration.transitions[t].guard;
-        ticks.push(walk.path(guard, world, after).expect("a path reaches it"));
+        ticks.push((
+            state,
+            walk.path(guard, world, after).expect("a path reaches it"),
+        ));
         tick_worlds.push(world);
     }
     let mut visited = vec![false; count];
@@ -670,7 +750,10 @@ fn converges(exploration: &Exploration<'_>) -> Result<Option<Counterexample>, Ex
         let world_monitor = monitor(state);
         let mut walk = Walk::new(&world_monitor);
         let guard = &exploration.transitions[t].guard;
-        ticks.push(walk.path(guard, world, after).expect("a path reaches it"));
+        ticks.push((
+            state,
+            walk.path(guard, world, after).expect("a path reaches it"),
+        ));
         tick_worlds.push(world);
         match to {
             Next::Pair(s, w) if !visited[pair(s, w)] => {

@@ -2,11 +2,13 @@
 //! script, shows the violation; every property that holds is not violated by any run
 //! of the interpreter over every path up to a depth, on random trees.
 
-use super::tests::{PICK_AND_PLACE, Rng, program, random_node};
+use std::time::Duration;
+
+use super::tests::{JUMP, PICK_AND_PLACE, RANDOM_LEAVES, Rng, program, random_node};
 use super::verify::{Counterexample, Verdict, verify};
 use super::*;
 use crate::interpret::{
-    Interpreter, LeafCall, Leaves, Script, Status, TickRecord, Ticks, run_script,
+    Interpreter, LeafCall, Leaves, Script, ScriptedLeaves, Status, Ticks, run_script,
 };
 
 /// What a property looks at in a run: the leaves ticked, with results, and halted.
@@ -73,24 +75,42 @@ impl Check {
     }
 }
 
-/// The Running actions after each record, from what was ticked and halted.
-fn running_after(records: &[TickRecord]) -> Vec<Vec<String>> {
-    let mut running: Vec<String> = Vec::new();
-    records
-        .iter()
-        .map(|record| {
-            for (text, status) in &record.ticked {
-                running.retain(|r| r != text);
-                if *status == Status::Running {
-                    running.push(text.clone());
-                }
+/// Watches which leaf uses are Running, each use apart (two uses of one leaf can be
+/// Running at once), by its node.
+struct RunningUses<'p> {
+    program: &'p Program,
+    running: Vec<(usize, String)>,
+}
+
+impl<'p> RunningUses<'p> {
+    fn new(program: &'p Program) -> Self {
+        RunningUses {
+            program,
+            running: Vec::new(),
+        }
+    }
+
+    fn texts(&self) -> Vec<String> {
+        self.running.iter().map(|(_, text)| text.clone()).collect()
+    }
+}
+
+impl crate::interpret::Observer for RunningUses<'_> {
+    fn exit(&mut self, node: &crate::ir::Node, _: usize, status: Status) {
+        if let crate::ir::Node::Leaf { .. } = node {
+            let at = std::ptr::from_ref(node) as usize;
+            self.running.retain(|(n, _)| *n != at);
+            if status == Status::Running {
+                let text = crate::interpret::node_label(self.program, node);
+                self.running.push((at, text));
             }
-            for text in &record.halted {
-                running.retain(|r| r != text);
-            }
-            running.clone()
-        })
-        .collect()
+        }
+    }
+
+    fn halted(&mut self, node: &crate::ir::Node, _: usize) {
+        let at = std::ptr::from_ref(node) as usize;
+        self.running.retain(|(n, _)| *n != at);
+    }
 }
 
 /// Replays the counterexample through `btc run`'s path (script text, parse, run) and
@@ -102,7 +122,21 @@ fn assert_replays(program: &Program, tree: &str, counterexample: &Counterexample
     let last = records.last().expect("one tick at least");
     let shown = match check {
         Check::Requires(..) => check.tick_violates(&last.ticked),
-        Check::Exclusive(..) => check.running_violates(running_after(&records).last().unwrap()),
+        Check::Exclusive(..) => {
+            // The same script again, watching each use.
+            let index = program
+                .trees
+                .iter()
+                .position(|t| t.name.name == tree)
+                .expect("the tree exists");
+            let mut leaves = ScriptedLeaves::new(program, index, &script).expect("a valid script");
+            let mut interpreter = Interpreter::new(program, index);
+            let mut running = RunningUses::new(program);
+            for _ in 0..ticks {
+                interpreter.tick_with(&mut leaves, &mut running);
+            }
+            check.running_violates(&running.texts())
+        }
     };
     assert!(
         shown,
@@ -223,16 +257,155 @@ fn a_tree_that_loops_does_not_converge() {
     );
 }
 
+#[test]
+fn a_counterexample_through_an_expired_timeout_gives_the_clock() {
+    // `b` is ticked only once the timeout has expired: force_success makes `a` end in
+    // Success, so the fallback goes on to `b` only on the timeout's Failure.
+    let program = program(
+        "leaves L { clock now condition c action a action b }
+         tree T { fallback { timeout(2s) force_success a  b } }
+         assert T { b requires c }",
+    );
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    let counterexample = report.verdicts[0].counterexample.as_ref().expect("refuted");
+    assert!(counterexample.realisable);
+    // Tick 1 starts `a` (Running) and the deadline; tick 2, two seconds on, expires it.
+    assert_eq!(
+        counterexample.script_json(),
+        r#"{"a": ["R"], "b": ["S"], "now": ["0ms", "2s"]}"#
+    );
+    let check = Check::Requires("b".into(), vec![(false, "c".into())]);
+    assert_replays(&program, "T", counterexample, &check);
+}
+
+#[test]
+fn deadlines_in_an_order_no_clock_gives_are_said_so() {
+    // `a` runs only once the delay has passed, two seconds after the start, inside a
+    // timeout of one second that has not expired: the abstraction of deadlines has that
+    // path, no clock has.
+    let program = program(
+        "leaves L { clock now condition c action a }
+         tree T { timeout(1s) delay(2s) a }
+         assert T { a requires c }",
+    );
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    let counterexample = report.verdicts[0].counterexample.as_ref().expect("refuted");
+    assert!(!counterexample.realisable);
+    assert!(
+        counterexample
+            .to_json()
+            .ends_with(r#""ticks": 2, "realisable": false}"#),
+        "{}",
+        counterexample.to_json()
+    );
+    let proofs = super::verify::prove(&program);
+    assert!(
+        proofs[0]
+            .help
+            .as_deref()
+            .is_some_and(|h| h.contains("no clock gives")),
+        "{proofs:?}"
+    );
+}
+
+#[test]
+fn a_parallel_star_does_each_action_once() {
+    // `a` and `b` at once, each once: after `a` succeeded it is not ticked again while `b`
+    // runs, so `a` cannot be Running beside `b` after `a` finished; with `parallel` it can.
+    let holds = program(
+        "leaves L { condition c action a action b }
+         tree T { parallel*(2) { a b } }
+         assert T { a requires !c }",
+    );
+    let report = verify(&holds, 0, Limits::default()).unwrap();
+    let counterexample = report.verdicts[0].counterexample.as_ref().expect("refuted");
+    let check = Check::Requires("a".into(), vec![(true, "c".into())]);
+    assert_replays(&holds, "T", counterexample, &check);
+    // Counted runs of `a` over two ticks: the explorer's transitions into states where a
+    // kept Success sits beside Running `b` never tick `a` again.
+    let exploration = &report.exploration;
+    let kept = exploration
+        .states
+        .iter()
+        .position(|s| s.name == "b")
+        .expect("b Running with a kept");
+    let a = exploration
+        .flat
+        .uses
+        .iter()
+        .position(|u| u.text == "a")
+        .unwrap();
+    for transition in exploration.transitions.iter().filter(|t| t.from == kept) {
+        let paths = transition.guard.paths_upto(64).unwrap();
+        assert!(
+            paths
+                .iter()
+                .flatten()
+                .all(|lit| !matches!(lit, Lit::Leaf { use_, .. } if *use_ == a)),
+            "{paths:?}"
+        );
+    }
+}
+
+const PICK_AND_PLACE_TIMED: &str = "leaves M {
+    clock now
+    condition object_close condition object_picked condition object_placed
+    action approach_object ensures object_close
+    action pick_object ensures object_picked
+    action place_object ensures object_placed
+}
+tree PickAndPlace { sequence {
+    fallback { object_close timeout(30s) approach_object }
+    fallback { object_picked delay(1s) pick_object }
+    fallback { object_placed place_object }
+} }
+assert PickAndPlace { converges }";
+
+#[test]
+fn timeouts_that_never_expire_and_delays_that_pass_converge() {
+    let program = program(PICK_AND_PLACE_TIMED);
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    assert!(report.all_hold(), "{:?}", report.verdicts);
+    // Without the effect of picking, the tree waits and picks for ever: the
+    // counterexample's clock lets the delay pass on the tick after it started.
+    let source = PICK_AND_PLACE_TIMED.replace(
+        "action pick_object ensures object_picked",
+        "action pick_object",
+    );
+    let program = super::tests::program(&source);
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    let counterexample = report.verdicts[0].counterexample.as_ref().expect("refuted");
+    assert!(counterexample.realisable);
+    let script = Script::parse(&counterexample.script_json()).unwrap();
+    let records = run_script(
+        &program,
+        "PickAndPlace",
+        &script,
+        Ticks::Exactly(counterexample.ticks.len()),
+    )
+    .unwrap();
+    assert!(
+        records.iter().all(|r| r.status != Status::Success),
+        "{records:?}"
+    );
+    assert!(
+        records
+            .iter()
+            .any(|r| r.ticked.iter().any(|(t, _)| t == "pick_object")),
+        "the delay passes: {records:?}"
+    );
+}
+
 // ---- against the brute force ----
 
-/// Leaves that follow a list of choices and record every tick's results and halts.
+/// Leaves that follow a list of choices and record every tick's results.
 #[derive(Default)]
 struct Recorder {
     choices: Vec<usize>,
     arities: Vec<usize>,
     at: usize,
     ticked: Vec<(String, Status)>,
-    halted: Vec<String>,
+    clock: Duration,
 }
 
 impl Recorder {
@@ -259,8 +432,12 @@ impl Leaves for Recorder {
         status
     }
 
-    fn halt(&mut self, leaf: LeafCall<'_>) {
-        self.halted.push(leaf.text());
+    /// Stands still or jumps past every deadline.
+    fn now(&mut self) -> Duration {
+        if self.choose(2) == 1 {
+            self.clock += JUMP;
+        }
+        self.clock
     }
 }
 
@@ -269,24 +446,15 @@ fn brute_force_violates(program: &Program, ticks: usize, check: &Check) -> bool 
     let mut leaves = Recorder::default();
     loop {
         leaves.at = 0;
+        leaves.clock = Duration::ZERO;
         let mut interpreter = Interpreter::new(program, 0);
-        let mut records = Vec::new();
-        for tick in 1..=ticks {
-            let status = interpreter.tick(&mut leaves);
-            records.push(TickRecord {
-                tick,
-                status,
-                ticked: std::mem::take(&mut leaves.ticked),
-                halted: std::mem::take(&mut leaves.halted),
-                started: Vec::new(),
-                nodes: None,
-            });
-        }
-        let running = running_after(&records);
-        if records.iter().zip(&running).any(|(record, running)| {
-            check.tick_violates(&record.ticked) || check.running_violates(running)
-        }) {
-            return true;
+        let mut running = RunningUses::new(program);
+        for _ in 1..=ticks {
+            interpreter.tick_with(&mut leaves, &mut running);
+            let ticked = std::mem::take(&mut leaves.ticked);
+            if check.tick_violates(&ticked) || check.running_violates(&running.texts()) {
+                return true;
+            }
         }
         leaves.choices.truncate(leaves.at);
         leaves.arities.truncate(leaves.at);
@@ -310,10 +478,12 @@ fn brute_force_violates(program: &Program, ticks: usize, check: &Check) -> bool 
 #[test]
 fn verdicts_agree_with_the_interpreter_over_every_path() {
     let mut rng = Rng(0x0005_EED0_F0C0_0012);
-    let (mut refuted, mut held) = (0, 0);
-    for case in 0..200 {
+    let (mut refuted, mut held, mut timed) = (0, 0, 0);
+    for case in 0..300 {
         let mut body = String::new();
-        random_node(&mut rng, 0, &mut body);
+        // One timing node at most: then the explorer's paths are the runs of a clock
+        // that stands or jumps, and every counterexample has a clock that replays it.
+        random_node(&mut rng, 0, &mut body, &mut 1);
         let words: Vec<&str> = ["c0", "c1", "a0", "a1", "a2", "set(1)", "set(2)"]
             .into_iter()
             .filter(|w| body.contains(w))
@@ -348,7 +518,7 @@ fn verdicts_agree_with_the_interpreter_over_every_path() {
         }
         let properties: Vec<String> = checks.iter().map(Check::text).collect();
         let source = format!(
-            "leaves L {{ condition c0 condition c1 action a0 action a1 action a2 action set(x: u8) }}
+            "{RANDOM_LEAVES}
              tree T {{ {body} }}
              assert T {{ {} }}",
             properties.join("\n")
@@ -359,8 +529,10 @@ fn verdicts_agree_with_the_interpreter_over_every_path() {
         for (verdict, check) in report.verdicts.iter().zip(&checks) {
             match &verdict.counterexample {
                 Some(counterexample) => {
+                    assert!(counterexample.realisable, "case {case}: {body}");
                     assert_replays(&program, "T", counterexample, check);
                     refuted += 1;
+                    timed += usize::from(counterexample.clock.is_some());
                 }
                 None => {
                     // No run of up to three ticks violates it, when there are few enough.
@@ -376,5 +548,8 @@ fn verdicts_agree_with_the_interpreter_over_every_path() {
             }
         }
     }
-    assert!(refuted > 30 && held > 30, "refuted {refuted}, held {held}");
+    assert!(
+        refuted > 30 && held > 30 && timed > 10,
+        "refuted {refuted}, held {held}, {timed} of the refuted with a clock"
+    );
 }

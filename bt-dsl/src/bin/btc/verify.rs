@@ -112,10 +112,7 @@ fn text(report: &Report<'_>, file: &str) -> String {
         for (i, tick) in counterexample.ticks.iter().enumerate() {
             let results: Vec<String> = tick
                 .iter()
-                .map(|&lit| {
-                    let use_ = &exploration.flat.uses[lit.use_];
-                    format!("{} → {}", use_.text, lit.status.letter())
-                })
+                .map(|&lit| exploration.result_text(lit))
                 .collect();
             let world = counterexample.worlds.as_ref().map(|worlds| {
                 let values: Vec<String> = worlds[i]
@@ -130,6 +127,12 @@ fn text(report: &Report<'_>, file: &str) -> String {
                 world.unwrap_or_default(),
                 results.join(", ")
             ));
+        }
+        if !counterexample.realisable {
+            out.push_str(
+                "           note: no clock gives these deadlines in this order: \
+                 the counterexample holds for the abstraction of time only\n",
+            );
         }
         out.push_str(&format!(
             "           replay: btc run {file} --tree {name} --ticks {ticks} --script S.json, with S.json:\n           {}\n",
