@@ -3,15 +3,20 @@
 
 Reads one JSON object from stdin:
 
-    {"cases": [{"xml": "<root ...>", "uses": ["c0", "near(3)", ...],
+    {"cases": [{"xml": "<root ...>", "uses": [{"name": "c0", "args": []}, ...],
                 "scripts": [{"lists": {"c0": "SFS", "near(3)": "F"}, "halt_after": 5}],
                 "ticks": 24}]}
 
-`uses` holds the call text of every leaf element of the document, in document order:
-ports cannot be declared through the bindings, so each leaf element loses its port
-attributes and is named after its call text instead (the `name` attribute, which
-BehaviorTree.CPP passes to the callbacks). A leaf answers from the list of its call text,
-one status per tick of it, the last one repeating; a halt does not move the list.
+`uses` describes every leaf element of the document, in document order, as the leaf's
+name and its arguments, each either written out or read from a port of the tree around
+it (a tree parameter): {"name": "near", "args": [{"text": "3"}, {"port": "p"}]}. Ports
+cannot be declared through the bindings, so each leaf element loses its port attributes
+and is named after its place in `uses` (the `name` attribute, which BehaviorTree.CPP
+passes to the callbacks); its call text, `near(3, 5)`, is made at each tick with the
+value of `p` on the blackboard of its subtree, where the `<SubTree>` ports that use it
+put the arguments (as text: the random trees pass integers, written as the call texts
+write them). A leaf answers from the list of its call text, one status per tick of it,
+the last one repeating; a halt does not move the list.
 
 Prints one JSON object: {"results": [[run, ...] per case]}, where a run is
 {"steps": [{"status": "S"|"F"|"R"|null, "ticked": [[text, "S"], ...], "halted": [text]}]}
@@ -40,8 +45,8 @@ STATUS = {letter: status for status, letter in LETTER.items()}
 
 
 def prepare(text, uses):
-    """The document with each leaf named after its call text and without its ports, and
-    the leaf IDs the model declares as conditions and as actions."""
+    """The document with each leaf named after its place in `uses` and without its
+    ports, and the leaf IDs the model declares as conditions and as actions."""
     root = ET.fromstring(text)
     conditions, actions = [], []
     model = root.find("TreeNodesModel")
@@ -53,23 +58,36 @@ def prepare(text, uses):
               if el.tag not in STRUCTURE]
     if len(leaves) != len(uses):
         raise ValueError(f"{len(leaves)} leaf elements, {len(uses)} call texts")
-    for el, use in zip(leaves, uses):
+    for index, el in enumerate(leaves):
         el.attrib.clear()
-        el.set("name", use)
+        el.set("name", str(index))
     return ET.tostring(root, encoding="unicode"), conditions, actions
+
+
+def call_text(node, uses):
+    """The call text of the leaf `node` now: its arguments, with the ports of its
+    subtree read from the blackboard."""
+    use = uses[int(node.name())]
+    if not use["args"]:
+        return use["name"]
+    blackboard = node.config().blackboard
+    args = [arg["text"] if "text" in arg else blackboard.get_string(arg["port"])
+            for arg in use["args"]]
+    return f"{use['name']}({', '.join(args)})"
 
 
 class Leaves:
     """The scripted leaves of one run, and the record of the current tick."""
 
-    def __init__(self, lists):
+    def __init__(self, lists, uses):
         self.lists = lists
+        self.uses = uses
         self.positions = {key: 0 for key in lists}
         self.ticked = []
         self.halted = []
 
     def answer(self, node):
-        text = node.name()
+        text = call_text(node, self.uses)
         letters = self.lists[text]
         letter = letters[min(self.positions[text], len(letters) - 1)]
         self.positions[text] += 1
@@ -77,7 +95,7 @@ class Leaves:
         return STATUS[letter]
 
     def halt(self, node):
-        self.halted.append(node.name())
+        self.halted.append(call_text(node, self.uses))
 
     def take(self, status):
         step = {"status": status, "ticked": self.ticked, "halted": self.halted}
@@ -85,8 +103,8 @@ class Leaves:
         return step
 
 
-def run(xml, conditions, actions, script, ticks):
-    leaves = Leaves(script["lists"])
+def run(xml, uses, conditions, actions, script, ticks):
+    leaves = Leaves(script["lists"], uses)
     factory = bt.BehaviorTreeFactory()
     for name in conditions:
         factory.register_simple_condition(name, leaves.answer)
@@ -116,7 +134,7 @@ def main():
             continue
         for script in case["scripts"]:
             try:
-                runs.append(run(xml, conditions, actions, script, case["ticks"]))
+                runs.append(run(xml, case["uses"], conditions, actions, script, case["ticks"]))
             except Exception as error:
                 runs.append({"error": str(error)})
         results.append(runs)

@@ -7,6 +7,8 @@
 //! ticked with scripted leaves; the interpreter runs the same tree against the same
 //! script. Every tick must agree on the root's status, the leaves ticked in order with
 //! what they returned, and the halts in order; so must each halt of the whole tree.
+//! Trees with parameters are among them (about half the random trees), exported once and
+//! used through `<SubTree>` ports.
 //!
 //! Where the two differ by design (`docs/interop.md`), the exporter warns (W0204, W0205):
 //! trees with such a warning are only checked to load, and every tree on which the two
@@ -18,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use bt_dsl::interpret::{Status, call_text};
-use bt_dsl::ir::{Node, Program};
+use bt_dsl::ir::{Node, Program, Tree};
 use bt_tests::diff::{Script, Step, StepKind, run_interpreted};
 use bt_tests::random_trees::{self, Nodes, Rng, TICKS};
 use serde_json::{Value, json};
@@ -29,8 +31,7 @@ const BINDINGS: &str = "behaviortreepy==0.1.4";
 /// The seed of the random trees without the nodes that differ.
 const PLAIN_SEED: u64 = 0xB7C9_9000_0000_0002;
 
-/// How many random trees without those nodes; about half of them have tree parameters,
-/// which are left out.
+/// How many random trees without those nodes; about half of them have tree parameters.
 const PLAIN_CASES: usize = 2 * random_trees::CASES;
 
 /// How many trees without a warning must be compared tick by tick.
@@ -86,20 +87,28 @@ fn python() -> Option<PathBuf> {
     Some(python)
 }
 
-/// The call text of every leaf element of the exported document, in document order:
-/// the trees in source order, each node before its children.
-fn document_uses(program: &Program) -> Vec<String> {
-    fn walk(node: &Node, program: &Program, out: &mut Vec<String>) {
+/// Every leaf element of the exported document, in document order (the trees as
+/// written, each node before its children), as the harness reads it: the leaf's name and
+/// its arguments, each written out or, for a tree parameter, the port it is read from.
+fn document_uses(program: &Program) -> Vec<Value> {
+    fn walk(node: &Node, owner: &Tree, program: &Program, out: &mut Vec<Value>) {
         if let Node::Leaf { decl, args, .. } = node {
-            out.push(call_text(&program.leaf(*decl).name.name, args));
+            let args: Vec<Value> = args
+                .iter()
+                .map(|arg| match owner.param(arg) {
+                    Some(index) => json!({ "port": owner.params[index].0.name }),
+                    None => json!({ "text": arg.text }),
+                })
+                .collect();
+            out.push(json!({ "name": program.leaf(*decl).name.name, "args": args }));
         }
         for child in node.children() {
-            walk(child, program, out);
+            walk(child, owner, program, out);
         }
     }
     let mut out = Vec::new();
-    for tree in &program.trees {
-        walk(&tree.root, program, &mut out);
+    for (_, tree) in program.source_trees() {
+        walk(&tree.root, tree, program, &mut out);
     }
     out
 }
@@ -297,16 +306,16 @@ fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
         );
         return;
     };
-    // The exporter does not write trees with parameters yet (each instance would need a
-    // `<BehaviorTree>` of its own), so the cases that have them wait.
-    let (cases, with_parameters): (Vec<Case>, Vec<Case>) = example_cases()
-        .into_iter()
-        .chain(random_cases())
-        .partition(|case| {
-            let program = bt_dsl::compile(&case.source).program;
-            !program.is_some_and(|p| p.trees.iter().any(|tree| tree.is_template()))
-        });
+    let cases: Vec<Case> = example_cases().into_iter().chain(random_cases()).collect();
     assert!(cases.len() >= 200 + 3, "{} cases", cases.len());
+    // Trees with parameters are exported once, their uses as `<SubTree>`s with ports.
+    let with_parameters: Vec<bool> = cases
+        .iter()
+        .map(|case| {
+            let program = bt_dsl::compile(&case.source).program;
+            program.is_some_and(|p| p.trees.iter().any(|tree| tree.is_template()))
+        })
+        .collect();
 
     // Export every case, and note which carry a warning about a difference.
     let mut requests = Vec::new();
@@ -373,6 +382,15 @@ fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
         compared_trees >= MIN_COMPARED_TREES,
         "only {compared_trees} trees without a warning to compare"
     );
+    let compared_with_parameters = warned
+        .iter()
+        .zip(&with_parameters)
+        .filter(|(warned, parameters)| !**warned && **parameters)
+        .count();
+    assert!(
+        compared_with_parameters >= MIN_COMPARED_TREES / 2,
+        "only {compared_with_parameters} trees with parameters and without a warning to compare"
+    );
     let mut failures = Vec::new();
     let (mut agreed, mut differed_with_warning, mut runs_total) = (0, 0, 0);
     for (((case, runs), expected), warned) in cases.iter().zip(results).zip(&expected).zip(&warned)
@@ -417,11 +435,12 @@ fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
         }
     }
     eprintln!(
-        "BehaviorTree.CPP: {} trees ({compared_trees} without a warning; {} more with tree \
-         parameters left out), {runs_total} runs of {TICKS} ticks: {agreed} agreed, \
-         {differed_with_warning} differed where the export warned",
+        "BehaviorTree.CPP: {} trees ({} with tree parameters; {compared_trees} without a \
+         warning, {compared_with_parameters} of them with tree parameters), {runs_total} runs \
+         of {TICKS} ticks: {agreed} agreed, {differed_with_warning} differed where the export \
+         warned",
         cases.len(),
-        with_parameters.len()
+        with_parameters.iter().filter(|p| **p).count(),
     );
     assert!(
         failures.is_empty(),
