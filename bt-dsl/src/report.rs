@@ -205,9 +205,83 @@ pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// Where the lines of a source start, so that the line and column of an offset cost a
+/// binary search instead of a scan from the start: with one scan per node, a tree of
+/// 10,000 leaves took seconds to generate, and a long script or XML document seconds to
+/// read. The column of an ASCII text costs nothing more; in other text it is counted
+/// from the offset asked about last when that is earlier on the same line, so that
+/// asking in source order costs one pass over each line even when the whole text is one
+/// line (a minified document).
+#[derive(Debug, Clone)]
+pub struct LineIndex<'s> {
+    source: &'s str,
+    starts: Vec<usize>,
+    ascii: bool,
+    /// The offset asked about last and its column, 0-based.
+    last: std::cell::Cell<(usize, usize)>,
+}
+
+impl<'s> LineIndex<'s> {
+    /// The index of `source`.
+    pub fn new(source: &'s str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(source.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        LineIndex {
+            source,
+            starts,
+            ascii: source.is_ascii(),
+            last: std::cell::Cell::new((0, 0)),
+        }
+    }
+
+    /// The 1-based line and column (in characters) of byte `offset`, as [`line_col`]
+    /// gives them.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.source.len());
+        let line = self.starts.partition_point(|&start| start <= offset);
+        let start = self.starts[line - 1];
+        if self.ascii {
+            return (line, offset - start + 1);
+        }
+        let (last, last_column) = self.last.get();
+        let column = match self.source.get(last..offset) {
+            Some(text) if start <= last => last_column + text.chars().count(),
+            _ => self
+                .source
+                .get(start..offset)
+                .map_or(0, |text| text.chars().count()),
+        };
+        if self.source.is_char_boundary(offset) {
+            self.last.set((offset, column));
+        }
+        (line, column + 1)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_index_agrees_with_line_col() {
+        for source in ["ab\n\n  é c\nlast", "plain\nascii", "é\u{1F642}x\né"] {
+            let lines = LineIndex::new(source);
+            let offsets: Vec<usize> = (0..=source.len() + 2)
+                .filter(|&o| o >= source.len() || source.is_char_boundary(o))
+                .collect();
+            // In order, backwards, and in an order that jumps about.
+            let mut jumbled = offsets.clone();
+            jumbled.sort_by_key(|&o| (o * 7) % 5);
+            for &offset in offsets.iter().chain(offsets.iter().rev()).chain(&jumbled) {
+                assert_eq!(
+                    lines.line_col(offset),
+                    line_col(source, offset),
+                    "{source:?} offset {offset}"
+                );
+            }
+        }
+    }
     use crate::Code;
 
     #[test]

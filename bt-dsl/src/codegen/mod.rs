@@ -19,6 +19,7 @@ use quote::quote;
 use crate::ast;
 use crate::ir::Program;
 
+pub use crate::report::LineIndex;
 pub use skeleton::skeleton;
 pub use tokens::with_runtime;
 
@@ -33,60 +34,6 @@ pub trait SpanMap {
     /// macro asks the compiler, since its source is rebuilt from tokens.
     fn line_col(&self, lines: &LineIndex<'_>, offset: usize) -> (usize, usize) {
         lines.line_col(offset)
-    }
-}
-
-/// Where the lines of a source start, so that the line and column of each node cost a
-/// binary search instead of a scan from the start: with one scan per node, a tree of
-/// 10,000 leaves took seconds to generate.
-#[derive(Debug, Clone)]
-pub struct LineIndex<'s> {
-    source: &'s str,
-    starts: Vec<usize>,
-}
-
-impl<'s> LineIndex<'s> {
-    /// The index of `source`.
-    pub fn new(source: &'s str) -> Self {
-        let starts = std::iter::once(0)
-            .chain(source.match_indices('\n').map(|(i, _)| i + 1))
-            .collect();
-        LineIndex { source, starts }
-    }
-
-    /// The 1-based line and column (in characters) of byte `offset`, as
-    /// [`crate::report::line_col`] gives them.
-    pub fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.source.len());
-        let line = self.starts.partition_point(|&start| start <= offset);
-        let start = self.starts[line - 1];
-        let column = self
-            .source
-            .get(start..offset)
-            .map_or(0, |text| text.chars().count())
-            + 1;
-        (line, column)
-    }
-}
-
-#[cfg(test)]
-mod line_index_tests {
-    use super::LineIndex;
-    use crate::report::line_col;
-
-    #[test]
-    fn line_index_agrees_with_line_col() {
-        let source = "ab\n\n  é c\nlast";
-        let lines = LineIndex::new(source);
-        for offset in
-            (0..=source.len() + 2).filter(|&o| o >= source.len() || source.is_char_boundary(o))
-        {
-            assert_eq!(
-                lines.line_col(offset),
-                line_col(source, offset),
-                "offset {offset}"
-            );
-        }
     }
 }
 

@@ -9,7 +9,7 @@ use serde::de::{self, Deserialize, MapAccess, SeqAccess, Visitor};
 
 use super::Status;
 use super::uses::canonical;
-use crate::report::line_col;
+use crate::report::LineIndex;
 
 /// A script: for each leaf key, the statuses its uses return on their 1st, 2nd, ... tick.
 ///
@@ -177,8 +177,12 @@ impl Script {
         };
         let mut errors = Vec::new();
         let mut entries: Vec<Entry> = Vec::new();
+        // One index of the lines and one of the keys, so that reading stays linear in
+        // the size of the script.
+        let lines = LineIndex::new(json);
+        let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for (key, (statuses, is_list)) in raw {
-            let at = position(json, &key);
+            let at = position(json, &lines, &key);
             let Some((name, canonical)) = parse_key(&key) else {
                 errors.push(ScriptError::new(
                     ScriptErrorKind::BadKey,
@@ -189,7 +193,7 @@ impl Script {
                 ));
                 continue;
             };
-            if let Some(first) = entries.iter().find(|entry| entry.canonical == canonical) {
+            if let Some(first) = seen.get(&canonical).map(|&i| &entries[i]) {
                 let first_at = first
                     .at
                     .map(|(l, c)| format!(" (first at {l}:{c})"))
@@ -213,6 +217,7 @@ impl Script {
                 .map(|text| crate::resolve::duration::parse_text(text).ok())
                 .collect();
             if let Some(times) = times.filter(|times| !times.is_empty()) {
+                seen.insert(canonical.clone(), entries.len());
                 entries.push(Entry {
                     key: key.to_string(),
                     canonical,
@@ -228,7 +233,7 @@ impl Script {
             }
             let mut parsed = Vec::new();
             for text in &statuses {
-                let status_at = position(json, text);
+                let status_at = position(json, &lines, text);
                 match parse_status(text) {
                     Some(status) => parsed.push((status, status_at)),
                     None => errors.push(ScriptError::new(
@@ -240,6 +245,7 @@ impl Script {
                     )),
                 }
             }
+            seen.insert(canonical.clone(), entries.len());
             entries.push(Entry {
                 key: key.to_string(),
                 canonical,
@@ -297,9 +303,9 @@ fn parse_key(key: &str) -> Option<(String, String)> {
 
 /// Where a string read from `json` starts (its opening quote), when it was read
 /// without escapes and so borrows from the text; an unescaped copy lies elsewhere.
-fn position(json: &str, text: &str) -> Option<(usize, usize)> {
+fn position(json: &str, lines: &LineIndex<'_>, text: &str) -> Option<(usize, usize)> {
     let offset = (text.as_ptr() as usize).checked_sub(json.as_ptr() as usize)?;
-    (offset > 0 && offset + text.len() <= json.len()).then(|| line_col(json, offset - 1))
+    (offset > 0 && offset + text.len() <= json.len()).then(|| lines.line_col(offset - 1))
 }
 
 fn json_error(error: &serde_json::Error) -> ScriptError {

@@ -126,6 +126,7 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
         }
     };
     let mut importer = Importer {
+        lines: crate::report::LineIndex::new(xml),
         diagnostics: Vec::new(),
         leaves: Vec::new(),
         leaf_index: HashMap::new(),
@@ -319,7 +320,9 @@ enum Out {
     Missing(String),
 }
 
-struct Importer {
+struct Importer<'x> {
+    /// The lines of the XML, for the line numbers in comments of the draft.
+    lines: crate::report::LineIndex<'x>,
     diagnostics: Vec<Diagnostic>,
     leaves: Vec<Leaf>,
     /// XML ID to index into `leaves`.
@@ -377,7 +380,12 @@ fn valid_name(name: &str) -> bool {
         && !names::ITEM_KEYWORDS.contains(&name)
 }
 
-impl Importer {
+impl Importer<'_> {
+    /// The line `el` begins on.
+    fn line_of(&self, el: Node<'_, '_>) -> usize {
+        self.lines.line_col(el.range().start).0
+    }
+
     fn error(&mut self, code: Code, message: String, span: Span, label: &str) -> &mut Diagnostic {
         self.diagnostics
             .push(Diagnostic::new(code, message, span, label));
@@ -886,7 +894,7 @@ impl Importer {
     /// Converts one node element and what it holds.
     fn node(&mut self, el: Node<'_, '_>, depth: usize) -> Out {
         let span = tag_span(el);
-        let line = el.document().text_pos_at(el.range().start).row;
+        let line = self.line_of(el);
         let tag = el.tag_name().name();
         if depth > MAX_DEPTH {
             self.error(
@@ -1243,7 +1251,7 @@ impl Importer {
 
     /// A `<SubTree>`: a use of the tree, its ports (set at some use) the arguments.
     fn subtree(&mut self, el: Node<'_, '_>) -> Out {
-        let line = el.document().text_pos_at(el.range().start).row;
+        let line = self.line_of(el);
         let handled: Vec<&str> = el
             .attributes()
             .map(|a| a.name())
@@ -1446,7 +1454,7 @@ impl Importer {
             ok = false;
         }
         if !ok {
-            let line = el.document().text_pos_at(el.range().start).row;
+            let line = self.line_of(el);
             return Out::Missing(format!(
                 "line {line}: <{}> with ports that do not convert",
                 el.tag_name().name()
@@ -1460,7 +1468,7 @@ impl Importer {
     /// in particular), so that no source `btc check` rejects is given without an error.
     fn check_output(&mut self, text: &str, fallback: Span) {
         let compilation = crate::compile(text);
-        let lines = crate::codegen::LineIndex::new(text);
+        let lines = crate::report::LineIndex::new(text);
         for diagnostic in compilation.diagnostics.iter().filter(|d| d.is_error()) {
             let at = diagnostic.span().start;
             let i = self.origins.partition_point(|(out, _)| out.end <= at);
