@@ -640,7 +640,8 @@ fn diagnostics_latency_on_a_megabyte() {
         ("textDocument/definition", at(URI, line, character + 1)),
         ("textDocument/completion", at(URI, line, character)),
     ] {
-        // A change first, so the first request finds no analysis of this version.
+        // A change first: the diagnostics of the new version are published from its
+        // analysis, which the first request then finds made.
         client.notify(
             "textDocument/didChange",
             json!({"textDocument": {"uri": URI, "version": 100}, "contentChanges": [
