@@ -28,13 +28,19 @@ pub struct FileSystem;
 
 impl Reader for FileSystem {
     fn read(&mut self, path: &Path) -> Result<String, String> {
-        std::fs::read_to_string(path).map_err(|error| {
+        let words = |error: std::io::Error| {
             let text = error.to_string();
             match text.find(" (os error") {
                 Some(at) => text[..at].to_owned(),
                 None => text,
             }
-        })
+        };
+        // Only a regular file: reading a device or a pipe (`/dev/stdin`, a FIFO) could
+        // block forever or never end, and opening a FIFO blocks until it has a writer.
+        if !std::fs::metadata(path).map_err(words)?.is_file() {
+            return Err("not a regular file".to_owned());
+        }
+        std::fs::read_to_string(path).map_err(words)
     }
 }
 
@@ -568,6 +574,30 @@ mod tests {
                 .unwrap_or("")
                 .contains("leaves.bt:1:1"),
             "{local:?}"
+        );
+    }
+
+    #[test]
+    fn only_regular_files_are_read() {
+        let dir = std::env::temp_dir();
+        let (compilation, _) = compile_file(
+            "main.bt",
+            &dir.join("main.bt"),
+            "import \"/dev/null\" import \".\" import \"no-such-file.bt\" tree A { a }",
+            &mut super::FileSystem,
+        );
+        let messages: Vec<&str> = compilation
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == Code::ImportMissing)
+            .map(|d| d.message.as_str())
+            .collect();
+        assert_eq!(messages.len(), 3, "{messages:?}");
+        assert!(messages[0].ends_with("not a regular file"), "{messages:?}");
+        assert!(messages[1].ends_with("not a regular file"), "{messages:?}");
+        assert!(
+            messages[2].ends_with("No such file or directory"),
+            "{messages:?}"
         );
     }
 

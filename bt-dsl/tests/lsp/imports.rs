@@ -16,8 +16,8 @@ const MAIN: &str = "import \"nav.bt\"\nimport \"leaves.bt\"\n\ntree Main {\n    
 struct Dir(PathBuf);
 
 impl Dir {
-    fn new() -> Dir {
-        let dir = std::env::temp_dir().join(format!("btc-lsp-imports-{}", std::process::id()));
+    fn new(test: &str) -> Dir {
+        let dir = std::env::temp_dir().join(format!("btc-lsp-{test}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         Dir(dir)
     }
@@ -44,7 +44,7 @@ fn at_word(uri: &str, text: &str, needle: &str, nth: usize) -> Value {
 
 #[test]
 fn imports_are_read_relative_to_the_document_and_open_documents_win() {
-    let dir = Dir::new();
+    let dir = Dir::new("imports");
     dir.write("leaves.bt", LEAVES);
     dir.write("nav.bt", NAV);
     let (main, nav, leaves) = (dir.uri("main.bt"), dir.uri("nav.bt"), dir.uri("leaves.bt"));
@@ -163,5 +163,32 @@ fn imports_are_read_relative_to_the_document_and_open_documents_win() {
         .collect();
     assert!(codes.contains(&"E0151"), "{diagnostics:#?}");
     assert_eq!(diagnostics[0]["range"], range_of(&broken, "\"gone.bt\"", 0));
+    assert_eq!(client.call("shutdown", Value::Null), Value::Null);
+}
+
+/// An import of the server's own input, of a device or of a directory is an error, not
+/// a read that hangs the server or takes its messages.
+#[test]
+fn imports_of_what_is_not_a_file_are_errors() {
+    let dir = Dir::new("devices");
+    let main = dir.uri("devices.bt");
+    let source =
+        "import \"/dev/stdin\"\nimport \"/dev/zero\"\nimport \".\"\ntree A { sequence { } }\n";
+    let mut client = Client::initialized();
+    open(&mut client, &main, source);
+    let diagnostics = client.diagnostics(&main);
+    let missing: Vec<&Value> = diagnostics
+        .iter()
+        .filter(|d| d["code"] == "E0151")
+        .collect();
+    assert_eq!(missing.len(), 3, "{diagnostics:#?}");
+    assert_eq!(missing[0]["range"], range_of(source, "\"/dev/stdin\"", 0));
+    let hover = client.call("textDocument/hover", at_word(&main, source, "sequence", 0));
+    assert!(
+        hover["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .contains("sequence")
+    );
     assert_eq!(client.call("shutdown", Value::Null), Value::Null);
 }
