@@ -125,3 +125,26 @@ fn timing_nodes_and_parallel_star_in_every_format() {
     let json: serde_json::Value = serde_json::from_str(&run(&["fsm", "--format", "json"])).unwrap();
     assert_eq!(json["states"].as_array().unwrap().len(), 6);
 }
+
+#[test]
+fn counts_of_one_are_singular() {
+    let out = btc()
+        .args(["fsm", "--stats", "-"])
+        .write_stdin("leaves L { condition c } tree T { c }")
+        .assert()
+        .code(0);
+    assert_eq!(
+        String::from_utf8(out.get_output().stdout.clone()).unwrap(),
+        "T: 1 node, 1 state, 2 transitions, 2 paths, 2 guard literals\n"
+    );
+    let out = btc()
+        .args(["verify", "-"])
+        .write_stdin("leaves L { condition c } tree T { c }")
+        .assert()
+        .code(0);
+    assert!(
+        String::from_utf8(out.get_output().stdout.clone())
+            .unwrap()
+            .starts_with("tree T: 1 state;")
+    );
+}

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{Exploration, Stats, Target, Transition};
+use super::{Exploration, Stats, Target, Transition, counted};
 
 /// A transition's guard is written as a disjunction of conjunctions, one line per path,
 /// while it has at most this many paths; past that, in the factored form of its structure.
@@ -148,8 +148,12 @@ pub fn stats_json(stats: &Stats) -> String {
 /// The counts as one line of text.
 pub fn stats_text(tree: &str, stats: &Stats) -> String {
     format!(
-        "{tree}: {} nodes, {} states, {} transitions, {} paths, {} guard literals",
-        stats.nodes, stats.states, stats.transitions, stats.paths, stats.literals
+        "{tree}: {}, {}, {}, {}, {}",
+        counted(stats.nodes, "node"),
+        counted(stats.states, "state"),
+        counted(stats.transitions, "transition"),
+        counted(&stats.paths, "path"),
+        counted(&stats.literals, "guard literal")
     )
 }
 

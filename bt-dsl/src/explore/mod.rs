@@ -127,8 +127,9 @@ impl fmt::Display for ExploreError {
 impl std::error::Error for ExploreError {}
 
 /// `n` and `thing`, in the plural unless `n` is 1: `1 tick`, `3 ticks`.
-pub(crate) fn counted(n: usize, thing: &str) -> String {
-    if n == 1 {
+pub fn counted(n: impl fmt::Display, thing: &str) -> String {
+    let n = n.to_string();
+    if n == "1" {
         format!("1 {thing}")
     } else {
         format!("{n} {thing}s")

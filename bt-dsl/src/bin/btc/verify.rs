@@ -95,8 +95,8 @@ fn text(report: &Report<'_>, file: &str) -> String {
         .map(ToString::to_string)
         .collect();
     let mut out = format!(
-        "tree {name}: {} states; the root can return {}\n",
-        exploration.states.len(),
+        "tree {name}: {}; the root can return {}\n",
+        bt_dsl::explore::counted(exploration.states.len(), "state"),
         results.join(", ")
     );
     for (text, _) in report.unreachable() {
