@@ -12,6 +12,24 @@ mod inline {
     }
 }
 
+mod timed {
+    // Timing nodes and `parallel*` are proved too: with timeouts that do not expire and
+    // delays that pass, the door opens, the beep sounds, and the tree succeeds.
+    bt_runtime::bt! {
+        pub leaves Door {
+            clock now
+            condition open
+            action open_door ensures open
+            action beep ensures open
+        }
+        pub tree Both { parallel*(2) { fallback { open timeout(5s) open_door } delay(1s) beep } }
+        assert Both {
+            converges
+            open_door requires !open
+        }
+    }
+}
+
 mod from_file {
     bt_runtime::bt_file!("proofs/pick_and_place.bt");
 }
@@ -49,6 +67,35 @@ impl from_file::Manipulator for Robot {
     }
 }
 
+/// A door that is open once it was pushed, a beep that succeeds at once, a clock that
+/// moves by a second each time it is read.
+#[derive(Default)]
+struct Door {
+    ticks: u32,
+    opened: u32,
+}
+
+impl timed::Door for Door {
+    fn now(&mut self) -> core::time::Duration {
+        self.ticks += 1;
+        core::time::Duration::from_secs(u64::from(self.ticks))
+    }
+    fn open(&mut self) -> bool {
+        self.opened > 0
+    }
+    fn open_door(&mut self) -> Status {
+        self.opened += 1;
+        if self.opened >= 2 {
+            Status::Success
+        } else {
+            Status::Running
+        }
+    }
+    fn beep(&mut self) -> Status {
+        Status::Success
+    }
+}
+
 #[test]
 fn proved_trees_run() {
     assert_eq!(inline::Grasp::new().tick(&mut Robot), Status::Success);
@@ -56,4 +103,10 @@ fn proved_trees_run() {
         from_file::PickAndPlace::new().tick(&mut Robot),
         Status::Success
     );
+    let mut both = timed::Both::new();
+    let mut door = Door::default();
+    // Tick 1: the door is pushed (Running) and the delay waits for the second after 1 s.
+    assert_eq!(both.tick(&mut door), Status::Running);
+    // Tick 2: the door is open, the delay has passed at 2 s, the beep sounds.
+    assert_eq!(both.tick(&mut door), Status::Success);
 }

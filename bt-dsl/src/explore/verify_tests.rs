@@ -396,6 +396,37 @@ fn timeouts_that_never_expire_and_delays_that_pass_converge() {
     );
 }
 
+#[test]
+fn parallel_star_does_each_once_and_converges_where_parallel_does_not() {
+    let source = |parallel: &str| {
+        format!(
+            "leaves L {{ clock now condition open action open_door ensures open action beep ensures open }}
+             tree Both {{ {parallel}(2) {{ timeout(5s) open_door delay(1s) beep }} }}
+             assert Both {{ converges }}"
+        )
+    };
+    let program = super::tests::program(&source("parallel*"));
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    assert!(report.all_hold(), "{:?}", report.verdicts);
+    // Without memory a finished child starts again, and the two can take turns for ever.
+    let program = super::tests::program(&source("parallel"));
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    let counterexample = report.verdicts[0].counterexample.as_ref().expect("refuted");
+    assert!(counterexample.realisable);
+    let script = Script::parse(&counterexample.script_json()).unwrap();
+    let records = run_script(
+        &program,
+        "Both",
+        &script,
+        Ticks::Exactly(counterexample.ticks.len()),
+    )
+    .unwrap();
+    assert!(
+        records.iter().all(|r| r.status == Status::Running),
+        "{records:?}"
+    );
+}
+
 // ---- against the brute force ----
 
 /// Leaves that follow a list of choices and record every tick's results.
