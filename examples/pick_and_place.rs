@@ -5,6 +5,10 @@
 //! out of the hand while the robot places it: the tree goes back to picking. The task
 //! completes anyway; no state machine had to foresee either event.
 //!
+//! Each attempt to pick sends the gripper its close command once, in the start hook of
+//! `pick_object`, which the tree calls on the first tick of every attempt (and only
+//! then): the action needs no flag of its own to know which tick is its first.
+//!
 //! `cargo run --example pick_and_place` prints what the leaves did, one line a tick.
 //! With `-- --log`, the runtime's `StatusChangeLogger` prints the nodes whose status
 //! changed instead; with `-- --json`, `JsonLinesTrace` prints the lines of `btc run --json`.
@@ -21,8 +25,10 @@ bt_runtime::bt_file!("trees/pick_and_place.bt");
 struct World {
     /// Steps the robot still has to go to reach the object.
     distance: u32,
-    /// Ticks spent closing the gripper on the object.
+    /// Ticks spent closing the gripper on the object, in this attempt.
     grip: u32,
+    /// How many close commands the gripper was sent.
+    gripper_commands: u32,
     /// Ticks spent moving the object to the goal.
     carry: u32,
     holding: bool,
@@ -56,11 +62,17 @@ impl Manipulator for World {
         self.trace.ticked("approach_object", status)
     }
 
+    fn start_pick_object(&mut self) {
+        // A new attempt: the gripper is commanded to close, once, and closes from open.
+        self.grip = 0;
+        self.gripper_commands += 1;
+        self.trace.started("pick_object", "gripper: close");
+    }
+
     fn pick_object(&mut self) -> Status {
         self.grip += 1;
         let status = if self.grip >= 3 {
             self.holding = true;
-            self.grip = 0;
             Status::Success
         } else {
             Status::Running
@@ -69,7 +81,6 @@ impl Manipulator for World {
     }
 
     fn halt_pick_object(&mut self) {
-        self.grip = 0;
         self.trace.halted("pick_object");
     }
 
@@ -139,6 +150,10 @@ fn main() {
         };
         if status != Status::Running {
             eprintln!("\nthe task ended with {status:?} after {tick} ticks");
+            eprintln!(
+                "the gripper was sent {} close commands, one per attempt to pick",
+                world.gripper_commands
+            );
             return;
         }
     }

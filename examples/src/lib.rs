@@ -23,6 +23,12 @@ impl Trace {
         holds
     }
 
+    /// Records that the start hook of `leaf` was called and what it did, as
+    /// `start pick_object (gripper: close)`.
+    pub fn started(&mut self, leaf: &str, what: &str) {
+        self.events.push(format!("start {leaf} ({what})"));
+    }
+
     /// Records that the halt hook of `leaf` was called.
     pub fn halted(&mut self, leaf: &str) {
         self.events.push(format!("halt {leaf}"));
@@ -56,7 +62,7 @@ impl Trace {
     pub fn finish(&mut self, tick: u32, status: Status) {
         self.print_notes(tick);
         println!(
-            "tick {tick:>2}  {:<90} ⇒ {status:?}",
+            "tick {tick:>2}  {:<108} ⇒ {status:?}",
             self.events.join(", ")
         );
         self.events.clear();
