@@ -59,6 +59,7 @@ macro_rules! bt_file {
 }
 
 mod observe;
+pub mod testing;
 #[cfg(feature = "std")]
 pub mod trace;
 

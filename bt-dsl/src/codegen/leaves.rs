@@ -1,5 +1,6 @@
 //! The leaves trait: one method per condition, three per action (tick, and the start
-//! and halt hooks, which default to nothing), and the clock if one is declared.
+//! and halt hooks, which default to nothing), and the clock if one is declared; and,
+//! for tests, its implementation for scripted leaves (module `scripted`).
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -32,6 +33,7 @@ pub(crate) fn leaves_trait(
     let vis = visibility(vis, spans);
     let trait_name = ident(&name.name, spans.span(&name.span))?;
     let methods = leaves.iter().filter_map(|leaf| method(leaf, spans));
+    let clock_name = clock;
     let clock = clock.map(|clock| {
         let name = ident(&clock.name, spans.span(&clock.span));
         quote! {
@@ -52,12 +54,15 @@ pub(crate) fn leaves_trait(
         ),
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
+    let scripted = super::scripted::scripted_impl(&trait_name, leaves, clock_name, spans);
     Some(quote! {
         #[doc = #doc]
         #vis trait #trait_name {
             #(#methods)*
             #clock
         }
+
+        #scripted
     })
 }
 

@@ -9,6 +9,7 @@
 mod info;
 mod layout;
 mod leaves;
+mod scripted;
 mod skeleton;
 mod tokens;
 mod tree;
