@@ -192,3 +192,55 @@ fn imports_of_what_is_not_a_file_are_errors() {
     );
     assert_eq!(client.call("shutdown", Value::Null), Value::Null);
 }
+
+/// References and rename from the file that declares a name reach the open documents
+/// that import it, directly or not, and the files they read.
+#[test]
+fn references_and_rename_reach_the_open_documents_importing_the_file() {
+    let dir = Dir::new("importers");
+    dir.write("leaves.bt", LEAVES);
+    dir.write("nav.bt", NAV);
+    let (main, nav, leaves) = (dir.uri("main.bt"), dir.uri("nav.bt"), dir.uri("leaves.bt"));
+    let mut client = Client::initialized();
+    open(&mut client, &main, MAIN);
+    open(&mut client, &leaves, LEAVES);
+    client.diagnostics(&main);
+    client.diagnostics(&leaves);
+    // From the declaration of `at` in `leaves.bt`: its use in `nav.bt`, read by the
+    // open `main.bt` only, and in the effects of `go`.
+    let mut params = at_word(&leaves, LEAVES, "at(", 0);
+    params["context"] = json!({"includeDeclaration": false});
+    let references = client.call("textDocument/references", params);
+    let mut places: Vec<(String, Value)> = references
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["uri"].as_str().unwrap().to_owned(), r["range"].clone()))
+        .collect();
+    places.sort_by_key(|(uri, range)| (uri.clone(), range.to_string()));
+    assert_eq!(
+        places,
+        [
+            (leaves.clone(), range_of(LEAVES, "at", 1)),
+            (nav.clone(), range_of(NAV, "at", 0)),
+        ]
+    );
+    // Renaming `busy` in `leaves.bt` renames its use in `main.bt` too, once.
+    let mut params = at_word(&leaves, LEAVES, "busy", 0);
+    params["newName"] = json!("occupied");
+    let edit = client.call("textDocument/rename", params.clone());
+    let changes = edit["changes"].as_object().unwrap();
+    assert_eq!(
+        apply_edits(LEAVES, changes[&leaves].as_array().unwrap()),
+        LEAVES.replace("busy", "occupied")
+    );
+    assert_eq!(
+        apply_edits(MAIN, changes[&main].as_array().unwrap()),
+        MAIN.replace("busy", "occupied")
+    );
+    // A name only `main.bt` declares clashes there, so the rename is refused.
+    params["newName"] = json!("Main");
+    let refused = client.request("textDocument/rename", params);
+    assert_eq!(refused["error"]["code"], -32803, "{refused}");
+    assert_eq!(client.call("shutdown", Value::Null), Value::Null);
+}

@@ -353,19 +353,6 @@ impl<'a> Locator<'a> {
             ..lsp::Diagnostic::default()
         }
     }
-
-    /// Edits of the analysis' text, grouped by the document each is in.
-    fn workspace_edit(&self, edits: &[ide::Edit]) -> lsp::WorkspaceEdit {
-        let mut changes: HashMap<lsp::Uri, Vec<lsp::TextEdit>> = HashMap::new();
-        for edit in edits {
-            let location = self.location(&edit.span);
-            changes
-                .entry(location.uri)
-                .or_default()
-                .push(lsp::TextEdit::new(location.range, edit.text.clone()));
-        }
-        lsp::WorkspaceEdit::new(changes)
-    }
 }
 
 struct Server<W: Write> {
@@ -488,10 +475,18 @@ impl<W: Write> Server<W> {
             "textDocument/references" => {
                 let p: lsp::ReferenceParams = params(raw)?;
                 let (at, offset) = self.at(&p.text_document_position)?;
-                let spans = at
-                    .analysis
-                    .references(offset, p.context.include_declaration);
-                let locations: Vec<lsp::Location> = spans.iter().map(|s| at.location(s)).collect();
+                let mut locations = Vec::new();
+                let mut seen = HashSet::new();
+                for (view, offset) in self.views(at, offset) {
+                    let spans = view
+                        .analysis
+                        .references(offset, p.context.include_declaration);
+                    for location in spans.iter().map(|s| view.location(s)) {
+                        if seen.insert(key(&location.uri, &location.range)) {
+                            locations.push(location);
+                        }
+                    }
+                }
                 Ok(to_value(locations))
             }
             "textDocument/prepareRename" => {
@@ -504,11 +499,25 @@ impl<W: Write> Server<W> {
             "textDocument/rename" => {
                 let p: lsp::RenameParams = params(raw)?;
                 let (at, offset) = self.at(&p.text_document_position)?;
-                let edits = at
-                    .analysis
-                    .rename(offset, &p.new_name)
-                    .map_err(|error| (ErrorCode::RequestFailed, error.to_string()))?;
-                Ok(to_value(at.workspace_edit(&edits)))
+                let mut changes: HashMap<lsp::Uri, Vec<lsp::TextEdit>> = HashMap::new();
+                let mut seen = HashSet::new();
+                // Refused when the new name breaks any of the documents.
+                for (view, offset) in self.views(at, offset) {
+                    let edits = view
+                        .analysis
+                        .rename(offset, &p.new_name)
+                        .map_err(|error| (ErrorCode::RequestFailed, error.to_string()))?;
+                    for edit in &edits {
+                        let location = view.location(&edit.span);
+                        if seen.insert(key(&location.uri, &location.range)) {
+                            changes
+                                .entry(location.uri)
+                                .or_default()
+                                .push(lsp::TextEdit::new(location.range, edit.text.clone()));
+                        }
+                    }
+                }
+                Ok(to_value(lsp::WorkspaceEdit::new(changes)))
             }
             "textDocument/documentSymbol" => {
                 let p: lsp::DocumentSymbolParams = params(raw)?;
@@ -657,6 +666,44 @@ impl<W: Write> Server<W> {
         Ok(Locator::new(uri, doc, &self.documents))
     }
 
+    /// The analyses that see the symbol at `offset` of `at`: `at`'s own, then those of
+    /// the other open documents that read the file declaring it (a document importing
+    /// the one being edited), each with the offset of that declaration in it. So that
+    /// references and rename reach the documents that use a name, not only the ones it
+    /// uses.
+    fn views<'a>(&'a self, at: Locator<'a>, offset: usize) -> Vec<(Locator<'a>, usize)> {
+        let declaration = at
+            .analysis
+            .rename_target(offset)
+            .and_then(|_| at.analysis.definition(offset));
+        let mut views = Vec::new();
+        if let Some(declaration) = declaration {
+            let sources = at.analysis.sources();
+            let file = &sources.files[sources.file_at(declaration.start)];
+            let path = normalize(&file.path);
+            let local = declaration.start - file.range.start;
+            // A document that is not a file has no path another could import.
+            if path.is_absolute() {
+                let mut others: Vec<_> = self
+                    .documents
+                    .iter()
+                    .filter(|(u, _)| *u != at.uri)
+                    .collect();
+                others.sort_by(|a, b| a.0.cmp(b.0));
+                for (uri, doc) in others {
+                    let view = Locator::new(uri, doc, &self.documents);
+                    let files = &view.analysis.sources().files;
+                    if let Some(file) = files.iter().find(|f| normalize(&f.path) == path) {
+                        let offset = file.range.start + local;
+                        views.push((view, offset));
+                    }
+                }
+            }
+        }
+        views.insert(0, (at, offset));
+        views
+    }
+
     fn at<'a>(
         &'a self,
         position: &'a lsp::TextDocumentPositionParams,
@@ -738,6 +785,15 @@ fn params<T: serde::de::DeserializeOwned>(raw: Value) -> Result<T, Failure> {
 
 fn to_value(value: impl serde::Serialize) -> Value {
     serde_json::to_value(value).expect("LSP types serialize")
+}
+
+/// A location as a key, to answer each place once.
+fn key(uri: &lsp::Uri, range: &lsp::Range) -> (String, [u32; 4]) {
+    let (start, end) = (range.start, range.end);
+    (
+        uri.as_str().to_owned(),
+        [start.line, start.character, end.line, end.character],
+    )
 }
 
 /// The refusal to format a source with syntax errors.
