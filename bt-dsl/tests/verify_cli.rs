@@ -221,3 +221,31 @@ fn a_counterexample_through_timing_nodes_gives_the_clock_that_btc_run_replays() 
         "{text}"
     );
 }
+
+#[test]
+fn a_counterexample_that_no_clock_gives_says_so() {
+    // `a` runs once the delay has passed (2 s) inside a timeout (1 s) that has not expired.
+    let file = temp(
+        "unrealisable.bt",
+        "leaves L { clock now condition c action a }\n\
+         tree T { sequence { c timeout(1s) delay(2s) a } }\n\
+         assert T { a requires !c }\n",
+    );
+    let out = btc().arg("verify").arg(&file).assert().code(1);
+    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(text.contains("REFUTED  a requires !c"), "{text}");
+    assert!(
+        text.contains("note: no clock gives these deadlines in this order"),
+        "{text}"
+    );
+    let out = btc()
+        .args(["verify", "--format", "json"])
+        .arg(&file)
+        .assert()
+        .code(1);
+    let report: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(
+        report["properties"][0]["counterexample"]["realisable"],
+        false
+    );
+}
