@@ -1,6 +1,7 @@
 // The checker's warnings are rustc warnings at their tokens, with code and message;
 // `deny(deprecated)` makes them errors here, since a compile-fail test needs one.
-// `#[allow(deprecated)]` on the module around a call silences its warnings.
+// `#[allow(deprecated)]` on the module around a call silences its warnings. A name
+// against the style is W0202 alone: rustc's own style lints stay quiet about it.
 #![deny(deprecated)]
 
 bt_runtime::bt! {
@@ -17,6 +18,13 @@ mod quiet {
     bt_runtime::bt! {
         leaves Door { condition door_open  action open_door  action unused }
         pub tree Enter { fallback { door_open open_door } }
+    }
+}
+
+mod styles {
+    bt_runtime::bt! {
+        leaves door_leaves { action push }
+        pub tree enter_room { push }
     }
 }
 

@@ -6,7 +6,9 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::SpanMap;
-use super::tokens::{ident, primitive, runtime, user_text, visibility};
+use super::tokens::{
+    allow_style_of_method, allow_style_of_type, ident, primitive, runtime, user_text, visibility,
+};
 use crate::ast::{self, LeafKind};
 
 /// What the trait needs to know about one declared leaf; built from the checked program
@@ -55,8 +57,10 @@ pub(crate) fn leaves_trait(
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
     let scripted = super::scripted::scripted_impl(&trait_name, leaves, clock_name, spans);
+    let style = allow_style_of_type(&name.name);
     Some(quote! {
         #[doc = #doc]
+        #style
         #vis trait #trait_name {
             #(#methods)*
             #clock
@@ -76,11 +80,13 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
         let ty = user_text(&ty.text, &ty.span, spans)?;
         params.push(quote! { #param: #ty });
     }
+    let style = allow_style_of_method(&leaf.name.name);
     Some(match leaf.kind {
         LeafKind::Condition => {
             let doc = format!(" The condition `{}`: whether it holds now.", leaf.name.name);
             quote! {
                 #[doc = #doc]
+                #style
                 fn #name(&mut self, #(#params),*) -> #bool;
             }
         }
@@ -107,12 +113,15 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
             let allow = (!params.is_empty()).then(|| quote! { #[allow(unused_variables)] });
             quote! {
                 #[doc = #doc]
+                #style
                 fn #name(&mut self, #(#params),*) -> #rt::Status;
                 #[doc = #start_doc]
                 #allow
+                #style
                 fn #start(&mut self, #(#params),*) {}
                 #[doc = #halt_doc]
                 #allow
+                #style
                 fn #halt(&mut self, #(#params),*) {}
             }
         }

@@ -113,3 +113,22 @@ pub(crate) fn visibility(vis: Option<&ast::Visibility>, spans: &dyn SpanMap) -> 
     vis.and_then(|vis| user_text(&vis.text, &vis.span, spans))
         .unwrap_or_default()
 }
+
+/// `#[allow(non_snake_case)]` for a method named `name` that is not snake_case, nothing
+/// otherwise: the checker's W0202 reports the name once already, and rustc would warn
+/// again for the method and each of its hooks.
+pub(crate) fn allow_style_of_method(name: &str) -> TokenStream {
+    match crate::names::is_snake_case(name) {
+        true => TokenStream::new(),
+        false => quote! { #[allow(non_snake_case)] },
+    }
+}
+
+/// `#[allow(non_camel_case_types)]` for a trait or struct named `name` that is not
+/// UpperCamelCase, nothing otherwise, for the reason of [`allow_style_of_method`].
+pub(crate) fn allow_style_of_type(name: &str) -> TokenStream {
+    match crate::names::is_upper_camel_case(name) {
+        true => TokenStream::new(),
+        false => quote! { #[allow(non_camel_case_types)] },
+    }
+}

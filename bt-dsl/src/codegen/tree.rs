@@ -146,9 +146,11 @@ pub(crate) fn tree(
     let doc = struct_doc(tree, source, spans);
     let allow = super::allowed_lints();
     let arg_consts = &generator.arg_consts.items;
+    let style = super::tokens::allow_style_of_type(&tree.name.name);
     quote! {
         #[doc = #doc]
         #[derive(::core::fmt::Debug, ::core::clone::Clone)]
+        #style
         #vis struct #name {
             #(#fields,)*
         }
