@@ -31,7 +31,22 @@ impl Rendered {
     }
 
     fn stream(&mut self, input: TokenStream) {
-        for token in input {
+        let mut tokens = input.into_iter().peekable();
+        while let Some(token) = tokens.next() {
+            // `///` and `/** */` reach a macro as `#[doc = "..."]`: written back as `///`
+            // lines, they are the doc comments they were in the language's own syntax.
+            if let TokenTree::Punct(hash) = &token
+                && hash.as_char() == '#'
+                && let Some(TokenTree::Group(group)) = tokens.peek()
+                && let Some(text) = doc_text(group)
+            {
+                let span = hash.span();
+                tokens.next();
+                for line in text.split('\n') {
+                    self.push(&format!("///{line}\n"), span, false);
+                }
+                continue;
+            }
             match token {
                 TokenTree::Group(group) => {
                     let (open, close) = match group.delimiter() {
@@ -86,6 +101,27 @@ impl Rendered {
     }
 }
 
+/// The text of the attribute `[doc = "text"]` (the group after `#`), or `None` for any
+/// other group.
+fn doc_text(group: &proc_macro2::Group) -> Option<String> {
+    if group.delimiter() != Delimiter::Bracket {
+        return None;
+    }
+    let tokens: Vec<TokenTree> = group.stream().into_iter().collect();
+    match tokens.as_slice() {
+        [
+            TokenTree::Ident(doc),
+            TokenTree::Punct(eq),
+            TokenTree::Literal(text),
+        ] if doc == "doc" && eq.as_char() == '=' => {
+            syn::parse_str::<syn::LitStr>(&text.to_string())
+                .ok()
+                .map(|text| text.value())
+        }
+        _ => None,
+    }
+}
+
 impl bt_dsl::codegen::SpanMap for Rendered {
     fn span(&self, range: &bt_dsl::ast::Span) -> Span {
         self.ends(range).0
@@ -101,6 +137,39 @@ impl bt_dsl::codegen::SpanMap for Rendered {
 #[cfg(test)]
 mod tests {
     use super::Rendered;
+
+    #[test]
+    fn doc_attributes_are_rendered_as_doc_comments() {
+        // What rustc hands the macro for `/// ...` and `/** ... */`.
+        let input: proc_macro2::TokenStream = "#[doc = \" The door.\"] leaves Door { \
+             #[doc = \" Whether it is open.\"] condition open \
+             #[doc = \"\\n Pushes,\\n hard.\\n\"] action push } tree Enter { open }"
+            .parse()
+            .unwrap();
+        let rendered = Rendered::new(input);
+        assert!(
+            rendered
+                .text
+                .starts_with("/// The door.\n leaves Door { /// Whether"),
+            "{}",
+            rendered.text
+        );
+        assert!(
+            rendered
+                .text
+                .contains("///\n /// Pushes,\n /// hard.\n ///\n action push"),
+            "{}",
+            rendered.text
+        );
+        // The same text compiles, and the generated items carry the docs.
+        let compilation = bt_dsl::compile(&rendered.text);
+        let program = compilation.program.expect("the rendered source compiles");
+        let spans = bt_dsl::codegen::CallSite;
+        let code = bt_dsl::codegen::generate(&program, &rendered.text, &spans).to_string();
+        for doc in [" The door.", " Whether it is open.", " Pushes,"] {
+            assert!(code.contains(&format!("doc = \"{doc}\"")), "{doc}: {code}");
+        }
+    }
 
     #[test]
     fn tokens_are_rendered_with_their_ranges() {

@@ -5,6 +5,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::SpanMap;
+use super::docs::Docs;
 use super::tokens::{ident, primitive, runtime, user_text, visibility};
 use crate::ast::{self, LeafKind};
 
@@ -20,21 +21,29 @@ pub(crate) struct LeafSig<'a> {
 
 /// The trait `name` with the methods of `leaves`. Leaves whose names or parameter types
 /// are not Rust tokens are left out, and so is the trait when its own name is not: that
-/// was reported, and leaving them out keeps one mistake to one error.
+/// was reported, and leaving them out keeps one mistake to one error. The doc comments
+/// of the source (`docs`) go on the trait and its methods.
 pub(crate) fn leaves_trait(
     vis: Option<&ast::Visibility>,
     name: &ast::Ident,
     leaves: &[LeafSig<'_>],
     clock: Option<&ast::Ident>,
     trees: &[&str],
+    docs: Option<&Docs<'_>>,
     spans: &dyn SpanMap,
 ) -> Option<TokenStream> {
+    let written = |name: &ast::Ident| docs.map(|docs| docs.before(name.span.start));
     let vis = visibility(vis, spans);
     let trait_name = ident(&name.name, spans.span(&name.span))?;
-    let methods = leaves.iter().filter_map(|leaf| method(leaf, spans));
+    let trait_doc = written(name);
+    let methods = leaves
+        .iter()
+        .filter_map(|leaf| method(leaf, written(leaf.name), spans));
     let clock = clock.map(|clock| {
+        let doc = written(clock);
         let name = ident(&clock.name, spans.span(&clock.span));
         quote! {
+            #doc
             /// The clock that `timeout` and `delay` read: monotonic, from any fixed origin.
             /// A tree reads it at most once per tick, when it reaches its first timing node.
             fn #name(&mut self) -> ::core::time::Duration;
@@ -53,6 +62,7 @@ pub(crate) fn leaves_trait(
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
     Some(quote! {
+        #trait_doc
         #[doc = #doc]
         #vis trait #trait_name {
             #(#methods)*
@@ -61,7 +71,12 @@ pub(crate) fn leaves_trait(
     })
 }
 
-fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
+/// The methods of `leaf`, its tick method with the doc comments `written` in the source.
+fn method(
+    leaf: &LeafSig<'_>,
+    written: Option<TokenStream>,
+    spans: &dyn SpanMap,
+) -> Option<TokenStream> {
     let rt = runtime();
     let bool = primitive("bool");
     let name = ident(&leaf.name.name, spans.span(&leaf.name.span))?;
@@ -75,6 +90,7 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
         LeafKind::Condition => {
             let doc = format!(" The condition `{}`: whether it holds now.", leaf.name.name);
             quote! {
+                #written
                 #[doc = #doc]
                 fn #name(&mut self, #(#params),*) -> #bool;
             }
@@ -101,6 +117,7 @@ fn method(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
             // The default body ignores its parameters, and naming them keeps the docs readable.
             let allow = (!params.is_empty()).then(|| quote! { #[allow(unused_variables)] });
             quote! {
+                #written
                 #[doc = #doc]
                 fn #name(&mut self, #(#params),*) -> #rt::Status;
                 #[doc = #start_doc]

@@ -6,6 +6,7 @@
 //! errors, [`skeleton`] gives the same items with no behaviour, so code around a `bt!`
 //! call keeps type-checking.
 
+mod docs;
 mod info;
 mod layout;
 mod leaves;
@@ -49,6 +50,7 @@ impl SpanMap for CallSite {
 
 /// Generates the trait for the leaves and one struct per tree.
 pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenStream {
+    let docs = docs::Docs::new(source);
     let trees: Vec<&str> = program
         .source_trees()
         .map(|(_, tree)| tree.name.name.as_str())
@@ -70,13 +72,14 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
             &sigs,
             block.clock.as_ref(),
             &trees,
+            Some(&docs),
             spans,
         )
     });
     // A tree with parameters has no struct of its own: its instances do.
     let trees = (0..program.trees.len())
         .filter(|&index| !program.trees[index].is_template())
-        .map(|index| tree::tree(program, index, source, spans));
+        .map(|index| tree::tree(program, index, source, &docs, spans));
     quote! {
         #leaves
         #(#trees)*

@@ -72,7 +72,15 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
             .collect();
         let names: Vec<&str> = trees.iter().map(|tree| tree.name.name.as_str()).collect();
         let clock = block.clocks.first().map(|clock| &clock.name);
-        leaves_trait(block.vis.as_ref(), &block.name, &sigs, clock, &names, spans)
+        leaves_trait(
+            block.vis.as_ref(),
+            &block.name,
+            &sigs,
+            clock,
+            &names,
+            None,
+            spans,
+        )
     });
     let bound = match block.and_then(|block| ident(&block.name.name, spans.span(&block.name.span)))
     {

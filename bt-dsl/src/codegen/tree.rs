@@ -24,6 +24,7 @@ pub(crate) fn tree(
     program: &Program,
     index: usize,
     source: &str,
+    docs: &super::docs::Docs<'_>,
     spans: &dyn SpanMap,
 ) -> TokenStream {
     let rt = runtime();
@@ -144,9 +145,11 @@ pub(crate) fn tree(
     let vis = visibility(tree.vis.as_ref(), spans);
     let info = tree_info(program, &tree.name.name, &layout, source, spans);
     let doc = struct_doc(tree, source, spans);
+    let written = docs.before(tree.name.span.start);
     let allow = super::allowed_lints();
     let arg_consts = &generator.arg_consts.items;
     quote! {
+        #written
         #[doc = #doc]
         #[derive(::core::fmt::Debug, ::core::clone::Clone)]
         #vis struct #name {

@@ -24,7 +24,7 @@
 //! - A type, visibility or argument with a comment inside it is written as it was.
 //! - The output ends with one newline (an empty source stays empty).
 
-pub mod comments;
+pub use crate::parse::comments;
 mod printer;
 
 use crate::diagnostic::Diagnostic;

@@ -2,6 +2,7 @@
 //! item by item.
 
 mod build;
+pub mod comments;
 mod errors;
 pub(crate) mod scan;
 pub mod split;

@@ -1,5 +1,6 @@
-//! Finding the comments of a source. The AST has none, so the formatter recovers them
-//! from the text: everything between tokens that is not whitespace is a comment.
+//! Finding the comments of a source. The AST has none, so the formatter and the doc
+//! comments of the generated code recover them from the text: everything between
+//! tokens that is not whitespace is a comment.
 
 use crate::ast::Span;
 use crate::parse::scan;
