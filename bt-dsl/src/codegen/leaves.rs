@@ -1,5 +1,6 @@
 //! The leaves trait: one method per condition, three per action (tick, and the start
-//! and halt hooks, which default to nothing), and the clock if one is declared.
+//! and halt hooks, which default to nothing), and the clock if one is declared; and,
+//! for tests, its implementation for scripted leaves (module `scripted`).
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -39,6 +40,7 @@ pub(crate) fn leaves_trait(
     let methods = leaves
         .iter()
         .filter_map(|leaf| method(leaf, written(leaf.name), spans));
+    let clock_name = clock;
     let clock = clock.map(|clock| {
         let doc = written(clock);
         let name = ident(&clock.name, spans.span(&clock.span));
@@ -61,6 +63,7 @@ pub(crate) fn leaves_trait(
         ),
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
+    let scripted = super::scripted::scripted_impl(&trait_name, leaves, clock_name, spans);
     Some(quote! {
         #trait_doc
         #[doc = #doc]
@@ -68,6 +71,8 @@ pub(crate) fn leaves_trait(
             #(#methods)*
             #clock
         }
+
+        #scripted
     })
 }
 

@@ -10,6 +10,7 @@ mod docs;
 mod info;
 mod layout;
 mod leaves;
+mod scripted;
 mod skeleton;
 mod tokens;
 mod tree;
