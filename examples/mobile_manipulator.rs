@@ -1,9 +1,18 @@
 //! A mobile manipulator that fetches an object while it watches its battery, in
-//! `trees/mobile_manipulator.bt` (compiled with `bt_file!`). It searches two shelves
-//! (memory fallback), retries a slipping grasp, waits while its path is blocked, and,
-//! when the battery runs low on the way home, the parallel's monitor fails: the task is
-//! halted and the robot goes to its dock and charges; then the mission starts again,
-//! and the robot, still holding the object, brings it home.
+//! `trees/mobile_manipulator.bt`, which imports `trees/parts/navigation.bt` (compiled
+//! with `bt_file!`). One tick is one second of the robot's clock.
+//!
+//! Every drive is a use of `GoTo(place)`: its `navigate_to` keeps the drive's
+//! navigation goal as per-use state, sent by the start hook and cancelled by the halt
+//! hook. The aisle to shelf B is crowded the first time: that drive runs out of its 8 s
+//! (`timeout`), its goal is cancelled, the robot waits 2 s (`delay`) and sends a new
+//! goal. On the way home a person steps into the path: the drive is halted, and resumes
+//! with a new goal after the wait. The robot searches two shelves (memory fallback),
+//! retries a slipping grasp, and, when the battery runs low, the parallel's monitor
+//! fails: the task is halted and the robot goes to its dock and charges; then the
+//! mission starts again, and the robot, still holding the object, brings it home.
+
+use std::time::Duration;
 
 use bt_examples::Trace;
 use bt_runtime::Status;
@@ -17,17 +26,32 @@ pub enum Place {
     Dock,
 }
 
+/// The navigation goal of one use of `navigate_to`: what a navigation stack would be
+/// sent, and how far the robot still has to drive.
+#[derive(Debug, Clone, Default)]
+pub struct Goal {
+    /// The goal's number, as the navigation stack acknowledged it; 0 before the start.
+    id: u32,
+    /// Seconds of driving left.
+    remaining: u32,
+}
+
 bt_runtime::bt_file!("trees/mobile_manipulator.bt");
 
 struct World {
-    at: Place,
-    /// Where the robot is driving to, and the ticks still to go.
-    driving: Option<(Place, u32)>,
+    /// The robot's clock: one second a tick.
+    time: Duration,
+    /// Where the robot is; `None` between places.
+    at: Option<Place>,
     battery: u32,
     holding: bool,
     delivered: bool,
     pick_attempts: u32,
-    /// Ticks into the scan, the pick, the wait, the docking or the charge in progress.
+    /// Goals sent so far.
+    goals: u32,
+    /// Whether the aisle to shelf B is still crowded (the first drive there).
+    crowded: bool,
+    /// Ticks into the scan, the pick, the docking or the charge in progress.
     busy: u32,
     path_blocked: bool,
     trace: Trace,
@@ -43,6 +67,18 @@ impl World {
         }
         done
     }
+
+    /// How long a drive to `place` takes, in seconds.
+    fn drive_time(&mut self, place: Place) -> u32 {
+        match place {
+            Place::ShelfB if self.crowded => {
+                self.crowded = false;
+                12
+            }
+            Place::ShelfB | Place::Home => 4,
+            Place::ShelfA | Place::Dock => 3,
+        }
+    }
 }
 
 impl Robot for World {
@@ -52,7 +88,7 @@ impl Robot for World {
     }
 
     fn at(&mut self, place: Place) -> bool {
-        let holds = self.at == place;
+        let holds = self.at == Some(place);
         self.trace.checked(&format!("at({place:?})"), holds)
     }
 
@@ -66,30 +102,35 @@ impl Robot for World {
         self.trace.checked("holding_object", holds)
     }
 
-    fn navigate_to(&mut self, place: Place, speed: f32) -> Status {
-        let name = format!("navigate_to({place:?})");
-        if self.at == place {
-            return self.trace.ticked(&name, Status::Success);
-        }
-        let remaining = match self.driving {
-            Some((target, remaining)) if target == place => remaining,
-            _ => (2.4 / speed).ceil() as u32,
-        };
-        self.battery = self.battery.saturating_sub(3);
-        let status = if remaining <= 1 {
-            self.at = place;
-            self.driving = None;
-            Status::Success
-        } else {
-            self.driving = Some((place, remaining - 1));
-            Status::Running
-        };
-        self.trace.ticked(&name, status)
+    fn start_navigate_to(&mut self, goal: &mut Goal, place: Place) {
+        self.goals += 1;
+        goal.id = self.goals;
+        goal.remaining = self.drive_time(place);
+        self.at = None;
+        self.trace.started(
+            &format!("navigate_to({place:?})"),
+            &format!("goal #{} sent", goal.id),
+        );
     }
 
-    fn halt_navigate_to(&mut self, place: Place, _speed: f32) {
-        self.driving = None;
-        self.trace.halted(&format!("navigate_to({place:?})"));
+    fn navigate_to(&mut self, goal: &mut Goal, place: Place) -> Status {
+        self.battery = self.battery.saturating_sub(1);
+        goal.remaining = goal.remaining.saturating_sub(1);
+        let status = if goal.remaining == 0 {
+            self.at = Some(place);
+            Status::Success
+        } else {
+            Status::Running
+        };
+        self.trace
+            .ticked(&format!("navigate_to({place:?})"), status)
+    }
+
+    fn halt_navigate_to(&mut self, goal: &mut Goal, place: Place) {
+        self.trace.halted(&format!(
+            "navigate_to({place:?}) (goal #{} cancelled)",
+            goal.id
+        ));
     }
 
     fn scan_shelf(&mut self, shelf: u32) -> Status {
@@ -134,20 +175,6 @@ impl Robot for World {
         self.trace.ticked("drop_object", Status::Success)
     }
 
-    fn wait_ticks(&mut self, count: u16) -> Status {
-        let status = if self.step(u32::from(count)) {
-            Status::Success
-        } else {
-            Status::Running
-        };
-        self.trace.ticked(&format!("wait_ticks({count})"), status)
-    }
-
-    fn halt_wait_ticks(&mut self, count: u16) {
-        self.busy = 0;
-        self.trace.halted(&format!("wait_ticks({count})"));
-    }
-
     fn say(&mut self, text: &'static str) -> Status {
         self.trace.note(format!("robot says: {text}"));
         self.trace.ticked("say", Status::Success)
@@ -171,39 +198,51 @@ impl Robot for World {
         };
         self.trace.ticked("charge", status)
     }
+
+    fn now(&mut self) -> Duration {
+        self.time
+    }
 }
 
 fn main() {
     let mut world = World {
-        at: Place::Home,
-        driving: None,
-        battery: 45,
+        time: Duration::ZERO,
+        at: Some(Place::Home),
+        battery: 38,
         holding: false,
         delivered: false,
         pick_attempts: 0,
+        goals: 0,
+        crowded: true,
         busy: 0,
         path_blocked: false,
         trace: Trace::default(),
     };
     let mut mission = Mission::new();
-    for tick in 1..=80 {
-        world.path_blocked = (13..=14).contains(&tick);
-        if tick == 13 {
+    for tick in 1..=120 {
+        world.time = Duration::from_secs(tick - 1);
+        world.path_blocked = (BLOCKED..BLOCKED + 2).contains(&tick);
+        if tick == BLOCKED {
             world.trace.note("a person steps into the robot's path");
         }
         let status = mission.tick(&mut world);
-        world.trace.finish(tick, status);
+        world.trace.finish(tick as u32, status);
+        let at = world
+            .at
+            .map_or("on the way".to_owned(), |p| format!("at {p:?}"));
         println!(
-            "         battery {}%, at {:?}, holding: {}",
-            world.battery, world.at, world.holding
+            "         {:>3} s, battery {}%, {at}, holding: {}",
+            world.time.as_secs(),
+            world.battery,
+            world.holding
         );
         if status == Status::Running {
             continue;
         }
         if world.delivered {
             println!(
-                "\nthe object is home after {tick} ticks; battery {}%",
-                world.battery
+                "\nthe object is home after {tick} ticks; battery {}%; {} navigation goals sent",
+                world.battery, world.goals
             );
             return;
         }
@@ -211,3 +250,6 @@ fn main() {
         world.trace.note("recharged: the mission starts again");
     }
 }
+
+/// The tick at which a person steps into the path, for two ticks.
+const BLOCKED: u64 = 25;

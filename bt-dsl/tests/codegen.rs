@@ -48,6 +48,14 @@ fn examples() {
     {
         let name = format!("example_{}", path.file_stem().unwrap().to_str().unwrap());
         let source = std::fs::read_to_string(path).unwrap();
-        insta::assert_snapshot!(name, emit(&source));
+        // With the files it imports, each node's line and column in its own file.
+        let (compilation, sources) =
+            bt_dsl::sources::compile_file(&name, path, &source, &mut bt_dsl::sources::FileSystem);
+        let program = compilation
+            .program
+            .unwrap_or_else(|| panic!("{:#?}", compilation.diagnostics));
+        let code = bt_dsl::codegen::emit_with(&program, &sources.text, &sources);
+        syn::parse_file(&code).unwrap_or_else(|e| panic!("{e}\n{code}"));
+        insta::assert_snapshot!(name, code);
     }
 }

@@ -15,6 +15,33 @@ fn program(source: &str) -> Program {
     compilation.program.expect("no errors")
 }
 
+/// The programs of the example trees, each with the files it imports.
+fn example_programs() -> Vec<Program> {
+    let examples = format!("{}/../examples/trees", env!("CARGO_MANIFEST_DIR"));
+    let mut programs = Vec::new();
+    for entry in std::fs::read_dir(&examples).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|ext| ext == "bt") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let name = path.display().to_string();
+            let (compilation, _) = bt_dsl::sources::compile_file(
+                &name,
+                &path,
+                &text,
+                &mut bt_dsl::sources::FileSystem,
+            );
+            assert!(
+                !compilation.has_errors(),
+                "{name}: {:#?}",
+                compilation.diagnostics
+            );
+            programs.push(compilation.program.expect("no errors"));
+        }
+    }
+    assert!(programs.len() >= 3, "the examples are found");
+    programs
+}
+
 /// The program without spans or visibilities: what must survive a round trip.
 fn shape(program: &Program) -> String {
     fn node(program: &Program, n: &Node, out: &mut String) {
@@ -114,17 +141,12 @@ fn main_tree_is_the_requested_one_or_the_one_no_other_tree_uses() {
 
 #[test]
 fn round_trips_give_back_the_same_program() {
-    let examples = format!("{}/../examples/trees", env!("CARGO_MANIFEST_DIR"));
-    let mut sources = vec![fixture("pick_and_place.bt"), fixture("every_construct.bt")];
-    for entry in std::fs::read_dir(&examples).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|ext| ext == "bt") {
-            sources.push(std::fs::read_to_string(path).unwrap());
-        }
-    }
-    assert!(sources.len() > 2, "the examples are found");
-    for source in sources {
-        let original = program(&source);
+    let mut programs = vec![
+        program(&fixture("pick_and_place.bt")),
+        program(&fixture("every_construct.bt")),
+    ];
+    programs.extend(example_programs());
+    for original in programs {
         let leaves = original
             .leaves
             .as_ref()
@@ -337,21 +359,17 @@ fn used_leaves(program: &Program, node: &Node, out: &mut std::collections::BTree
 #[test]
 fn round_trips_tick_the_same() {
     use bt_dsl::interpret::{Script, Ticks, run_script};
-    let examples = format!("{}/../examples/trees", env!("CARGO_MANIFEST_DIR"));
-    let mut sources = vec![
+    let mut programs: Vec<Program> = [
         fixture("timing_and_parameters.bt"),
         fixture("pick_and_place.bt"),
         fixture("every_construct.bt"),
-    ];
-    for entry in std::fs::read_dir(&examples).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|ext| ext == "bt") {
-            sources.push(std::fs::read_to_string(path).unwrap());
-        }
-    }
+    ]
+    .iter()
+    .map(|source| program(source))
+    .collect();
+    programs.extend(example_programs());
     let mut compared = 0;
-    for source in sources {
-        let original = program(&source);
+    for original in programs {
         if original.trees.iter().any(|t| has_plain_parallel(&t.root)) {
             continue;
         }

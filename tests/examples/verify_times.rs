@@ -31,6 +31,23 @@ fn row(name: &str, source: &str, tree: &str) {
     let program = bt_dsl::compile(source)
         .program
         .expect("the source compiles");
+    row_of(name, &program, tree);
+}
+
+/// A row for the file at `path` (from the workspace root), with the files it imports.
+fn row_of_file(name: &str, path: &str, tree: &str) {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join(path);
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let (compilation, _) = bt_dsl::sources::compile_file(
+        &path.display().to_string(),
+        &path,
+        &text,
+        &mut bt_dsl::sources::FileSystem,
+    );
+    row_of(name, &compilation.program.expect("the file compiles"), tree);
+}
+
+fn row_of(name: &str, program: &bt_dsl::ir::Program, tree: &str) {
     let index = program
         .trees
         .iter()
@@ -42,7 +59,7 @@ fn row(name: &str, source: &str, tree: &str) {
         .filter(|a| a.tree == index)
         .map(|a| a.properties.len())
         .sum();
-    let (time, states) = best_of_five(&program, index);
+    let (time, states) = best_of_five(program, index);
     println!(
         "| {name} | {states} | {properties} | {:.2} ms |",
         time.as_secs_f64() * 1e3
@@ -75,9 +92,9 @@ fn main() {
         &read("tests/benches/trees/pairs50.bt"),
         "Pairs50",
     );
-    row(
+    row_of_file(
         "Mission (`examples/trees/mobile_manipulator.bt`)",
-        &read("examples/trees/mobile_manipulator.bt"),
+        "examples/trees/mobile_manipulator.bt",
         "Mission",
     );
     row(

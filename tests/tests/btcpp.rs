@@ -1,6 +1,7 @@
 //! Exported trees run in the real BehaviorTree.CPP 4 and tick as the interpreter does.
 //!
-//! Every tree of every example and random trees of the differential test's generator
+//! Every tree of every example (but those that read the clock, whose timing nodes run on
+//! the wall clock there) and random trees of the differential test's generator
 //! (`bt_tests::random_trees`, without timing nodes and states: see `FOR_BTCPP`) is exported with `bt_dsl::xml::export`, loaded into
 //! BehaviorTree.CPP through its Python bindings (PyPI `behaviortreepy`, in a virtual
 //! environment under `target/`, made on first use) by `tests/btcpp/harness.py`, and
@@ -200,10 +201,28 @@ fn example_cases() -> Vec<Case> {
     let mut cases = Vec::new();
     for path in paths {
         let source = std::fs::read_to_string(&path).expect("a readable example");
-        let program = bt_dsl::compile(&source)
+        let (compilation, sources) = bt_dsl::sources::compile_file(
+            &path.display().to_string(),
+            &path,
+            &source,
+            &mut bt_dsl::sources::FileSystem,
+        );
+        let program = compilation
             .program
             .unwrap_or_else(|| panic!("{} does not compile", path.display()));
         for (index, tree) in program.trees.iter().enumerate() {
+            // BehaviorTree.CPP's Timeout and Delay run on its wall clock, which a script
+            // cannot set: trees that read the clock are left out (the interpreter and
+            // the generated code agree on them in the differential test).
+            if program.reads_clock(index) {
+                continue;
+            }
+            assert_eq!(
+                sources.files.len(),
+                1,
+                "{}: the interpreter's side compiles the file's text alone",
+                path.display()
+            );
             let uses = reachable_uses(&program, index);
             let scripts = (0..EXAMPLE_SCRIPTS)
                 .map(|i| random_script(&uses, &mut rng, i % 2 == 1))
