@@ -8,7 +8,8 @@
 //! Sizes can be given after the flags: `gen_scale --build 100 1000`. With `--flat`, the
 //! tree is one root `sequence` of `fallback { c(i) a(i) }` pairs (`scale::flat_source`)
 //! instead of nested groups; run it under `/usr/bin/time -v` for the peak memory of the
-//! builds.
+//! builds. With `--write`, the crates are written and not built (`tests/flat_vs_nested.sh`
+//! builds them side by side).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -18,11 +19,13 @@ use bt_tests::scale;
 
 fn main() {
     let mut build = false;
+    let mut write = false;
     let mut flat = false;
     let mut sizes = Vec::new();
     for arg in std::env::args().skip(1) {
         match arg.as_str() {
             "--build" => build = true,
+            "--write" => write = true,
             "--flat" => flat = true,
             n => sizes.push(n.parse::<usize>().expect("sizes are numbers of leaves")),
         }
@@ -50,6 +53,10 @@ fn main() {
         };
         let leaves = scale::leaf_uses(&source);
         let (expand, lines) = expansion(&source);
+        if write {
+            println!("{}", write_crate(&root, n, &source, &runtime).display());
+            continue;
+        }
         let (debug, release) = if build {
             let dir = write_crate(&root, n, &source, &runtime);
             (
