@@ -42,8 +42,11 @@ pub struct Completion {
 enum Context {
     /// Where an item begins.
     Item,
-    /// Where a declaration begins inside a leaves block.
-    Declaration,
+    /// Where a declaration begins inside a leaves block, or one of these clauses of
+    /// the action before (`state`, `ensures`) may stand.
+    Declaration(Vec<&'static str>),
+    /// Where a property begins inside an `assert` item.
+    Property,
     /// Where a node begins inside the tree of this name.
     Node(Option<String>),
     /// Inside an argument list in the tree of this name.
@@ -58,13 +61,14 @@ pub(crate) fn completions(index: &Index, offset: usize) -> Vec<Completion> {
     let context = context(index.root(), offset);
     let place = match &context {
         Context::Item => Place::Item,
-        Context::Declaration => Place::Declaration,
+        Context::Declaration(_) => Place::Declaration,
+        Context::Property => Place::Property,
         Context::Node(_) => Place::Node,
         Context::Argument(tree) => return arguments(index, tree.as_deref()),
         Context::Nothing => return Vec::new(),
     };
     let mut out: Vec<Completion> = Vec::new();
-    if let Context::Node(current) = &context {
+    if matches!(context, Context::Node(_) | Context::Property) {
         for decl in index.leaf_decls() {
             out.push(Completion {
                 label: decl.name.name.clone(),
@@ -73,6 +77,8 @@ pub(crate) fn completions(index: &Index, offset: usize) -> Vec<Completion> {
                 snippet: with_stops(&decl.name.name, &decl.params),
             });
         }
+    }
+    if let Context::Node(current) = &context {
         // A tree cannot use itself (E0115), so it is not offered inside itself.
         for tree in index.trees() {
             if current.as_deref() != Some(tree.name.name.as_str()) {
@@ -85,10 +91,14 @@ pub(crate) fn completions(index: &Index, offset: usize) -> Vec<Completion> {
             }
         }
     }
+    let clauses = match &context {
+        Context::Declaration(clauses) => clauses.as_slice(),
+        _ => &[],
+    };
     out.extend(
         KEYWORDS
             .iter()
-            .filter(|k| k.place == place)
+            .filter(|k| k.place == place || (k.place == Place::Clause && clauses.contains(&k.word)))
             .map(|k| Completion {
                 label: k.word.to_owned(),
                 kind: CompletionKind::Keyword,
@@ -199,7 +209,9 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
         }
         i = next;
     }
-    let item = words.iter().position(|w| matches!(*w, "tree" | "leaves"));
+    let item = words
+        .iter()
+        .position(|w| matches!(*w, "tree" | "leaves" | "assert"));
     let Some(item) = item else {
         // Nothing but a visibility (or nothing) so far.
         return if words
@@ -222,9 +234,36 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
         return Context::Argument(tree());
     }
     match words[item] {
-        "leaves" if matches!(words.last(), Some(&"condition" | &"action")) => Context::Nothing,
-        "leaves" => Context::Declaration,
+        "leaves" if matches!(words.last(), Some(&"condition" | &"action" | &"clock")) => {
+            Context::Nothing
+        }
+        // The type after `state` is a new word too.
+        "leaves" if words.last() == Some(&"state") => Context::Nothing,
+        "leaves" => Context::Declaration(clauses(&words[item..])),
+        "assert" => Context::Property,
         _ => Context::Node(tree()),
+    }
+}
+
+/// The clauses that may follow the declaration `words` end with: an action takes
+/// `state` and then `ensures`, each once; a condition or a clock neither.
+fn clauses(words: &[&str]) -> Vec<&'static str> {
+    let Some(last) = words
+        .iter()
+        .rposition(|w| matches!(*w, "condition" | "action" | "clock"))
+    else {
+        return Vec::new();
+    };
+    if words[last] != "action" || words.len() < last + 2 {
+        return Vec::new();
+    }
+    let after = &words[last + 2..];
+    if after.contains(&"ensures") {
+        Vec::new()
+    } else if after.contains(&"state") {
+        vec!["ensures"]
+    } else {
+        vec!["state", "ensures"]
     }
 }
 
@@ -281,10 +320,37 @@ mod tests {
 
     #[test]
     fn in_the_leaves_block_declaration_keywords() {
+        // After an action: its clauses too.
         let here = labels(SOURCE, after("speed: f32)\n    "));
+        assert_eq!(here, ["condition", "action", "clock", "state", "ensures"]);
+        let here = labels(SOURCE, after("condition close\n    "));
         assert_eq!(here, ["condition", "action", "clock"]);
+        let source = "leaves L { action go state Nav  }";
+        assert_eq!(
+            labels(source, source.len() - 2),
+            ["condition", "action", "clock", "ensures"]
+        );
+        assert!(
+            labels(source, source.find(" Nav").unwrap() + 1).is_empty(),
+            "a type"
+        );
+        let source = "leaves L { action go ensures a  }";
+        assert_eq!(
+            labels(source, source.len() - 2),
+            ["condition", "action", "clock"]
+        );
         assert!(labels(SOURCE, after("condition ")).is_empty(), "a new name");
         assert!(labels(SOURCE, after("hand: ")).is_empty(), "a type");
+    }
+
+    #[test]
+    fn in_an_assert_item_properties_and_leaves() {
+        let source = format!("{SOURCE}assert Main {{  }}\n");
+        let here = labels(&source, source.len() - 3);
+        assert_eq!(
+            here,
+            ["close", "grasp", "requires", "exclusive", "converges"]
+        );
     }
 
     const ITEMS: [&str; 5] = ["pub", "leaves", "tree", "import", "assert"];
