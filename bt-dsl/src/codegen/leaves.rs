@@ -7,7 +7,9 @@ use quote::{format_ident, quote};
 
 use super::SpanMap;
 use super::docs::Docs;
-use super::tokens::{ident, primitive, runtime, user_text, visibility};
+use super::tokens::{
+    allow_style_of_method, allow_style_of_type, ident, primitive, runtime, user_text, visibility,
+};
 use crate::ast::{self, LeafKind};
 
 /// What the trait needs to know about one declared leaf; built from the checked program
@@ -64,9 +66,11 @@ pub(crate) fn leaves_trait(
     };
     let doc = format!(" The leaves{used_by}: the conditions and actions the trees tick.");
     let scripted = super::scripted::scripted_impl(&trait_name, leaves, clock_name, spans);
+    let style = allow_style_of_type(&name.name);
     Some(quote! {
         #trait_doc
         #[doc = #doc]
+        #style
         #vis trait #trait_name {
             #(#methods)*
             #clock
@@ -91,12 +95,14 @@ fn method(
         let ty = user_text(&ty.text, &ty.span, spans)?;
         params.push(quote! { #param: #ty });
     }
+    let style = allow_style_of_method(&leaf.name.name);
     Some(match leaf.kind {
         LeafKind::Condition => {
             let doc = format!(" The condition `{}`: whether it holds now.", leaf.name.name);
             quote! {
                 #written
                 #[doc = #doc]
+                #style
                 fn #name(&mut self, #(#params),*) -> #bool;
             }
         }
@@ -124,12 +130,15 @@ fn method(
             quote! {
                 #written
                 #[doc = #doc]
+                #style
                 fn #name(&mut self, #(#params),*) -> #rt::Status;
                 #[doc = #start_doc]
                 #allow
+                #style
                 fn #start(&mut self, #(#params),*) {}
                 #[doc = #halt_doc]
                 #allow
+                #style
                 fn #halt(&mut self, #(#params),*) {}
             }
         }
