@@ -148,10 +148,12 @@ pub(crate) fn tree(
     let written = docs.before(tree.name.span.start);
     let allow = super::allowed_lints();
     let arg_consts = &generator.arg_consts.items;
+    let style = super::tokens::allow_style_of_type(&tree.name.name);
     quote! {
         #written
         #[doc = #doc]
         #[derive(::core::fmt::Debug, ::core::clone::Clone)]
+        #style
         #vis struct #name {
             #(#fields,)*
         }
