@@ -14,6 +14,8 @@ fn main() {
 /// Statuses in the script: 800,000 (7.2 MB), and four times as many (28.8 MB, past the
 /// 26 MB script that scanning for lines never finished).
 const STATUSES: &[usize] = &[800_000, 3_200_000];
+/// Uses of one leaf with distinct arguments, and a key in the script for each.
+const KEYED_USES: &[usize] = &[5_000, 20_000];
 /// Actions in the document: the 40,000 (9.5 MB here), and four times as many
 /// (38 MB, past the 37 MB document that scanning for lines never finished).
 const ACTIONS: &[usize] = &[40_000, 160_000];
@@ -77,6 +79,29 @@ fn run_script_statuses(bencher: divan::Bencher, n: usize) {
         .program
         .expect("the door tree compiles");
     let json = script(n);
+    bencher.bench(|| {
+        ScriptedLeaves::from_json(&program, 0, divan::black_box(&json)).expect("the script fits")
+    });
+}
+
+/// A tree of `n` uses `go(0)` .. `go(n - 1)` and a script with a key for each use: fitting
+/// the keys to the uses looks each one up instead of searching all the others.
+#[divan::bench(args = KEYED_USES, sample_count = 5, sample_size = 1)]
+fn run_script_keys(bencher: divan::Bencher, n: usize) {
+    let mut source = String::from("leaves Robot { action go(step: u32) }\ntree Walk { sequence {");
+    for i in 0..n {
+        write!(source, " go({i})").unwrap();
+    }
+    source.push_str(" } }");
+    let program = bt_dsl::compile(&source)
+        .program
+        .expect("the walk tree compiles");
+    let mut json = String::from("{");
+    for i in 0..n {
+        let comma = if i + 1 == n { "" } else { "," };
+        write!(json, "\n  \"go({i})\": [\"R\", \"S\"]{comma}").unwrap();
+    }
+    json.push_str("\n}");
     bencher.bench(|| {
         ScriptedLeaves::from_json(&program, 0, divan::black_box(&json)).expect("the script fits")
     });

@@ -1,6 +1,6 @@
 //! Leaves driven by a [`Script`], and dry runs of a tree against them.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use super::script::{Entry, Times};
 use super::uses::{canonical, leaf_uses};
@@ -161,6 +161,24 @@ impl ScriptedLeaves {
             .map(|clock| clock.name.as_str());
         let reads_clock = program.reads_clock(tree);
         let mut clock = None;
+        // Lookups built once, so that a script with a key per use costs one pass over
+        // the keys and one over the uses.
+        let mut first_use_of: HashMap<&str, usize> = HashMap::new();
+        let mut uses_of: HashMap<usize, Vec<&str>> = HashMap::new();
+        let mut use_keys: HashSet<String> = HashSet::new();
+        for (decl, text) in &uses {
+            first_use_of
+                .entry(program.leaf(*decl).name.name.as_str())
+                .or_insert(*decl);
+            uses_of.entry(*decl).or_default().push(text);
+            use_keys.insert(canonical(text));
+        }
+        let used_names = unique(
+            uses.iter()
+                .map(|(decl, _)| program.leaf(*decl).name.name.as_str()),
+        );
+        // Each leaf's uses, listed once however many keys name a use it does not have.
+        let mut uses_listed: HashMap<usize, String> = HashMap::new();
 
         for entry in &script.entries {
             if entry.is_default() {
@@ -214,14 +232,8 @@ impl ScriptedLeaves {
                 }
                 (None, false) => {}
             }
-            let Some(&(decl, _)) = uses
-                .iter()
-                .find(|(decl, _)| program.leaf(*decl).name.name == entry.name)
-            else {
-                let used: Vec<&str> = unique(
-                    uses.iter()
-                        .map(|(decl, _)| program.leaf(*decl).name.name.as_str()),
-                );
+            let Some(&decl) = first_use_of.get(entry.name.as_str()) else {
+                let used = &used_names;
                 let declared = program
                     .leaves
                     .iter()
@@ -242,23 +254,17 @@ impl ScriptedLeaves {
                 ));
                 continue;
             };
-            if entry.has_args()
-                && !uses
-                    .iter()
-                    .any(|(_, text)| canonical(text) == entry.canonical)
-            {
-                let same: Vec<&str> = unique(
-                    uses.iter()
-                        .filter(|(d, _)| *d == decl)
-                        .map(|(_, text)| text.as_str()),
-                );
+            if entry.has_args() && !use_keys.contains(&entry.canonical) {
+                let same = uses_listed
+                    .entry(decl)
+                    .or_insert_with(|| unique(uses_of[&decl].iter().copied()).join(", "));
                 errors.push(ScriptError::new(
                     ScriptErrorKind::UnknownUse,
                     format!(
                         "tree `{tree_name}` has no use `{}`; its uses of `{}` are: {}",
                         entry.key.trim(),
                         entry.name,
-                        same.join(", ")
+                        same
                     ),
                     entry.at,
                 ));
@@ -270,24 +276,28 @@ impl ScriptedLeaves {
         }
 
         let default = script.entries.iter().position(Entry::is_default);
+        // The first key of each kind wins, as when the keys were searched in order.
+        let mut specific_keys: HashMap<&str, usize> = HashMap::new();
+        let mut bare_keys: HashMap<&str, usize> = HashMap::new();
+        for (index, entry) in script.entries.iter().enumerate() {
+            let keys = if entry.has_args() {
+                (&mut specific_keys, entry.canonical.as_str())
+            } else {
+                (&mut bare_keys, entry.name.as_str())
+            };
+            keys.0.entry(keys.1).or_insert(index);
+        }
         let mut default_covers_condition = false;
         let mut covered = HashMap::new();
         // The uses no key covers, by leaf name in order of first use: one error per key
         // to add, however many uses it would cover.
         let mut uncovered: Vec<(&str, Vec<&str>)> = Vec::new();
+        let mut uncovered_at: HashMap<&str, usize> = HashMap::new();
         for (decl, text) in &uses {
             let name = &program.leaf(*decl).name.name;
             let key = canonical(text);
-            let specific = script
-                .entries
-                .iter()
-                .position(|entry| entry.has_args() && entry.canonical == key);
-            let bare = || {
-                script
-                    .entries
-                    .iter()
-                    .position(|entry| !entry.has_args() && entry.name == *name)
-            };
+            let specific = specific_keys.get(key.as_str()).copied();
+            let bare = || bare_keys.get(name.as_str()).copied();
             match specific.or_else(bare).or(default) {
                 Some(entry) => {
                     if Some(entry) == default && program.leaf(*decl).kind == LeafKind::Condition {
@@ -295,9 +305,12 @@ impl ScriptedLeaves {
                     }
                     covered.insert(key, entry);
                 }
-                None => match uncovered.iter_mut().find(|(n, _)| n == name) {
-                    Some((_, texts)) => texts.push(text),
-                    None => uncovered.push((name, vec![text])),
+                None => match uncovered_at.get(name.as_str()) {
+                    Some(&at) => uncovered[at].1.push(text),
+                    None => {
+                        uncovered_at.insert(name, uncovered.len());
+                        uncovered.push((name, vec![text]));
+                    }
                 },
             }
         }
@@ -489,12 +502,8 @@ pub fn run_script(
     Ok(records)
 }
 
+/// `items` without repeats, in order of first appearance.
 fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
-    let mut out: Vec<&str> = Vec::new();
-    for item in items {
-        if !out.contains(&item) {
-            out.push(item);
-        }
-    }
-    out
+    let mut seen = HashSet::new();
+    items.filter(|item| seen.insert(*item)).collect()
 }
