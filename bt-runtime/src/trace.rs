@@ -210,6 +210,9 @@ enum State {
 ///       pick_object: Running → halted
 /// ```
 ///
+/// An action whose start hook ran in the tick says so: `approach_object: idle → Running,
+/// started`, also when its status is the one of the previous tick.
+///
 /// A node that was not ticked is idle, silently: only ticked and halted nodes are
 /// compared. The root tree comes first, then each subtree with changes, under its name.
 /// A subtree used twice has one table, so its two uses are not told apart.
@@ -219,6 +222,7 @@ pub struct StatusChangeLogger<W: Write> {
     tick: u64,
     previous: Vec<(&'static TreeInfo, u16, State)>,
     current: Vec<(&'static TreeInfo, u16, State)>,
+    started: Vec<(&'static TreeInfo, u16)>,
 }
 
 impl<W: Write> StatusChangeLogger<W> {
@@ -229,6 +233,7 @@ impl<W: Write> StatusChangeLogger<W> {
             tick: 0,
             previous: Vec::new(),
             current: Vec::new(),
+            started: Vec::new(),
         }
     }
 
@@ -256,6 +261,10 @@ impl<W: Write> Observer for StatusChangeLogger<W> {
 
     fn on_halt(&mut self, tree: &'static TreeInfo, id: u16) {
         self.record(tree, id, State::Halted);
+    }
+
+    fn on_start(&mut self, tree: &'static TreeInfo, id: u16) {
+        self.started.push((tree, id));
     }
 }
 
@@ -300,6 +309,7 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
             }
         }
         for tree in trees {
+            let started = |id: u16| self.started.iter().any(|(t, n)| same(t, tree) && *n == id);
             let mut changes: Vec<(u16, Option<State>, State)> = self
                 .current
                 .iter()
@@ -312,7 +322,7 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
                         .map(|&(_, _, state)| state);
                     (id, before, now)
                 })
-                .filter(|(_, before, now)| *before != Some(*now))
+                .filter(|&(id, before, now)| before != Some(now) || started(id))
                 .collect();
             if changes.is_empty() {
                 continue;
@@ -327,14 +337,16 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
                     State::Halted => "halted",
                     returned => describe(Some(returned)),
                 };
+                let start = if started(id) { ", started" } else { "" };
                 text.push_str(&std::format!(
-                    "{:indent$}{name}: {} → {now}\n",
+                    "{:indent$}{name}: {} → {now}{start}\n",
                     "",
                     describe(before)
                 ));
             }
         }
         self.previous = core::mem::take(&mut self.current);
+        self.started.clear();
         self.out.write_all(text.as_bytes())
     }
 }
@@ -451,13 +463,40 @@ PickAndPlace
         object_close: idle → Success
       fallback: idle → Running
         object_picked: idle → Failure
-        pick_object: idle → Running
+        pick_object: idle → Running, started
 tick 2: Running
 PickAndPlace
       fallback: Success → Running
         object_close: Success → Failure
-        approach_object: idle → Running
+        approach_object: idle → Running, started
         pick_object: Running → halted
+"
+        );
+    }
+
+    #[test]
+    fn logger_shows_a_start_even_when_the_status_is_the_same() {
+        let mut logger = StatusChangeLogger::new(Vec::new());
+        for _ in 0..3 {
+            logger.begin_tick();
+            logger.on_tick(&PICK, 6, S);
+            logger.end_tick(S).unwrap();
+        }
+        logger.begin_tick();
+        logger.on_start(&PICK, 6);
+        logger.on_tick(&PICK, 6, S);
+        logger.end_tick(S).unwrap();
+        let text = String::from_utf8(logger.into_inner()).unwrap();
+        assert_eq!(
+            text,
+            "tick 1: Success
+PickAndPlace
+        pick_object: idle → Success
+tick 2: Success
+tick 3: Success
+tick 4: Success
+PickAndPlace
+        pick_object: Success → Success, started
 "
         );
     }
