@@ -549,3 +549,22 @@ fn subtree_ports_become_tree_parameters() {
     }
     program(&imported.text);
 }
+
+#[test]
+fn autoremap_false_is_the_default_and_imports_silently() {
+    // Groot2 writes `_autoremap="false"` on every `<SubTree>` it saves: that is
+    // BehaviorTree.CPP's default, no remapping, and means what the plain use means.
+    for value in ["false", "0", "False", "FALSE"] {
+        let source = format!(
+            r#"<root BTCPP_format="4"><BehaviorTree ID="Main"><SubTree ID="Sub" p="1" _autoremap="{value}"/></BehaviorTree><BehaviorTree ID="Sub"><A x="{{p}}"/></BehaviorTree></root>"#
+        );
+        let imported = xml::import(&source, "Leaves");
+        assert!(
+            !imported.has_errors(),
+            "{value}: {}",
+            render_all(&imported, &source)
+        );
+        assert!(imported.text.contains(r#"Sub("1")"#), "{}", imported.text);
+        program(&imported.text);
+    }
+}

@@ -1252,10 +1252,15 @@ impl Importer<'_> {
     /// A `<SubTree>`: a use of the tree, its ports (set at some use) the arguments.
     fn subtree(&mut self, el: Node<'_, '_>) -> Out {
         let line = self.line_of(el);
+        // `_autoremap="false"` is BehaviorTree.CPP's default (Groot2 writes it on every
+        // use): no remapping, the meaning of the plain use.
         let handled: Vec<&str> = el
             .attributes()
+            .filter(|a| {
+                !SCRIPT_ATTRIBUTES.contains(&a.name())
+                    && (a.name() != "_autoremap" || is_false(a.value()))
+            })
             .map(|a| a.name())
-            .filter(|name| !SCRIPT_ATTRIBUTES.contains(name) && *name != "_autoremap")
             .collect();
         self.common_attributes(el, &handled);
         let Some(id) = el.attribute("ID") else {
@@ -1702,4 +1707,9 @@ fn argument(value: &str, ty: &str) -> Result<String, String> {
             }
         }
     }
+}
+
+/// Whether `value` is `false` as BehaviorTree.CPP reads a `bool` attribute.
+fn is_false(value: &str) -> bool {
+    matches!(value, "false" | "False" | "FALSE" | "0")
 }
