@@ -24,7 +24,10 @@ pub fn differences(program: &Program) -> Vec<Diagnostic> {
     for tree in &program.trees {
         visit(&tree.root, program, &trees, &mut out);
     }
-    out.sort_by_key(|d| (d.span().start, d.code));
+    out.sort_by_key(|d| (d.span().start, d.span().end, d.code));
+    // A tree with parameters and its instances hold the same nodes: one warning each,
+    // as the XML holds the tree once.
+    out.dedup_by(|a, b| a.code == b.code && a.span() == b.span());
     out
 }
 
@@ -135,6 +138,18 @@ mod tests {
             codes(&format!(
                 "{LEAVES} tree S {{ fallback {{ c a }} }} tree T {{ retry(2) S }}"
             )),
+            ["W0205"]
+        );
+    }
+
+    #[test]
+    fn a_node_of_a_tree_with_parameters_is_warned_about_once() {
+        // The tree and each of its instances hold the same nodes, at the same spans.
+        assert_eq!(
+            codes(
+                "leaves L { action a(o: &str) } \
+                 tree S(o: &str) { retry(2) a(o) } tree T { sequence { S(\"x\") S(\"y\") } }"
+            ),
             ["W0205"]
         );
     }
