@@ -568,3 +568,26 @@ fn autoremap_false_is_the_default_and_imports_silently() {
         program(&imported.text);
     }
 }
+
+#[test]
+fn main_tree_to_execute_stays_the_tree_chosen() {
+    // Two trees no other tree uses: the file's choice becomes the `pub` one, so that
+    // export (and run) choose it again instead of asking for `--tree`.
+    let source = r#"<root BTCPP_format="4" main_tree_to_execute="Second">
+        <BehaviorTree ID="First"><A/></BehaviorTree>
+        <BehaviorTree ID="Second"><SubTree ID="Sub"/></BehaviorTree>
+        <BehaviorTree ID="Sub"><B/></BehaviorTree>
+    </root>"#;
+    let imported = xml::import(source, "Leaves");
+    assert!(!imported.has_errors(), "{}", render_all(&imported, source));
+    assert!(imported.text.contains("pub tree Second {"), "{}", imported.text);
+    assert!(imported.text.contains("\ntree First {"), "{}", imported.text);
+    let exported = xml::export(&program(&imported.text), None).unwrap();
+    assert!(
+        exported.contains(r#"main_tree_to_execute="Second""#),
+        "{exported}"
+    );
+    // The only tree no other uses is chosen anyway: nothing is added.
+    let single = source.replace(r#"<BehaviorTree ID="First"><A/></BehaviorTree>"#, "");
+    assert!(!xml::import(&single, "Leaves").text.contains("pub"));
+}

@@ -444,6 +444,7 @@ impl Importer<'_> {
             }
         }
         self.tree_params(&trees);
+        let main = self.main_tree(root, &trees);
         let mut bodies = Vec::new();
         for (tree, (name, span)) in trees.iter().zip(&names) {
             self.current = tree.attribute("ID").map(str::to_owned);
@@ -459,7 +460,11 @@ impl Importer<'_> {
                 }
                 _ => name.clone(),
             };
-            bodies.push((header, span.clone(), body));
+            let keyword = match main.is_some() && main == tree.attribute("ID") {
+                true => "pub tree",
+                false => "tree",
+            };
+            bodies.push((format!("{keyword} {header}"), span.clone(), body));
         }
         self.current = None;
         if trees.is_empty() {
@@ -737,6 +742,31 @@ impl Importer<'_> {
             }
         }
         name
+    }
+
+    /// The ID of the tree `main_tree_to_execute` names when the language's rule would
+    /// not choose it by itself ([`crate::select::main_tree`]): it is one of several trees
+    /// without parameters that no other tree uses. Written `pub`, it is the one chosen, so
+    /// `btc export` and `btc run` work on the tree the file runs first.
+    fn main_tree<'a>(&self, root: Node<'a, '_>, trees: &[Node<'a, '_>]) -> Option<&'a str> {
+        let main = root.attribute("main_tree_to_execute")?;
+        let used: Vec<&str> = trees
+            .iter()
+            .flat_map(|tree| {
+                let id = tree.attribute("ID");
+                tree.descendants()
+                    .filter(|n| n.is_element() && n.tag_name().name() == "SubTree")
+                    .filter_map(|n| n.attribute("ID"))
+                    .filter(move |used| Some(*used) != id)
+            })
+            .collect();
+        let candidates: Vec<&str> = trees
+            .iter()
+            .filter_map(|tree| tree.attribute("ID"))
+            .filter(|id| !used.contains(id))
+            .filter(|id| self.params.get(*id).is_none_or(Vec::is_empty))
+            .collect();
+        (candidates.len() > 1 && candidates.contains(&main)).then_some(main)
     }
 
     /// The parameters of each tree of `trees`: the ports its `<SubTree>` uses set, in the
@@ -1497,6 +1527,8 @@ impl Importer<'_> {
         }
     }
 
+    /// The source: the leaves block, then each tree as its header (`pub tree T(p: P)`)
+    /// and its body.
     fn print(&mut self, leaves_name: &str, trees: &[(String, Span, Out)]) -> String {
         let mut out = String::new();
         // A method of the trait like the leaves: a name none of theirs has.
@@ -1528,12 +1560,12 @@ impl Importer<'_> {
             }
             out.push_str("}\n");
         }
-        for (name, span, body) in trees {
+        for (header, span, body) in trees {
             if !out.is_empty() {
                 out.push('\n');
             }
             let start = out.len();
-            let _ = write!(out, "tree {name} {{");
+            let _ = write!(out, "{header} {{");
             self.origins.push((start..out.len(), span.clone()));
             out.push_str("\n    ");
             print_node(&mut out, &mut self.origins, body, 1);
