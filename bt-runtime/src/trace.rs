@@ -5,6 +5,7 @@
 //! not say: call [`TickTrace::begin_tick`] and [`TickTrace::end_tick`] around
 //! [`Tree::tick_with`], or let [`tick_traced`] do it.
 
+use std::collections::{HashMap, HashSet};
 use std::io::{self, Write};
 use std::vec::Vec;
 
@@ -220,9 +221,21 @@ enum State {
 pub struct StatusChangeLogger<W: Write> {
     out: W,
     tick: u64,
-    previous: Vec<(&'static TreeInfo, u16, State)>,
+    /// Each node's state after the previous tick.
+    previous: HashMap<NodeKey, State>,
+    /// The nodes ticked or halted in this tick, in the order first seen, with their
+    /// latest state, and where each one is in that list.
     current: Vec<(&'static TreeInfo, u16, State)>,
-    started: Vec<(&'static TreeInfo, u16)>,
+    current_at: HashMap<NodeKey, usize>,
+    started: HashSet<NodeKey>,
+}
+
+/// A node of a tree table, by the table's address and the node's id: maps keyed by it
+/// keep the logger linear in the nodes a tick reaches.
+type NodeKey = (usize, u16);
+
+fn key(tree: &'static TreeInfo, id: u16) -> NodeKey {
+    (core::ptr::from_ref(tree) as usize, id)
 }
 
 impl<W: Write> StatusChangeLogger<W> {
@@ -231,9 +244,10 @@ impl<W: Write> StatusChangeLogger<W> {
         StatusChangeLogger {
             out,
             tick: 0,
-            previous: Vec::new(),
+            previous: HashMap::new(),
             current: Vec::new(),
-            started: Vec::new(),
+            current_at: HashMap::new(),
+            started: HashSet::new(),
         }
     }
 
@@ -243,13 +257,12 @@ impl<W: Write> StatusChangeLogger<W> {
     }
 
     fn record(&mut self, tree: &'static TreeInfo, id: u16, state: State) {
-        match self
-            .current
-            .iter_mut()
-            .find(|(t, n, _)| same(t, tree) && *n == id)
-        {
-            Some(slot) => slot.2 = state,
-            None => self.current.push((tree, id, state)),
+        match self.current_at.get(&key(tree, id)) {
+            Some(&at) => self.current[at].2 = state,
+            None => {
+                self.current_at.insert(key(tree, id), self.current.len());
+                self.current.push((tree, id, state));
+            }
         }
     }
 }
@@ -264,7 +277,7 @@ impl<W: Write> Observer for StatusChangeLogger<W> {
     }
 
     fn on_start(&mut self, tree: &'static TreeInfo, id: u16) {
-        self.started.push((tree, id));
+        self.started.insert(key(tree, id));
     }
 }
 
@@ -298,32 +311,27 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
 
     fn end_tick(&mut self, status: Status) -> io::Result<()> {
         let mut text = std::format!("tick {}: {:?}\n", self.tick, status);
-        // The root tree returns last; the others in the order they were first seen.
-        let mut trees: Vec<&'static TreeInfo> = Vec::new();
-        if let Some((root, _, _)) = self.current.last() {
-            trees.push(root);
+        // The root tree returns last; the others in the order they were first seen. Each
+        // tree's changes: the nodes whose state differs from the previous tick's, or that
+        // started.
+        type Changes = Vec<(u16, Option<State>, State)>;
+        let mut trees: Vec<(&'static TreeInfo, Changes)> = Vec::new();
+        let mut tree_at: HashMap<usize, usize> = HashMap::new();
+        if let Some(&(root, _, _)) = self.current.last() {
+            tree_at.insert(key(root, 0).0, 0);
+            trees.push((root, Vec::new()));
         }
-        for (tree, _, _) in &self.current {
-            if !trees.iter().any(|t| same(t, tree)) {
-                trees.push(tree);
+        for &(tree, id, now) in &self.current {
+            let at = *tree_at.entry(key(tree, 0).0).or_insert_with(|| {
+                trees.push((tree, Vec::new()));
+                trees.len() - 1
+            });
+            let before = self.previous.get(&key(tree, id)).copied();
+            if before != Some(now) || self.started.contains(&key(tree, id)) {
+                trees[at].1.push((id, before, now));
             }
         }
-        for tree in trees {
-            let started = |id: u16| self.started.iter().any(|(t, n)| same(t, tree) && *n == id);
-            let mut changes: Vec<(u16, Option<State>, State)> = self
-                .current
-                .iter()
-                .filter(|(t, _, _)| same(t, tree))
-                .map(|&(_, id, now)| {
-                    let before = self
-                        .previous
-                        .iter()
-                        .find(|(t, n, _)| same(t, tree) && *n == id)
-                        .map(|&(_, _, state)| state);
-                    (id, before, now)
-                })
-                .filter(|&(id, before, now)| before != Some(now) || started(id))
-                .collect();
+        for (tree, mut changes) in trees {
             if changes.is_empty() {
                 continue;
             }
@@ -337,7 +345,11 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
                     State::Halted => "halted",
                     returned => describe(Some(returned)),
                 };
-                let start = if started(id) { ", started" } else { "" };
+                let start = if self.started.contains(&key(tree, id)) {
+                    ", started"
+                } else {
+                    ""
+                };
                 text.push_str(&std::format!(
                     "{:indent$}{name}: {} → {now}{start}\n",
                     "",
@@ -345,7 +357,12 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
                 ));
             }
         }
-        self.previous = core::mem::take(&mut self.current);
+        self.previous = self
+            .current
+            .drain(..)
+            .map(|(tree, id, state)| (key(tree, id), state))
+            .collect();
+        self.current_at.clear();
         self.started.clear();
         self.out.write_all(text.as_bytes())
     }
