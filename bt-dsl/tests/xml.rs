@@ -580,8 +580,16 @@ fn main_tree_to_execute_stays_the_tree_chosen() {
     </root>"#;
     let imported = xml::import(source, "Leaves");
     assert!(!imported.has_errors(), "{}", render_all(&imported, source));
-    assert!(imported.text.contains("pub tree Second {"), "{}", imported.text);
-    assert!(imported.text.contains("\ntree First {"), "{}", imported.text);
+    assert!(
+        imported.text.contains("pub tree Second {"),
+        "{}",
+        imported.text
+    );
+    assert!(
+        imported.text.contains("\ntree First {"),
+        "{}",
+        imported.text
+    );
     let exported = xml::export(&program(&imported.text), None).unwrap();
     assert!(
         exported.contains(r#"main_tree_to_execute="Second""#),
