@@ -166,6 +166,7 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
     let bytes = source.as_bytes();
     let mut words: Vec<&str> = Vec::new();
     let (mut braces, mut parens) = (0usize, 0usize);
+    // Closed: the item is finished (its braces, or an import's path), and another may follow.
     let mut closed = false;
     let mut i = start;
     while i < end {
@@ -177,7 +178,10 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
             b'/' if bytes.get(i + 1) == Some(&b'*') => {
                 scan::block_comment_end(bytes, i, usize::MAX).0
             }
-            b'"' => scan::quoted_end(bytes, i),
+            b'"' => {
+                closed |= words == ["import"];
+                scan::quoted_end(bytes, i)
+            }
             b'\'' => scan::char_or_lifetime_end(source, i),
             _ => i + source[i..].chars().next().map_or(1, char::len_utf8),
         };
@@ -213,10 +217,11 @@ fn scan_to(source: &str, start: usize, end: usize) -> Context {
         .iter()
         .position(|w| matches!(*w, "tree" | "leaves" | "assert"));
     let Some(item) = item else {
-        // Nothing but a visibility (or nothing) so far.
-        return if words
-            .iter()
-            .all(|w| *w == "pub" || *w == "crate" || *w == "in" || *w == "super")
+        // Nothing but a visibility (or nothing) so far, or a whole import.
+        return if closed
+            || words
+                .iter()
+                .all(|w| *w == "pub" || *w == "crate" || *w == "in" || *w == "super")
         {
             Context::Item
         } else {
@@ -283,7 +288,11 @@ mod tests {
     }
 
     fn after(needle: &str) -> usize {
-        SOURCE.find(needle).unwrap() + needle.len()
+        after_in(SOURCE, needle)
+    }
+
+    fn after_in(source: &str, needle: &str) -> usize {
+        source.find(needle).unwrap() + needle.len()
     }
 
     #[test]
@@ -361,6 +370,12 @@ mod tests {
         assert_eq!(labels(SOURCE, 0), ITEMS);
         assert_eq!(labels("pub tr", 6), ITEMS);
         assert_eq!(labels(SOURCE, after("}\n")), ITEMS);
+        // After an import, the next item; in its path, nothing.
+        let source = "import \"lib.bt\"\n\ntree T { a }\n";
+        assert_eq!(labels(source, after_in(source, "\"lib.bt\"\n")), ITEMS);
+        assert_eq!(labels(source, after_in(source, "\"lib.bt\"")), ITEMS);
+        assert!(labels(source, after_in(source, "\"lib")).is_empty());
+        assert!(labels("import ", 7).is_empty(), "a path is expected");
     }
 
     #[test]
