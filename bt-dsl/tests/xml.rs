@@ -599,3 +599,25 @@ fn main_tree_to_execute_stays_the_tree_chosen() {
     let single = source.replace(r#"<BehaviorTree ID="First"><A/></BehaviorTree>"#, "");
     assert!(!xml::import(&single, "Leaves").text.contains("pub"));
 }
+
+#[test]
+fn an_output_port_is_one_blackboard_error_at_the_model_and_one_at_each_use() {
+    let source = r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+        <ComputePath path="{path}"/>
+    </BehaviorTree><TreeNodesModel>
+        <Action ID="ComputePath"><output_port name="path" type="Path"/></Action>
+    </TreeNodesModel></root>"#;
+    let imported = xml::import(source, "Leaves");
+    let found: Vec<(&str, &str)> = imported
+        .diagnostics
+        .iter()
+        .map(|d| (d.code.as_str(), &source[d.span()]))
+        .collect();
+    // Not "no port `path` in the model": the model has it, as an output.
+    assert_eq!(
+        found,
+        [("E0304", r#"path="{path}""#), ("E0304", "<output_port")],
+        "{}",
+        render_all(&imported, source)
+    );
+}

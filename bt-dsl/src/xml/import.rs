@@ -242,6 +242,8 @@ struct Leaf {
     kind: LeafKind,
     name: String,
     ports: Vec<Port>,
+    /// The names of the model's output and inout ports, which have no equivalent.
+    outputs: Vec<String>,
     /// Where it is declared: its model entry, or its first use.
     span: Span,
 }
@@ -552,6 +554,7 @@ impl Importer<'_> {
                 continue;
             }
             let mut ports = Vec::new();
+            let mut outputs = Vec::new();
             for port in elements(entry) {
                 match port.tag_name().name() {
                     "input_port" => {
@@ -560,6 +563,7 @@ impl Importer<'_> {
                         }
                     }
                     "output_port" | "inout_port" => {
+                        outputs.extend(port.attribute("name").map(str::to_owned));
                         self.error(
                             Code::XmlBlackboard,
                             format!(
@@ -576,7 +580,8 @@ impl Importer<'_> {
                     _ => {}
                 }
             }
-            self.add_leaf(id, kind, ports, tag_span(entry));
+            let index = self.add_leaf(id, kind, ports, tag_span(entry));
+            self.leaves[index].outputs = outputs;
         }
     }
 
@@ -693,6 +698,7 @@ impl Importer<'_> {
             kind,
             name,
             ports,
+            outputs: Vec::new(),
             span,
         });
         self.leaf_index.insert(id.to_owned(), self.leaves.len() - 1);
@@ -1480,6 +1486,20 @@ impl Importer<'_> {
             .iter()
             .filter(|a| !ports.iter().any(|(p, _, _)| p == a.name()))
         {
+            if self.leaves[index].outputs.iter().any(|o| o == extra.name()) {
+                self.error(
+                    Code::XmlBlackboard,
+                    format!(
+                        "`{}=\"{}\"` writes the blackboard through an output port of `{id}`, which has no equivalent",
+                        extra.name(),
+                        extra.value()
+                    ),
+                    extra.range(),
+                    "not imported",
+                );
+                ok = false;
+                continue;
+            }
             self.error(
                 Code::XmlPortMismatch,
                 format!("`{id}` has no port `{}` in the model", extra.name()),
