@@ -598,6 +598,20 @@ fn main_tree_to_execute_stays_the_tree_chosen() {
     // The only tree no other uses is chosen anyway: nothing is added.
     let single = source.replace(r#"<BehaviorTree ID="First"><A/></BehaviorTree>"#, "");
     assert!(!xml::import(&single, "Leaves").text.contains("pub"));
+    // A name that is no tree's is said, not silently dropped.
+    let wrong = source.replace(
+        r#"main_tree_to_execute="Second""#,
+        r#"main_tree_to_execute="Secnd""#,
+    );
+    let imported = xml::import(&wrong, "Leaves");
+    let warning = imported
+        .diagnostics
+        .iter()
+        .find(|d| d.code == bt_dsl::Code::XmlIgnoredAttribute)
+        .unwrap_or_else(|| panic!("{}", render_all(&imported, &wrong)));
+    assert_eq!(&wrong[warning.span()], r#"main_tree_to_execute="Secnd""#);
+    assert_eq!(warning.help.as_deref(), Some("did you mean `Second`?"));
+    assert!(!imported.has_errors() && !imported.text.contains("pub"));
 }
 
 #[test]

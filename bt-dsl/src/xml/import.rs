@@ -754,8 +754,24 @@ impl Importer<'_> {
     /// not choose it by itself ([`crate::select::main_tree`]): it is one of several trees
     /// without parameters that no other tree uses. Written `pub`, it is the one chosen, so
     /// `btc export` and `btc run` work on the tree the file runs first.
-    fn main_tree<'a>(&self, root: Node<'a, '_>, trees: &[Node<'a, '_>]) -> Option<&'a str> {
-        let main = root.attribute("main_tree_to_execute")?;
+    /// One that names no tree is W0305.
+    fn main_tree<'a>(&mut self, root: Node<'a, '_>, trees: &[Node<'a, '_>]) -> Option<&'a str> {
+        let attribute = root
+            .attributes()
+            .find(|a| a.name() == "main_tree_to_execute")?;
+        let main = attribute.value();
+        let ids = trees.iter().filter_map(|tree| tree.attribute("ID"));
+        if !ids.clone().any(|id| id == main) {
+            let close = names::did_you_mean(main, ids);
+            self.error(
+                Code::XmlIgnoredAttribute,
+                format!("`main_tree_to_execute` names no tree: there is no `<BehaviorTree ID=\"{main}\">`"),
+                attribute.range(),
+                "ignored",
+            )
+            .help = close.map(|close| format!("did you mean `{close}`?"));
+            return None;
+        }
         let used: Vec<&str> = trees
             .iter()
             .flat_map(|tree| {
