@@ -187,6 +187,27 @@ fn a_byte_order_mark_is_accepted_and_kept() {
 }
 
 #[test]
+fn crlf_line_endings_are_kept() {
+    // A file checked out with CRLF endings (git's `core.autocrlf` on Windows) is
+    // canonical when its LF form is, and formatting does not rewrite every line.
+    let paper = std::fs::read_to_string(manifest().join("tests/format/paper.bt")).unwrap();
+    let crlf = paper.replace('\n', "\r\n");
+    assert_eq!(check(&crlf), crlf);
+    let messy =
+        "leaves M {\r\n  action a /* one\r\n two */\r\n}\r\ntree T { sequence { a a } }\r\n";
+    let formatted = check(messy);
+    assert_eq!(
+        formatted,
+        format(&messy.replace("\r\n", "\n"))
+            .unwrap()
+            .replace('\n', "\r\n")
+    );
+    assert!(!formatted.contains("\r\r"), "{formatted:?}");
+    // A file with LF endings keeps them.
+    assert!(!check(&paper).contains('\r'));
+}
+
+#[test]
 fn the_paper_example_is_already_canonical() {
     let source = std::fs::read_to_string(manifest().join("tests/format/paper.bt")).unwrap();
     assert_eq!(check(&source), source);

@@ -186,6 +186,10 @@ fn fmt_check_names_each_call_whose_body_is_not_formatted() {
     let path = crate_with("fmt-ok", &formatted);
     let (code, stdout, stderr) = run(&["fmt", "--check"], &path);
     assert_eq!((code, stdout.as_str()), (Some(0), ""), "{stderr}");
+    // The same file with CRLF endings, as a Windows checkout has it.
+    let path_crlf = crate_with("fmt-crlf", &formatted.replace('\n', "\r\n"));
+    let (code, stdout, stderr) = run(&["fmt", "--check"], &path_crlf);
+    assert_eq!((code, stdout.as_str()), (Some(0), ""), "{stderr}");
 
     // Rust files are not rewritten.
     let (code, _, stderr) = run(&["fmt"], &path);

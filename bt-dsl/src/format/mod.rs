@@ -22,7 +22,8 @@
 //!   before it is kept); a line comment always ends its line. Single blank lines
 //!   between declarations and between children are kept; longer runs are collapsed.
 //! - A type, visibility or argument with a comment inside it is written as it was.
-//! - The output ends with one newline (an empty source stays empty).
+//! - The output ends with one newline (an empty source stays empty). Lines end as the
+//!   source's first line does, CRLF or LF.
 
 pub use crate::parse::comments;
 mod printer;
@@ -37,6 +38,21 @@ pub const WIDTH: usize = 80;
 /// Formatting is idempotent (`format(format(x)) == format(x)`), keeps every comment,
 /// and never changes what the source compiles to.
 pub fn format(source: &str) -> Result<String, Vec<Diagnostic>> {
+    format_with_ending(source, line_ending(source))
+}
+
+/// The line ending of `source`: that of its first line, `"\r\n"` or `"\n"`. Lines keep
+/// it, so a file checked out with CRLF endings is not rewritten on every line.
+pub fn line_ending(source: &str) -> &'static str {
+    match source.find('\n') {
+        Some(at) if source[..at].ends_with('\r') => "\r\n",
+        _ => "\n",
+    }
+}
+
+/// [`format()`], every line ending with `ending` (see [`line_ending`]): for a part of
+/// a source, whose lines end as the whole source's do.
+pub fn format_with_ending(source: &str, ending: &str) -> Result<String, Vec<Diagnostic>> {
     let (file, diagnostics) = crate::parse::parse(source, crate::MAX_DEPTH);
     let errors: Vec<Diagnostic> = diagnostics
         .into_iter()
@@ -51,5 +67,11 @@ pub fn format(source: &str) -> Result<String, Vec<Diagnostic>> {
     } else {
         ""
     };
-    Ok(format!("{bom}{}", printer::print(source, &file)))
+    let printed = printer::print(source, &file);
+    let printed = match ending {
+        "\n" => printed,
+        // Comments are printed as written, with the source's endings in them.
+        _ => printed.replace("\r\n", "\n").replace('\n', ending),
+    };
+    Ok(format!("{bom}{printed}"))
 }

@@ -58,20 +58,22 @@ pub fn range_formatting(source: &str, range: Span) -> Result<Option<Edit>, Vec<D
     };
     let region = first.start..last.end;
     // Fails when a broken item stands between two touched ones.
-    let formatted = crate::format::format(&source[region.clone()]).map_err(|errors| {
-        errors
-            .into_iter()
-            .map(|mut error| {
-                for label in &mut error.labels {
-                    label.span = label.span.start + region.start..label.span.end + region.start;
-                }
-                error
-            })
-            .collect::<Vec<_>>()
-    })?;
+    let ending = crate::format::line_ending(source);
+    let formatted =
+        crate::format::format_with_ending(&source[region.clone()], ending).map_err(|errors| {
+            errors
+                .into_iter()
+                .map(|mut error| {
+                    for label in &mut error.labels {
+                        label.span = label.span.start + region.start..label.span.end + region.start;
+                    }
+                    error
+                })
+                .collect::<Vec<_>>()
+        })?;
     // The formatter ends a source with a newline; the text after the last item is not
     // replaced, so neither is the end of its line.
-    let formatted = formatted.strip_suffix('\n').unwrap_or(&formatted);
+    let formatted = formatted.strip_suffix(ending).unwrap_or(&formatted);
     Ok(minimal_edit(
         &source[region.clone()],
         region.start,
@@ -149,6 +151,21 @@ mod tests {
         let formatted = apply(source, &edit);
         assert_eq!(formatting(&formatted), Ok(None));
         assert!(formatting("tree T {").is_err());
+    }
+
+    #[test]
+    fn crlf_sources_keep_their_line_endings() {
+        let source = "leaves L {\r\n    action a\r\n}\r\n\r\ntree A { sequence { a a } }\r\n\r\ntree B {a}\r\n";
+        let whole = apply(source, &formatting(source).unwrap().unwrap());
+        assert_eq!(whole, crate::format::format(source).unwrap());
+        assert!(!whole.replace("\r\n", "").contains('\n'), "{whole:?}");
+        // A one-line item whose formatted form has several lines, in a CRLF file.
+        let at = source.find("tree A").unwrap();
+        let edit = range_formatting(source, at..at).unwrap().unwrap();
+        let part = apply(source, &edit);
+        assert!(part.contains("tree A {\r\n    sequence {\r\n"), "{part:?}");
+        assert!(!part.replace("\r\n", "").contains('\n'), "{part:?}");
+        assert!(part.ends_with("tree B {a}\r\n"), "{part:?}");
     }
 
     #[test]

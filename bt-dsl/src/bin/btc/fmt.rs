@@ -123,8 +123,8 @@ fn rust(path: &Path, check: bool, style: Style, out: &mut Sink<std::io::Stdout>)
 }
 
 /// `text` without its leading and trailing blank lines, without the indentation its
-/// lines share, and with a final line break: how a formatted body reads once the call
-/// around it is taken away.
+/// lines share, and with a final line break, lines ending as the text's first does: how
+/// a formatted body reads once the call around it is taken away.
 fn dedent(text: &str) -> String {
     let lines: Vec<&str> = text.lines().map(str::trim_end).collect();
     let first = lines
@@ -142,10 +142,11 @@ fn dedent(text: &str) -> String {
         .map(|l| l.len() - l.trim_start().len())
         .min()
         .unwrap_or(0);
+    let ending = bt_dsl::format::line_ending(text);
     let mut body = String::new();
     for line in lines {
         body.push_str(line.get(indent..).unwrap_or(""));
-        body.push('\n');
+        body.push_str(ending);
     }
     body
 }
