@@ -1,7 +1,7 @@
-//! The leaves trait implemented for `bt_runtime::testing::Scripted<S>`, in the user's
-//! tests only (`#[cfg(test)]`): every leaf method, start hook, halt hook and the clock
-//! pass the call on to the script `S`, so a tree can be tested against scripted leaves
-//! without writing them (see `docs/testing.md`).
+//! The leaves trait implemented for `bt_runtime::testing::Scripted<S>`: every leaf
+//! method, start hook, halt hook and the clock pass the call on to the script `S`, so a
+//! tree can be tested against scripted leaves without writing them (see
+//! `docs/testing.md`).
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -11,8 +11,9 @@ use super::leaves::LeafSig;
 use super::tokens::{ident, runtime, user_text};
 use crate::ast::{self, LeafKind};
 
-/// `impl<S: Script> Trait for Scripted<S>`, behind `#[cfg(test)]`. Generic, so it is only
-/// compiled for the scripts a test uses; left out of normal builds altogether.
+/// `impl<S: Script> Trait for Scripted<S>`. Not behind `#[cfg(test)]`: an integration
+/// test in `tests/` is another crate, which sees the library built without `cfg(test)`.
+/// Generic, so no code is generated for it until a test instantiates it with a script.
 pub(crate) fn scripted_impl(
     trait_name: &proc_macro2::Ident,
     leaves: &[LeafSig<'_>],
@@ -31,9 +32,11 @@ pub(crate) fn scripted_impl(
             }
         });
     // The explicit borrows of `__BtArg` pick the fallback for types without `Debug`.
+    // `do_not_recommend`: a user whose leaves do not implement the trait is not told
+    // that `Scripted<__BtS>` does.
     quote! {
-        #[cfg(test)]
         #[automatically_derived]
+        #[diagnostic::do_not_recommend]
         #[allow(clippy::needless_borrow)]
         impl<__BtS: #rt::testing::Script> #trait_name for #rt::testing::Scripted<__BtS> {
             #(#methods)*

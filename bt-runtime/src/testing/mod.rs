@@ -1,10 +1,11 @@
 //! Testing a generated tree against scripted leaves, without the compiler.
 //!
-//! Every leaves trait that [`bt!`](crate::bt) generates is also implemented, in the
-//! crate's tests (behind `#[cfg(test)]`), for [`Scripted<S>`] with any `S` that
-//! implements [`Script`]: each leaf method, start hook, halt hook and the clock forward
-//! to the script, with the leaf's name and arguments. Normal builds do not see the impl,
-//! so it costs nothing; it is generic, so it is only compiled for the scripts a test uses.
+//! Every leaves trait that [`bt!`](crate::bt) generates is also implemented for
+//! [`Scripted<S>`] with any `S` that implements [`Script`]: each leaf method, start
+//! hook, halt hook and the clock forward to the script, with the leaf's name and
+//! arguments. The impl is there in every build, so the crate's integration tests (which
+//! see it built without `cfg(test)`) can use it too; it is generic, so it is only
+//! compiled for the scripts a test uses, and costs nothing otherwise.
 //!
 //! With the `std` feature, [`Record`] is a ready-made script: statuses per leaf, a time
 //! per tick, and a log of every start, tick, halt and clock read, as text.
