@@ -631,22 +631,31 @@ impl Generator<'_> {
                 #store
             };
         };
-        let ty = user_text(&ty.text, &ty.span, self.spans).unwrap_or_else(|| quote! { () });
+        let default = self.state_default(ty);
         let field = internal("__bt_u", element);
         // A resume finds the state its start stored; `get_or_insert_with` says so without
         // a panic path.
         quote! {
             let __bt_st = if #prev != #element_lit {
-                let __bt_st = self.#field.insert(<#ty as ::core::default::Default>::default());
+                let __bt_st = self.#field.insert(#default);
                 #vl.#start(__bt_st, #(#args),*);
                 #vo.on_start(Self::INFO, #node);
                 __bt_st
             } else {
-                self.#field.get_or_insert_with(<#ty as ::core::default::Default>::default)
+                self.#field.get_or_insert_with(|| #default)
             };
             let __bt_s = #vl.#method(__bt_st, #(#args),*);
             #store
         }
+    }
+
+    /// `<Type as Default>::default()` for a per-use state, every token at the state's type
+    /// where it is declared: a type without `Default` is then one error, at that type,
+    /// however many uses start and halt it (rustc reports an error once per span).
+    fn state_default(&self, ty: &crate::ast::TypeText) -> TokenStream {
+        let span = self.spans.span(&ty.span);
+        let ty = user_text(&ty.text, &ty.span, self.spans).unwrap_or_else(|| quote! { () });
+        quote::quote_spanned! { span=> <#ty as ::core::default::Default>::default() }
     }
 
     /// The time of this tick: read from the clock by the first timing node reached.
@@ -1115,14 +1124,11 @@ impl Generator<'_> {
                         let mut args = self.args(node, args.len());
                         if let Some(ty) = &decl.state {
                             // A use is halted only while Running, so after its start.
-                            let ty = user_text(&ty.text, &ty.span, self.spans)
-                                .unwrap_or_else(|| quote! { () });
+                            let default = self.state_default(ty);
                             let field = internal("__bt_u", slot.element?);
                             args.insert(
                                 0,
-                                quote! {
-                                    self.#field.get_or_insert_with(<#ty as ::core::default::Default>::default)
-                                },
+                                quote! { self.#field.get_or_insert_with(|| #default) },
                             );
                         }
                         let node = int(node as u64);
