@@ -1126,10 +1126,7 @@ impl Generator<'_> {
                             // A use is halted only while Running, so after its start.
                             let default = self.state_default(ty);
                             let field = internal("__bt_u", slot.element?);
-                            args.insert(
-                                0,
-                                quote! { self.#field.get_or_insert_with(|| #default) },
-                            );
+                            args.insert(0, quote! { self.#field.get_or_insert_with(|| #default) });
                         }
                         let node = int(node as u64);
                         quote! {
