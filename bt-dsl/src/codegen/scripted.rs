@@ -32,11 +32,11 @@ pub(crate) fn scripted_impl(
             }
         });
     // The explicit borrows of `__BtArg` pick the fallback for types without `Debug`.
-    // `do_not_recommend`: a user whose leaves do not implement the trait is not told
-    // that `Scripted<__BtS>` does.
+    // No `#[diagnostic::do_not_recommend]` to keep this impl out of the help of an
+    // unimplemented trait: the `diagnostic` namespace does not resolve in a module with
+    // `#![no_implicit_prelude]`.
     quote! {
         #[automatically_derived]
-        #[diagnostic::do_not_recommend]
         #[allow(clippy::needless_borrow)]
         impl<__BtS: #rt::testing::Script> #trait_name for #rt::testing::Scripted<__BtS> {
             #(#methods)*
