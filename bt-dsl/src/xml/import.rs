@@ -242,6 +242,8 @@ struct Leaf {
     kind: LeafKind,
     name: String,
     ports: Vec<Port>,
+    /// The names of the model's output and inout ports, which have no equivalent.
+    outputs: Vec<String>,
     /// Where it is declared: its model entry, or its first use.
     span: Span,
 }
@@ -552,6 +554,7 @@ impl Importer<'_> {
                 continue;
             }
             let mut ports = Vec::new();
+            let mut outputs = Vec::new();
             for port in elements(entry) {
                 match port.tag_name().name() {
                     "input_port" => {
@@ -560,6 +563,7 @@ impl Importer<'_> {
                         }
                     }
                     "output_port" | "inout_port" => {
+                        outputs.extend(port.attribute("name").map(str::to_owned));
                         self.error(
                             Code::XmlBlackboard,
                             format!(
@@ -576,7 +580,8 @@ impl Importer<'_> {
                     _ => {}
                 }
             }
-            self.add_leaf(id, kind, ports, tag_span(entry));
+            let index = self.add_leaf(id, kind, ports, tag_span(entry));
+            self.leaves[index].outputs = outputs;
         }
     }
 
@@ -693,6 +698,7 @@ impl Importer<'_> {
             kind,
             name,
             ports,
+            outputs: Vec::new(),
             span,
         });
         self.leaf_index.insert(id.to_owned(), self.leaves.len() - 1);
@@ -748,8 +754,24 @@ impl Importer<'_> {
     /// not choose it by itself ([`crate::select::main_tree`]): it is one of several trees
     /// without parameters that no other tree uses. Written `pub`, it is the one chosen, so
     /// `btc export` and `btc run` work on the tree the file runs first.
-    fn main_tree<'a>(&self, root: Node<'a, '_>, trees: &[Node<'a, '_>]) -> Option<&'a str> {
-        let main = root.attribute("main_tree_to_execute")?;
+    /// One that names no tree is W0305.
+    fn main_tree<'a>(&mut self, root: Node<'a, '_>, trees: &[Node<'a, '_>]) -> Option<&'a str> {
+        let attribute = root
+            .attributes()
+            .find(|a| a.name() == "main_tree_to_execute")?;
+        let main = attribute.value();
+        let ids = trees.iter().filter_map(|tree| tree.attribute("ID"));
+        if !ids.clone().any(|id| id == main) {
+            let close = names::did_you_mean(main, ids);
+            self.error(
+                Code::XmlIgnoredAttribute,
+                format!("`main_tree_to_execute` names no tree: there is no `<BehaviorTree ID=\"{main}\">`"),
+                attribute.range(),
+                "ignored",
+            )
+            .help = close.map(|close| format!("did you mean `{close}`?"));
+            return None;
+        }
         let used: Vec<&str> = trees
             .iter()
             .flat_map(|tree| {
@@ -1480,6 +1502,20 @@ impl Importer<'_> {
             .iter()
             .filter(|a| !ports.iter().any(|(p, _, _)| p == a.name()))
         {
+            if self.leaves[index].outputs.iter().any(|o| o == extra.name()) {
+                self.error(
+                    Code::XmlBlackboard,
+                    format!(
+                        "`{}=\"{}\"` writes the blackboard through an output port of `{id}`, which has no equivalent",
+                        extra.name(),
+                        extra.value()
+                    ),
+                    extra.range(),
+                    "not imported",
+                );
+                ok = false;
+                continue;
+            }
             self.error(
                 Code::XmlPortMismatch,
                 format!("`{id}` has no port `{}` in the model", extra.name()),
