@@ -635,3 +635,26 @@ fn an_output_port_is_one_blackboard_error_at_the_model_and_one_at_each_use() {
         render_all(&imported, source)
     );
 }
+
+#[test]
+fn a_default_that_reads_the_blackboard_is_an_error_at_the_use() {
+    let source = r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence><Go/><Go target="dock"/></Sequence>
+    </BehaviorTree><TreeNodesModel>
+        <Action ID="Go"><input_port name="target" type="std::string" default="{goal}"/></Action>
+    </TreeNodesModel></root>"#;
+    let imported = xml::import(source, "Leaves");
+    let found: Vec<(&str, &str)> = imported
+        .diagnostics
+        .iter()
+        .map(|d| (d.code.as_str(), &source[d.span()]))
+        .collect();
+    // The node that is not imported says why; the one that sets the port is imported.
+    assert_eq!(
+        found,
+        [("E0304", "<Go")],
+        "{}",
+        render_all(&imported, source)
+    );
+    assert!(imported.text.contains(r#"go("dock")"#), "{}", imported.text);
+}

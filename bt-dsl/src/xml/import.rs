@@ -1394,8 +1394,18 @@ impl Importer<'_> {
             return Some(param);
         }
         if is_blackboard(value) {
-            if let Some(attribute) = given {
-                self.blackboard_value(attribute);
+            match given {
+                Some(attribute) => self.blackboard_value(attribute),
+                // The model's default, for a port the node leaves out.
+                None => {
+                    self.error(
+                        Code::XmlBlackboard,
+                        format!("{what} is left out, and its default `{value}` reads the blackboard, which has no equivalent"),
+                        span,
+                        "not imported",
+                    )
+                    .help = Some("set the port here, or give it a constant default in the model".into());
+                }
             }
             return None;
         }
