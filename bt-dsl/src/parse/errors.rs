@@ -6,6 +6,7 @@ use super::Rule;
 use crate::diagnostic::{Code, Diagnostic};
 use crate::names;
 
+const ITEM: &str = "an item — `tree Name { .. }`, `leaves Name { .. }` or `import \"file.bt\"`";
 const NODE: &str = "a node — `sequence`, `fallback`, `parallel(M)`, a decorator or a leaf name";
 
 /// What the user should have written where pest expected `rule`; `None` for rules
@@ -29,7 +30,7 @@ fn expected_words(rule: Rule) -> Option<&'static str> {
         Rule::star => "`*`",
         Rule::ident => "a name",
         Rule::kw_pub | Rule::visibility => "`pub`",
-        Rule::item => "an item — `tree Name { .. }`, `leaves Name { .. }` or `import \"file.bt\"`",
+        Rule::item => ITEM,
         Rule::kw_leaves | Rule::leaves_block => "`leaves`",
         Rule::kw_tree | Rule::tree_def => "`tree`",
         Rule::kw_import | Rule::import => "`import`",
@@ -159,6 +160,11 @@ fn hint(found: &str, expected: &[&str]) -> Option<&'static str> {
     Some(match found {
         "," if node_expected || expected.contains(&"`}`") => {
             "children are separated by spaces, not commas: `sequence { a b }`"
+        }
+        // A BehaviorTree.CPP document given where a source is read.
+        "<" if expected.contains(&ITEM) || expected.contains(&"`tree`") => {
+            "this looks like XML: a BehaviorTree.CPP 4 document is converted with \
+             `btc import FILE.xml > FILE.bt`"
         }
         "!" if node_expected => "to negate a condition, use `invert`: `invert door_open`",
         "{" if node_expected => {
