@@ -69,7 +69,11 @@ fn methods(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
     // The arguments and the state as `&dyn Debug`, through `__BtArg`'s two traits (see
     // there), which must be in scope.
     let traits = (!args.is_empty() || leaf.state.is_some()).then(|| {
-        quote! { use #rt::testing::{__BtDebugArg as _, __BtOpaqueArg as _}; }
+        // One of the two is unused when every type has `Debug`, or none has.
+        quote! {
+            #[allow(unused_imports)]
+            use #rt::testing::{__BtDebugArg as _, __BtOpaqueArg as _};
+        }
     });
     let leaf_value = match leaf.kind {
         LeafKind::Condition => quote! { #rt::testing::Leaf::condition(#text, &[#(#args),*]) },

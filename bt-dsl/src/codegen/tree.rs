@@ -633,8 +633,8 @@ impl Generator<'_> {
         };
         let default = self.state_default(ty);
         let field = internal("__bt_u", element);
-        // A resume finds the state its start stored; `get_or_insert_with` says so without
-        // a panic path.
+        // A resume finds the state its start stored; the `None` arm says so without a
+        // panic path.
         quote! {
             let __bt_st = if #prev != #element_lit {
                 let __bt_st = self.#field.insert(#default);
@@ -642,7 +642,10 @@ impl Generator<'_> {
                 #vo.on_start(Self::INFO, #node);
                 __bt_st
             } else {
-                self.#field.get_or_insert_with(|| #default)
+                match &mut self.#field {
+                    ::core::option::Option::Some(__bt_st) => __bt_st,
+                    __bt_none => __bt_none.insert(#default),
+                }
             };
             let __bt_s = #vl.#method(__bt_st, #(#args),*);
             #store
@@ -1121,16 +1124,23 @@ impl Generator<'_> {
                             &format!("halt_{}", decl.name.name),
                             self.spans.span(span),
                         );
-                        let mut args = self.args(node, args.len());
-                        if let Some(ty) = &decl.state {
-                            // A use is halted only while Running, so after its start.
-                            let default = self.state_default(ty);
-                            let field = internal("__bt_u", slot.element?);
-                            args.insert(0, quote! { self.#field.get_or_insert_with(|| #default) });
-                        }
+                        let args = self.args(node, args.len());
                         let node = int(node as u64);
+                        // A use is halted only while Running, so after its start: its
+                        // state is there.
+                        let call = match decl.state {
+                            Some(_) => {
+                                let field = internal("__bt_u", slot.element?);
+                                quote! {
+                                    if let ::core::option::Option::Some(__bt_st) = &mut self.#field {
+                                        #vl.#halt(__bt_st, #(#args),*);
+                                    }
+                                }
+                            }
+                            None => quote! { #vl.#halt(#(#args),*); },
+                        };
                         quote! {
-                            #vl.#halt(#(#args),*);
+                            #call
                             #vo.on_halt(Self::INFO, #node);
                         }
                     }
