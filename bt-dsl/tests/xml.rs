@@ -658,3 +658,35 @@ fn a_default_that_reads_the_blackboard_is_an_error_at_the_use() {
     );
     assert!(imported.text.contains(r#"go("dock")"#), "{}", imported.text);
 }
+
+#[test]
+fn cpp_std_types_are_not_taken_for_rust_types() {
+    for (ty, rust) in [
+        ("std::vector&lt;double&gt;", None),
+        ("std::chrono::milliseconds", None),
+        ("std::shared_ptr&lt;Pose&gt;", None),
+        ("std::string", Some("&str")),
+        ("std::time::Duration", Some("std::time::Duration")),
+        ("Pose2D", Some("Pose2D")),
+    ] {
+        let source = format!(
+            r#"<root BTCPP_format="4"><BehaviorTree ID="Main"><Go/></BehaviorTree>
+            <TreeNodesModel><Action ID="Go"><input_port name="p" type="{ty}"/></Action></TreeNodesModel></root>"#
+        );
+        let imported = xml::import(&source, "Leaves");
+        let bad_type = imported.diagnostics.iter().any(|d| {
+            d.code == bt_dsl::Code::XmlBadValue && d.message.contains("is not a Rust type")
+        });
+        match rust {
+            None => assert!(bad_type, "{ty}: {}", render_all(&imported, &source)),
+            Some(rust) => {
+                assert!(!bad_type, "{ty}: {}", render_all(&imported, &source));
+                assert!(
+                    imported.text.contains(&format!("go(p: {rust})")),
+                    "{}",
+                    imported.text
+                );
+            }
+        }
+    }
+}

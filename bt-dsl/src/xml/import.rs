@@ -605,7 +605,8 @@ impl Importer<'_> {
                         format!("the type `{ty}` of port `{xml_name}` is not a Rust type"),
                         tag_span(port),
                         "imported as `&str`",
-                    );
+                    )
+                    .help = Some("C++ types other than strings, numbers, `bool` and `char` have no Rust equivalent: write the Rust type in the model's `type`".into());
                     "&str".to_owned()
                 }
             },
@@ -1697,11 +1698,90 @@ fn rust_type(ty: &str) -> Option<String> {
         }
         _ => {
             return syn::parse_str::<syn::Type>(ty)
-                .is_ok()
+                .is_ok_and(|parsed| !is_cpp_std(&parsed))
                 .then(|| ty.to_owned());
         }
     };
     Some(mapped.to_owned())
+}
+
+/// Whether `ty` is a path into C++'s `std` that Rust's has not (`std::vector<double>`,
+/// `std::chrono::milliseconds`): a type of `std` that reads as Rust syntax but names no
+/// Rust type, since every Rust one is in one of these modules.
+fn is_cpp_std(ty: &syn::Type) -> bool {
+    const RUST_STD_MODULES: &[&str] = &[
+        "alloc",
+        "any",
+        "arch",
+        "array",
+        "ascii",
+        "backtrace",
+        "borrow",
+        "boxed",
+        "cell",
+        "char",
+        "clone",
+        "cmp",
+        "collections",
+        "convert",
+        "default",
+        "env",
+        "error",
+        "f32",
+        "f64",
+        "ffi",
+        "fmt",
+        "fs",
+        "future",
+        "hash",
+        "hint",
+        "i8",
+        "i16",
+        "i32",
+        "i64",
+        "i128",
+        "isize",
+        "io",
+        "iter",
+        "marker",
+        "mem",
+        "net",
+        "num",
+        "ops",
+        "option",
+        "os",
+        "panic",
+        "path",
+        "pin",
+        "prelude",
+        "primitive",
+        "process",
+        "ptr",
+        "rc",
+        "result",
+        "slice",
+        "str",
+        "string",
+        "sync",
+        "task",
+        "thread",
+        "time",
+        "u8",
+        "u16",
+        "u32",
+        "u64",
+        "u128",
+        "usize",
+        "vec",
+    ];
+    let syn::Type::Path(path) = ty else {
+        return false;
+    };
+    let mut segments = path.path.segments.iter().map(|s| s.ident.to_string());
+    segments.next().is_some_and(|first| first == "std")
+        && segments
+            .next()
+            .is_none_or(|module| !RUST_STD_MODULES.contains(&module.as_str()))
 }
 
 fn primitive_kind(ty: &str) -> &'static str {
