@@ -135,6 +135,15 @@ fn check_reads_the_files_that_bt_file_names() {
     let (code, _, stderr) = run(&["check"], &path);
     assert_eq!(code, Some(2), "a file it cannot read: {stderr}");
     assert!(stderr.contains("cannot read"), "{stderr}");
+    // And which call of the Rust file names it, at its line and column.
+    let source = std::fs::read_to_string(&path).unwrap();
+    let at = source.find("bt_file!").unwrap();
+    let line = source[..at].lines().count();
+    assert!(
+        stderr.contains(&format!("`{}`:{line}:", path.display()))
+            && stderr.contains("this `bt_file!` call"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -203,7 +203,19 @@ pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
                     return Err(Failure::Unreadable);
                 };
                 let file = manifest_dir.join(relative);
-                let read = open(&file)?;
+                let read = open(&file).inspect_err(|_| {
+                    // Which call names it, since the path is not the one given.
+                    Sink::stderr().line(&format!(
+                        "btc: `{}`:{line}:{column}: the file of this `bt_file!` call, \
+                         relative to `{}` (the directory of the nearest `Cargo.toml`)",
+                        source.name,
+                        match manifest_dir.as_os_str().is_empty() {
+                            true => Path::new("."),
+                            false => manifest_dir.as_path(),
+                        }
+                        .display()
+                    ));
+                })?;
                 units.push(Unit {
                     name: read.name,
                     path: file,
