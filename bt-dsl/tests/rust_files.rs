@@ -144,6 +144,23 @@ fn check_reads_the_files_that_bt_file_names() {
             && stderr.contains("this `bt_file!` call"),
         "{stderr}"
     );
+    // The other calls are still checked: the unused leaf of `Arm`, the unknown `knock`.
+    assert!(
+        stderr.contains("W0201") && stderr.contains("knock"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.ends_with("1 error, 1 warning in 1 file; 1 file could not be read\n"),
+        "{stderr}"
+    );
+    // A tree named in a readable call is found; without a name, any call may be meant.
+    let (code, stdout, stderr) = run(&["graph", "--tree", "Pick"], &path);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(stdout.starts_with("digraph \"Pick\""), "{stdout}");
+    let (code, stdout, _) = run(&["graph"], &path);
+    assert_eq!((code, stdout.as_str()), (Some(2), ""));
+    let (code, _, stderr) = run(&["fmt", "--check"], &path);
+    assert_eq!(code, Some(2), "{stderr}");
 }
 
 #[test]

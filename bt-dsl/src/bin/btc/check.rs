@@ -70,10 +70,12 @@ pub fn main(args: CheckArgs) -> ExitCode {
     let mut err = Sink::stderr();
     let mut totals = Totals::default();
     for path in &args.files {
-        let Ok(loaded) = input::load(path) else {
+        let Ok((loaded, unreadable)) = input::load(path) else {
             totals.unreadable += 1;
             continue;
         };
+        // A Rust file's `bt_file!` files that could not be read; its other calls count.
+        totals.unreadable += unreadable;
         totals.files += 1;
         for (diagnostic, source) in loaded.iter().flat_map(|loaded| &loaded.reports) {
             match diagnostic.severity() {

@@ -89,11 +89,14 @@ fn rust(path: &Path, check: bool, style: Style, out: &mut Sink<std::io::Stdout>)
         ));
         return input::TROUBLE;
     }
-    let units = match input::units(path) {
-        Ok(units) => units,
+    let (units, mut code) = match input::units(path) {
+        Ok(input::Units {
+            units,
+            unreadable: 0,
+        }) => (units, input::OK),
+        Ok(input::Units { units, .. }) => (units, input::TROUBLE),
         Err(failure) => return failure.code(),
     };
-    let mut code = input::OK;
     // A `bt_file!`'s file is checked as a `.bt` file is.
     for unit in units {
         let shown = input::Source {

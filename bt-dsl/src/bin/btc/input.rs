@@ -161,19 +161,31 @@ pub fn is_rust(path: &Path) -> bool {
     path.extension().is_some_and(|ext| ext == "rs")
 }
 
+/// The sources a path holds, and how many of them could not be read.
+pub struct Units {
+    /// The sources read.
+    pub units: Vec<Unit>,
+    /// The `bt_file!` calls of a Rust file whose file could not be read, each reported on
+    /// stderr: the other calls are still read, and the command ends with [`TROUBLE`].
+    pub unreadable: usize,
+}
+
 /// The sources `path` holds (see [`Unit`]), read as [`open`] reads: a `.rs` file gives
 /// one per `bt!` call and one per `bt_file!` call, whose path is relative to the
 /// directory of the nearest `Cargo.toml` above the file, as the macro's is.
-pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
+pub fn units(path: &Path) -> Result<Units, Failure> {
     let source = open(path)?;
     if !is_rust(path) {
-        return Ok(vec![Unit {
-            name: source.name,
-            path: path.to_owned(),
-            shown: source.text.clone(),
-            text: source.text,
-            line: None,
-        }]);
+        return Ok(Units {
+            units: vec![Unit {
+                name: source.name,
+                path: path.to_owned(),
+                shown: source.text.clone(),
+                text: source.text,
+                line: None,
+            }],
+            unreadable: 0,
+        });
     }
     let manifest_dir = path
         .ancestors()
@@ -183,6 +195,7 @@ pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
         .unwrap_or(Path::new(""))
         .to_owned();
     let mut units = Vec::new();
+    let mut unreadable = 0;
     for call in bt_dsl::rust_file::calls(&source.text) {
         let (line, column) = bt_dsl::report::line_col(&source.text, call.path.start);
         match call.kind {
@@ -200,10 +213,11 @@ pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
                          (a string literal without escapes)",
                         source.name
                     ));
-                    return Err(Failure::Unreadable);
+                    unreadable += 1;
+                    continue;
                 };
                 let file = manifest_dir.join(relative);
-                let read = open(&file).inspect_err(|_| {
+                let Ok(read) = open(&file).inspect_err(|_| {
                     // Which call names it, since the path is not the one given.
                     Sink::stderr().line(&format!(
                         "btc: `{}`:{line}:{column}: the file of this `bt_file!` call, \
@@ -215,7 +229,10 @@ pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
                         }
                         .display()
                     ));
-                })?;
+                }) else {
+                    unreadable += 1;
+                    continue;
+                };
                 units.push(Unit {
                     name: read.name,
                     path: file,
@@ -226,14 +243,15 @@ pub fn units(path: &Path) -> Result<Vec<Unit>, Failure> {
             }
         }
     }
-    Ok(units)
+    Ok(Units { units, unreadable })
 }
 
 /// Reads `path` (or standard input for `-`) as [`units`] does and compiles each source
-/// with the files it imports.
-pub fn load(path: &Path) -> Result<Vec<Loaded>, Failure> {
+/// with the files it imports; with them, how many `bt_file!` files could not be read.
+pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
     let mut loaded = Vec::new();
-    for unit in units(path)? {
+    let Units { units, unreadable } = units(path)?;
+    for unit in units {
         let (compilation, sources) =
             bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem);
         let reports = compilation
@@ -261,7 +279,7 @@ pub fn load(path: &Path) -> Result<Vec<Loaded>, Failure> {
             reports,
         });
     }
-    Ok(loaded)
+    Ok((loaded, unreadable))
 }
 
 /// Reads and compiles `path` as [`load`] does, printing every diagnostic on stderr in
@@ -275,7 +293,11 @@ pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
 /// none).
 pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Compiled, Failure> {
     let mut err = Sink::stderr();
-    let loaded = load(path)?;
+    let (loaded, unreadable) = load(path)?;
+    // Without a tree named, any of the calls may be the one meant, the unreadable too.
+    if unreadable > 0 && tree.is_none() {
+        return Err(Failure::Unreadable);
+    }
     let defines = |loaded: &Loaded| {
         tree.is_none_or(|tree| {
             let tree_named = |t: &bt_dsl::ir::Tree| t.name.name == tree;
@@ -288,7 +310,7 @@ pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Com
     };
     // With one source, the command itself says when it has no such tree.
     let mut candidates: Vec<Loaded> = match loaded.len() {
-        1 => loaded,
+        1 if unreadable == 0 => loaded,
         _ => loaded.into_iter().filter(defines).collect(),
     };
     if candidates.len() != 1 {
