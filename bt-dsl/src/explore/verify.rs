@@ -724,7 +724,8 @@ fn converges(exploration: &Exploration<'_>) -> Result<Option<Counterexample>, Ex
     steps.reverse();
     let mut ticks = Vec::new();
     let mut tick_worlds = Vec::new();
-    for &(state, world, t, after) in &steps {
+    // One tick of the counterexample: from `state` in `world`, along transition `t`.
+    let mut tick = |state: usize, world: u32, t: usize, after| {
         let world_monitor = monitor(state);
         let mut walk = Walk::new(&world_monitor);
         let guard = &exploration.transitions[t].guard;
@@ -733,6 +734,9 @@ fn converges(exploration: &Exploration<'_>) -> Result<Option<Counterexample>, Ex
             walk.path(guard, world, after).expect("a path reaches it"),
         ));
         tick_worlds.push(world);
+    };
+    for &(state, world, t, after) in &steps {
+        tick(state, world, t, after);
     }
     let mut visited = vec![false; count];
     let mut here = bad;
@@ -747,14 +751,7 @@ fn converges(exploration: &Exploration<'_>) -> Result<Option<Counterexample>, Ex
                 Next::Pair(s, w) => !good[pair(*s, *w)],
             })
             .expect("a pair that does not converge has a tick that does not");
-        let world_monitor = monitor(state);
-        let mut walk = Walk::new(&world_monitor);
-        let guard = &exploration.transitions[t].guard;
-        ticks.push((
-            state,
-            walk.path(guard, world, after).expect("a path reaches it"),
-        ));
-        tick_worlds.push(world);
+        tick(state, world, t, after);
         match to {
             Next::Pair(s, w) if !visited[pair(s, w)] => {
                 here = pair(s, w);
