@@ -314,7 +314,7 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
         // The root tree returns last; the others in the order they were first seen. Each
         // tree's changes: the nodes whose state differs from the previous tick's, or that
         // started.
-        type Changes = Vec<(u16, Option<State>, State)>;
+        type Changes = Vec<(u16, Option<State>, State, bool)>;
         let mut trees: Vec<(&'static TreeInfo, Changes)> = Vec::new();
         let mut tree_at: HashMap<usize, usize> = HashMap::new();
         if let Some(&(root, _, _)) = self.current.last() {
@@ -327,29 +327,26 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
                 trees.len() - 1
             });
             let before = self.previous.get(&key(tree, id)).copied();
-            if before != Some(now) || self.started.contains(&key(tree, id)) {
-                trees[at].1.push((id, before, now));
+            let started = self.started.contains(&key(tree, id));
+            if before != Some(now) || started {
+                trees[at].1.push((id, before, now, started));
             }
         }
         for (tree, mut changes) in trees {
             if changes.is_empty() {
                 continue;
             }
-            changes.sort_by_key(|&(id, _, _)| id);
+            changes.sort_by_key(|&(id, ..)| id);
             text.push_str(tree.name);
             text.push('\n');
-            for (id, before, now) in changes {
+            for (id, before, now, started) in changes {
                 let name = node(tree, id).map_or("?", |info| info.name);
                 let indent = 4 + 2 * depth(tree, id);
                 let now = match now {
                     State::Halted => "halted",
                     returned => describe(Some(returned)),
                 };
-                let start = if self.started.contains(&key(tree, id)) {
-                    ", started"
-                } else {
-                    ""
-                };
+                let start = if started { ", started" } else { "" };
                 text.push_str(&std::format!(
                     "{:indent$}{name}: {} → {now}{start}\n",
                     "",
@@ -357,11 +354,12 @@ impl<W: Write> TickTrace for StatusChangeLogger<W> {
                 ));
             }
         }
-        self.previous = self
-            .current
-            .drain(..)
-            .map(|(tree, id, state)| (key(tree, id), state))
-            .collect();
+        self.previous.clear();
+        self.previous.extend(
+            self.current
+                .drain(..)
+                .map(|(tree, id, state)| (key(tree, id), state)),
+        );
         self.current_at.clear();
         self.started.clear();
         self.out.write_all(text.as_bytes())
