@@ -104,6 +104,12 @@ fn tokenize(files: &[PathBuf]) -> Vec<Tokens> {
             let lines = out[file.to_str().unwrap()].as_array().unwrap();
             let mut tokens = Vec::new();
             let mut line_start = 0;
+            assert_eq!(
+                lines.len(),
+                source.split('\n').count(),
+                "a line of tokens per line of {}",
+                file.display()
+            );
             for (line, text) in lines.iter().zip(source.split('\n')) {
                 for token in line.as_array().unwrap() {
                     let unit = |i: usize| {

@@ -216,6 +216,7 @@ fn tick_4_of_the_worked_example_shows_the_halt_of_pick_object() {
     }
     // Tick 5 is different: the page follows the trace, not a fixed picture.
     let opened = open(&url(&page, "tick=5"), "tick5", None);
+    no_errors(&opened);
     assert_eq!(text(&opened.dom, "id=\"bt-tick\""), "5");
     assert!(node(&opened.dom, 6).contains("data-status=\"running\""));
 

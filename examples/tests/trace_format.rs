@@ -137,13 +137,16 @@ fn both_writers_write_the_same_lines() {
 
     assert_eq!(generated, interpreted);
     // The trace is not trivial: halts, starts, nodes not ticked, every status, a subtree use.
-    assert!(generated.contains("\"halted\":[\"") && generated.contains('H'));
+    let nodes: Vec<&str> = generated
+        .lines()
+        .map(|l| l.split_once("\"nodes\":").expect("a nodes field").1)
+        .collect();
+    assert!(generated.contains("\"halted\":[\"") && nodes.iter().any(|n| n.contains('H')));
     assert!(generated.contains("\"started\":[\"go(2)\"]"));
     for letter in ['S', 'F', 'R', '-'] {
         assert!(
-            generated
-                .lines()
-                .any(|l| l.rsplit("\"nodes\":").next().unwrap().contains(letter))
+            nodes.iter().any(|n| n.contains(letter)),
+            "no `{letter}` in nodes"
         );
     }
     assert_eq!(generated.lines().count(), TICKS);

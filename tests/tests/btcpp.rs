@@ -412,13 +412,18 @@ fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
     );
     let mut failures = Vec::new();
     let (mut agreed, mut differed_with_warning, mut runs_total) = (0, 0, 0);
+    assert_eq!(results.len(), cases.len(), "a result per tree");
     for (((case, runs), expected), warned) in cases.iter().zip(results).zip(&expected).zip(&warned)
     {
-        for (script, (run, steps)) in case
-            .scripts
-            .iter()
-            .zip(runs.as_array().expect("runs").iter().zip(expected))
-        {
+        let runs = runs.as_array().expect("runs");
+        assert_eq!(
+            runs.len(),
+            case.scripts.len(),
+            "{}: a run per script",
+            case.label
+        );
+        assert_eq!(expected.len(), case.scripts.len(), "{}", case.label);
+        for (script, (run, steps)) in case.scripts.iter().zip(runs.iter().zip(expected)) {
             runs_total += 1;
             if let Some(error) = run.get("error") {
                 failures.push(format!(

@@ -346,13 +346,15 @@ fn broken_messages_are_answered_by_the_protocol_rules() {
     client.notify(
         "textDocument/didChange",
         json!({"textDocument": {"uri": URI, "version": 2}, "contentChanges": [
-            {"range": {"start": position(9999, 0), "end": position(9999, 5)}, "text": "tree Extra { wave }\n"}
+            {"range": {"start": position(9999, 0), "end": position(9999, 5)}, "text": "tree Extra { wave clamped_leaf }\n"}
         ]}),
     );
     let diagnostics = client.diagnostics(URI);
     assert!(
-        diagnostics.iter().all(|d| d["code"] != "W0201"),
-        "{diagnostics:#?}"
+        diagnostics.iter().any(|d| d["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("`clamped_leaf`"))),
+        "the change was not applied: {diagnostics:#?}"
     );
     // Formatting a source that does not parse is refused, not mangled.
     client.notify(
