@@ -38,6 +38,37 @@ impl Program {
     /// Whether tree number `index`, or a tree it uses, has a `timeout` or `delay`: then
     /// its ticks may read the clock.
     pub fn reads_clock(&self, index: usize) -> bool {
+        self.reachable_timing(index)
+    }
+
+    /// For every tree, [`Program::reads_clock`], in one pass over the program: each tree's
+    /// own timing nodes, then passed on to the trees that use it.
+    pub fn clock_readers(&self) -> Vec<bool> {
+        let mut reads = vec![false; self.trees.len()];
+        let mut users: Vec<Vec<usize>> = vec![Vec::new(); self.trees.len()];
+        for (index, tree) in self.trees.iter().enumerate() {
+            let mut nodes = vec![&tree.root];
+            while let Some(node) = nodes.pop() {
+                match node {
+                    Node::Decorator { kind, .. } if kind.is_timing() => reads[index] = true,
+                    Node::Subtree { tree, .. } => users[*tree].push(index),
+                    _ => {}
+                }
+                nodes.extend(node.children());
+            }
+        }
+        let mut pending: Vec<usize> = (0..reads.len()).filter(|&i| reads[i]).collect();
+        while let Some(tree) = pending.pop() {
+            for &user in &users[tree] {
+                if !std::mem::replace(&mut reads[user], true) {
+                    pending.push(user);
+                }
+            }
+        }
+        reads
+    }
+
+    fn reachable_timing(&self, index: usize) -> bool {
         let mut seen = vec![false; self.trees.len()];
         let mut pending = vec![index];
         while let Some(tree) = pending.pop() {
@@ -343,5 +374,32 @@ impl Node {
             Node::Decorator { child, .. } => std::slice::from_ref(child),
             Node::Leaf { .. } | Node::Subtree { .. } => &[],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn clock_readers_agree_with_reads_clock_for_every_tree() {
+        let source = "leaves L { action a clock now }
+            tree Waits { delay(1s) a }
+            tree UsesWaits { sequence { a Waits } }
+            tree UsesBoth { fallback { UsesWaits Plain } }
+            tree Plain { sequence { a a } }
+            tree AlsoPlain { Plain }";
+        let program = crate::compile(source)
+            .program
+            .expect("the program compiles");
+        let readers = program.clock_readers();
+        let by_tree: Vec<bool> = (0..program.trees.len())
+            .map(|index| program.reads_clock(index))
+            .collect();
+        assert_eq!(readers, by_tree);
+        let named = |name: &str| {
+            let index = program.trees.iter().position(|t| t.name.name == name);
+            readers[index.expect("the tree exists")]
+        };
+        assert!(named("Waits") && named("UsesWaits") && named("UsesBoth"));
+        assert!(!named("Plain") && !named("AlsoPlain"));
     }
 }

@@ -78,9 +78,10 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         )
     });
     // A tree with parameters has no struct of its own: its instances do.
+    let clock_readers = program.clock_readers();
     let trees = (0..program.trees.len())
         .filter(|&index| !program.trees[index].is_template())
-        .map(|index| tree::tree(program, index, source, &docs, spans));
+        .map(|index| tree::tree(program, index, &clock_readers, source, &docs, spans));
     quote! {
         #leaves
         #(#trees)*

@@ -23,6 +23,7 @@ use crate::ir::{Decorator, Node, Program, Tree};
 pub(crate) fn tree(
     program: &Program,
     index: usize,
+    clock_readers: &[bool],
     source: &str,
     docs: &super::docs::Docs<'_>,
     spans: &dyn SpanMap,
@@ -34,8 +35,7 @@ pub(crate) fn tree(
     let bound = leaves_bound(program, spans);
     let id_ty = uint(layout.id_type());
     let Names { gl, go, vl, vo } = names(program);
-    let clock = program
-        .reads_clock(index)
+    let clock = clock_readers[index]
         .then(|| {
             program
                 .leaves
@@ -46,6 +46,7 @@ pub(crate) fn tree(
         .map(|clock| checked_ident(&clock.name, spans.span(&clock.span)));
     let generator = Generator {
         clock: clock.clone(),
+        clock_readers,
         program,
         layout: &layout,
         spans,
@@ -410,6 +411,8 @@ fn uint(ty: UInt) -> TokenStream {
 struct Generator<'a> {
     /// The clock method, when this tree or a tree it uses has a timing node.
     clock: Option<proc_macro2::Ident>,
+    /// Whether each tree of the program reads the clock ([`Program::clock_readers`]).
+    clock_readers: &'a [bool],
     program: &'a Program,
     layout: &'a Layout<'a>,
     spans: &'a dyn SpanMap,
@@ -569,7 +572,7 @@ impl Generator<'_> {
             Node::Subtree { tree, .. } => {
                 let field = internal("__bt_s", slot.element.expect("subtree uses are elements"));
                 let store = self.store(id);
-                let tick = match self.program.reads_clock(*tree) {
+                let tick = match self.clock_readers[*tree] {
                     true => quote! { self.#field.__bt_tick_at(#vl, #vo, __bt_now) },
                     false => quote! { self.#field.tick_with(#vl, #vo) },
                 };
