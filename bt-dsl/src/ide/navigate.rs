@@ -58,11 +58,12 @@ pub(crate) fn rename_target(index: &Index, offset: usize) -> Option<Span> {
 pub enum RenameError {
     /// No leaf, tree or leaves trait is named at the position.
     NothingToRename,
-    /// The new name is not a Rust identifier.
+    /// The new name is not one name as the language reads it (`r#type`, `a b`, a line
+    /// break), or is one that Rust cannot use (`_`).
     NotAnIdentifier(String),
     /// The new name is a Rust keyword, which cannot name a method or a type.
     RustKeyword(String),
-    /// The new name is a keyword of the language.
+    /// The new name is a keyword of the language, or a word that begins an item.
     Reserved(String),
     /// Another symbol already has the new name (or an action's halt hook would).
     Clash {
@@ -79,7 +80,10 @@ impl fmt::Display for RenameError {
             RenameError::NothingToRename => {
                 f.write_str("there is no leaf, tree or leaves trait to rename here")
             }
-            RenameError::NotAnIdentifier(name) => write!(f, "`{name}` is not an identifier"),
+            // Escaped, so that a line break or a control character is seen.
+            RenameError::NotAnIdentifier(name) => {
+                write!(f, "`{}` is not an identifier", name.escape_debug())
+            }
             RenameError::RustKeyword(name) => {
                 write!(f, "`{name}` is a Rust keyword and cannot be a name")
             }
@@ -110,10 +114,14 @@ pub(crate) fn rename(
     if names::RUST_KEYWORDS.contains(&new_name) {
         return Err(RenameError::RustKeyword(new_name.to_owned()));
     }
-    if names::RESERVED.contains(&new_name) {
+    // `import` and `assert` begin an item wherever they stand, so a use of that name
+    // would end the tree it is in.
+    if names::RESERVED.contains(&new_name) || names::ITEM_KEYWORDS.contains(&new_name) {
         return Err(RenameError::Reserved(new_name.to_owned()));
     }
-    if syn::parse_str::<syn::Ident>(new_name).is_err() {
+    // The language's own rule, not Rust's: `syn` takes `r#type` and a name with space
+    // around it, which the file would read as something else.
+    if !crate::parse::is_ident(new_name) || !names::is_rust_identifier(new_name) {
         return Err(RenameError::NotAnIdentifier(new_name.to_owned()));
     }
     let existing = (new_name != occurrence.name)
@@ -265,6 +273,26 @@ mod tests {
             rename(SOURCE, at, "two words"),
             Err(RenameError::NotAnIdentifier("two words".into()))
         );
+        // Words that begin an item, and names the file would read as something else.
+        for word in ["import", "assert"] {
+            assert_eq!(
+                rename(SOURCE, at, word),
+                Err(RenameError::Reserved(word.into()))
+            );
+        }
+        for name in ["r#type", "r#grab", "a\nb", "ok\n", " ok", "ok ", "", "_", "1a", "a-b"] {
+            assert_eq!(
+                rename(SOURCE, at, name),
+                Err(RenameError::NotAnIdentifier(name.into())),
+                "{name:?}"
+            );
+        }
+        assert_eq!(
+            RenameError::NotAnIdentifier("a\nb".into()).to_string(),
+            "`a\\nb` is not an identifier"
+        );
+        // A name the grammar takes beyond ASCII is still a name.
+        assert!(rename(SOURCE, at, "grab_é").is_ok());
         assert!(matches!(
             rename(SOURCE, at, "close"),
             Err(RenameError::Clash { .. })

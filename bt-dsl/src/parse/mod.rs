@@ -26,6 +26,16 @@ mod grammar {
 use grammar::Grammar;
 pub(crate) use grammar::Rule;
 
+/// Whether `text` is one name as the grammar reads it (`ident`), with nothing around it:
+/// what a name typed by a user, not parsed from a source, must be before it is written
+/// into one (a raw `r#type`, a space or a line break would change what the file says).
+pub(crate) fn is_ident(text: &str) -> bool {
+    Grammar::parse(Rule::ident, text)
+        .ok()
+        .and_then(|mut pairs| pairs.next())
+        .is_some_and(|pair| pair.as_str().len() == text.len())
+}
+
 /// How deeply a parameter's type may nest: each `&`, tuple, array and generic argument
 /// is one level. Deeper types get [`Code::TooDeep`]. Lower than [`crate::MAX_DEPTH`]
 /// because `syn`, which validates types, spends tens of kilobytes of stack per level.

@@ -199,7 +199,7 @@ fn a_whole_session() {
     assert_eq!(edits.len(), 3);
     let renamed = apply_edits(SOURCE, edits);
     assert_eq!(renamed, SOURCE.replace("object_close", "within_reach"));
-    for refused in ["move", "wave", "Main"] {
+    for refused in ["move", "wave", "Main", "import", "assert", "r#type"] {
         params["newName"] = json!(refused);
         let response = client.request("textDocument/rename", params.clone());
         assert_eq!(response["error"]["code"], -32803, "{refused}: {response}");
@@ -208,6 +208,17 @@ fn a_whole_session() {
                 .as_str()
                 .unwrap()
                 .contains(refused)
+        );
+    }
+    // A line break in the name would split the file's line; it is shown escaped.
+    for refused in ["within\nreach", "within_reach\n"] {
+        params["newName"] = json!(refused);
+        let response = client.request("textDocument/rename", params.clone());
+        assert_eq!(response["error"]["code"], -32803, "{refused:?}: {response}");
+        let message = response["error"]["message"].as_str().unwrap();
+        assert!(
+            message.contains(&refused.escape_debug().to_string()),
+            "{message}"
         );
     }
 
