@@ -325,6 +325,30 @@ fn broken_messages_are_answered_by_the_protocol_rules() {
     client.send_body("[1, 2]");
     let error = client.wait(|m| m.get("error").is_some());
     assert_eq!(error["error"]["code"], -32600);
+    // A request whose id is not a string or an integer: invalid, answered with id
+    // `null` (not taken for a notification and left without an answer).
+    for id in ["1.5", "{}", "[1]", "true", "null", "18446744073709551616", "-1e3"] {
+        client.send_body(&format!(
+            "{{\"jsonrpc\": \"2.0\", \"id\": {id}, \"method\": \"shutdown\"}}"
+        ));
+        let error = client.wait(|m| m.get("error").is_some());
+        assert_eq!(error["error"]["code"], -32600, "{id}: {error}");
+        assert_eq!(error["id"], Value::Null, "{id}: {error}");
+    }
+    // Integers beyond LSP's `i32`, as far as they can be echoed exactly, and strings
+    // are ids: answered with the same id.
+    for id in [
+        json!(3_000_000_000_u64),
+        json!(u64::MAX),
+        json!(i64::MIN),
+        json!("7"),
+    ] {
+        let body = json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/hover",
+            "params": at("file:///nowhere.bt", 0, 0)});
+        client.send_body(&body.to_string());
+        let answer = client.response(&id);
+        assert_eq!(answer["error"]["code"], -32803, "{id}: {answer}");
+    }
     // A frame without a length.
     client.send_raw(b"Content-Type: x\r\n\r\n");
     let error = client.wait(|m| m.get("error").is_some());

@@ -15,7 +15,7 @@
 //!
 //! Robustness: a message that is not JSON, or JSON that is not a request, a response or
 //! a notification, is answered with the JSON-RPC error for it (id `null` when it has
-//! none) and reading goes on. Every request gets a result or an error: unknown methods
+//! none, or one that is not a string or an integer) and reading goes on. Every request gets a result or an error: unknown methods
 //! `MethodNotFound`, bad parameters `InvalidParams`, documents that are not open
 //! `RequestFailed`. Positions past the end of a line or of the document are clamped to
 //! it, as LSP asks. Diagnostics are published once the queue of incoming messages is
@@ -40,7 +40,7 @@ use std::sync::mpsc;
 use bt_dsl::ast::Span;
 use bt_dsl::ide;
 use bt_dsl::sources::normalize;
-use lsp_server::{ErrorCode, Message, Notification, Request, Response};
+use lsp_server::{ErrorCode, Message, Notification};
 use lsp_types as lsp;
 use serde_json::Value;
 
@@ -76,7 +76,15 @@ pub fn main(_args: LspArgs) -> ExitCode {
 
 /// What the reader thread hands the server.
 enum Incoming {
-    Message(Message),
+    /// A request, with its id as the client wrote it, to be answered with that id.
+    Request {
+        id: Value,
+        method: String,
+        params: Value,
+    },
+    Notification(Notification),
+    /// A response: the server sends no requests, so none is waited for.
+    Response,
     /// Something that is not a message: the error to answer it with.
     Malformed {
         id: Value,
@@ -148,6 +156,10 @@ fn read_frame(input: &mut impl BufRead) -> io::Result<Option<Result<Vec<u8>, Str
 }
 
 /// A body as a message, or the JSON-RPC error it deserves.
+///
+/// Read here rather than by `lsp_server::Message`, which takes an object with a method
+/// and an id it cannot hold (`1.5`, `{}`, `null`, or an integer beyond `i32`) for a
+/// notification, so such a request would get no answer at all.
 fn decode(body: &[u8]) -> Incoming {
     let value: Value = match serde_json::from_slice(body) {
         Ok(value) => value,
@@ -159,16 +171,57 @@ fn decode(body: &[u8]) -> Incoming {
             };
         }
     };
-    match serde_json::from_value::<Message>(value.clone()) {
-        Ok(message) => Incoming::Message(message),
-        Err(error) => Incoming::Malformed {
-            id: match value.get("id") {
-                Some(id @ (Value::Number(_) | Value::String(_))) => id.clone(),
-                _ => Value::Null,
-            },
-            code: ErrorCode::InvalidRequest,
-            message: format!("not a JSON-RPC request, response or notification: {error}"),
-        },
+    let invalid = |id: Option<&Value>, message: String| Incoming::Malformed {
+        id: id.filter(|id| valid_id(id)).cloned().unwrap_or(Value::Null),
+        code: ErrorCode::InvalidRequest,
+        message,
+    };
+    let Value::Object(mut object) = value else {
+        return invalid(
+            None,
+            "not a JSON-RPC request, response or notification: not an object".to_owned(),
+        );
+    };
+    let id = object.remove("id");
+    match object.remove("method") {
+        Some(Value::String(method)) => {
+            let params = object.remove("params").unwrap_or(Value::Null);
+            match id {
+                None => Incoming::Notification(Notification { method, params }),
+                Some(id) if valid_id(&id) => Incoming::Request { id, method, params },
+                Some(id) => invalid(
+                    None,
+                    format!(
+                        "`{id}` is not a request id: an id is a string or an integer \
+                         (from -2^63 to 2^64 - 1)"
+                    ),
+                ),
+            }
+        }
+        Some(method) => invalid(
+            id.as_ref(),
+            format!("the method `{method}` is not a string"),
+        ),
+        None if object.contains_key("result") || object.contains_key("error") => {
+            Incoming::Response
+        }
+        None => invalid(
+            id.as_ref(),
+            "not a JSON-RPC request, response or notification: it has no method".to_owned(),
+        ),
+    }
+}
+
+/// Whether `id` can identify a request: a string or an integer. JSON-RPC also allows
+/// `null` and fractions but advises against both, and an answer with id `null` is how
+/// it reports a request it could not read, so neither is taken; an integer is taken
+/// as far as it can be echoed exactly, beyond LSP's `i32`, so a client that counts
+/// past it still gets answers.
+fn valid_id(id: &Value) -> bool {
+    match id {
+        Value::String(_) => true,
+        Value::Number(number) => number.is_i64() || number.is_u64(),
+        _ => false,
     }
 }
 
@@ -393,15 +446,18 @@ impl<W: Write> Server<W> {
                 "id": id,
                 "error": { "code": code as i32, "message": message },
             })),
-            Incoming::Message(Message::Request(request)) => {
-                let id = request.id.clone();
-                let response = match self.request(request) {
-                    Ok(result) => Response::new_ok(id, result),
-                    Err((code, message)) => Response::new_err(id, code as i32, message),
+            Incoming::Request { id, method, params } => {
+                let response = match self.request(&method, params) {
+                    Ok(result) => serde_json::json!({ "jsonrpc": "2.0", "id": id, "result": result }),
+                    Err((code, message)) => serde_json::json!({
+                        "jsonrpc": "2.0",
+                        "id": id,
+                        "error": { "code": code as i32, "message": message },
+                    }),
                 };
-                self.send(response.into());
+                self.send_value(response);
             }
-            Incoming::Message(Message::Notification(notification)) => {
+            Incoming::Notification(notification) => {
                 if notification.method == "exit" {
                     return Some(u8::from(self.state != State::ShutDown));
                 }
@@ -409,16 +465,15 @@ impl<W: Write> Server<W> {
                     self.notification(notification);
                 }
             }
-            // The server sends no requests, so there are no responses to wait for.
-            Incoming::Message(Message::Response(_)) => {}
+            Incoming::Response => {}
         }
         None
     }
 
-    fn request(&mut self, request: Request) -> Result<Value, Failure> {
-        match (self.state, request.method.as_str()) {
+    fn request(&mut self, method: &str, raw: Value) -> Result<Value, Failure> {
+        match (self.state, method) {
             (State::Starting, "initialize") => {
-                let params: lsp::InitializeParams = params(request.params)?;
+                let params: lsp::InitializeParams = params(raw)?;
                 self.snippets = params
                     .capabilities
                     .text_document
@@ -445,7 +500,7 @@ impl<W: Write> Server<W> {
                 self.state = State::ShutDown;
                 Ok(Value::Null)
             }
-            (State::Running, method) => self.query(method, request.params),
+            (State::Running, method) => self.query(method, raw),
         }
     }
 
