@@ -280,7 +280,9 @@ mod tests {
                 Err(RenameError::Reserved(word.into()))
             );
         }
-        for name in ["r#type", "r#grab", "a\nb", "ok\n", " ok", "ok ", "", "_", "1a", "a-b"] {
+        for name in [
+            "r#type", "r#grab", "a\nb", "ok\n", " ok", "ok ", "", "_", "1a", "a-b",
+        ] {
             assert_eq!(
                 rename(SOURCE, at, name),
                 Err(RenameError::NotAnIdentifier(name.into())),

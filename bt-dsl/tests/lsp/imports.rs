@@ -244,3 +244,68 @@ fn references_and_rename_reach_the_open_documents_importing_the_file() {
     assert_eq!(refused["error"]["code"], -32803, "{refused}");
     assert_eq!(client.call("shutdown", Value::Null), Value::Null);
 }
+
+/// Two open documents import a file that another program then changes on disk (its
+/// declarations swapped). A rename from one of them after an edit there must rename
+/// the same name in the other, and edit the file as it now is: each document's copy is
+/// read again, not the new offsets applied to an old copy.
+#[test]
+fn a_file_changed_on_disk_is_read_again_before_a_rename_across_documents() {
+    const BEFORE: &str = "leaves Robot {\n    condition go\n    condition ok\n}\n";
+    const AFTER: &str = "leaves Robot {\n    condition ok\n    condition go\n}\n";
+    const A: &str = "import \"leaves.bt\"\n\ntree A {\n    sequence { ok go }\n}\n";
+    const B: &str = "import \"leaves.bt\"\n\ntree B {\n    fallback { go ok }\n}\n";
+    let dir = Dir::new("changed");
+    dir.write("leaves.bt", BEFORE);
+    let (a, b, leaves) = (dir.uri("a.bt"), dir.uri("b.bt"), dir.uri("leaves.bt"));
+    let mut client = Client::initialized();
+    open(&mut client, &a, A);
+    open(&mut client, &b, B);
+    assert_eq!(client.diagnostics(&a), Vec::<Value>::new());
+    assert_eq!(client.diagnostics(&b), Vec::<Value>::new());
+
+    dir.write("leaves.bt", AFTER);
+    let edited = A.replace("{ ok go }", "{ ok go } ");
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": a, "version": 2}, "contentChanges": [{"text": edited}]}),
+    );
+    client.diagnostics(&a);
+    let rename = |client: &mut Client, name: &str| {
+        let mut params = at_word(&a, &edited, "ok", 0);
+        params["newName"] = json!(name);
+        client.call("textDocument/rename", params)
+    };
+    let edit = rename(&mut client, "fine");
+    let changes = edit["changes"].as_object().unwrap();
+    assert_eq!(
+        apply_edits(B, changes[&b].as_array().unwrap()),
+        B.replace("ok", "fine"),
+        "{edit}"
+    );
+    assert_eq!(
+        apply_edits(&edited, changes[&a].as_array().unwrap()),
+        edited.replace("ok", "fine")
+    );
+    assert_eq!(
+        apply_edits(AFTER, changes[&leaves].as_array().unwrap()),
+        AFTER.replace("ok", "fine")
+    );
+
+    // Changed again, with no edit in either document since: the rename still edits
+    // the file as it is on disk now.
+    let again = format!("// moved down a line\n{AFTER}");
+    dir.write("leaves.bt", &again);
+    let edit = rename(&mut client, "fine");
+    let changes = edit["changes"].as_object().unwrap();
+    assert_eq!(
+        apply_edits(&again, changes[&leaves].as_array().unwrap()),
+        again.replace("ok", "fine"),
+        "{edit}"
+    );
+    assert_eq!(
+        apply_edits(B, changes[&b].as_array().unwrap()),
+        B.replace("ok", "fine")
+    );
+    assert_eq!(client.call("shutdown", Value::Null), Value::Null);
+}

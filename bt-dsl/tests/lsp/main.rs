@@ -327,7 +327,15 @@ fn broken_messages_are_answered_by_the_protocol_rules() {
     assert_eq!(error["error"]["code"], -32600);
     // A request whose id is not a string or an integer: invalid, answered with id
     // `null` (not taken for a notification and left without an answer).
-    for id in ["1.5", "{}", "[1]", "true", "null", "18446744073709551616", "-1e3"] {
+    for id in [
+        "1.5",
+        "{}",
+        "[1]",
+        "true",
+        "null",
+        "18446744073709551616",
+        "-1e3",
+    ] {
         client.send_body(&format!(
             "{{\"jsonrpc\": \"2.0\", \"id\": {id}, \"method\": \"shutdown\"}}"
         ));

@@ -64,19 +64,29 @@ fn decode(text: &str) -> Option<String> {
     String::from_utf8(out).ok()
 }
 
+/// What one read of a file from the disk gave: its text, or why it could not be read.
+pub type DiskRead = (PathBuf, Result<String, String>);
+
 /// Reads an import from the open document at its path if there is one (what the
-/// editor shows wins over what is saved), else from the disk.
+/// editor shows wins over what is saved), else from the disk, noting what the disk
+/// gave.
 pub struct Workspace<'a> {
     /// The texts of the open documents, by normalised path.
     pub open: HashMap<PathBuf, &'a str>,
+    /// Every read from the disk, in order: the editor says when an open document
+    /// changes, not when a file on the disk does, so this is what is read again to tell.
+    pub disk: Vec<DiskRead>,
 }
 
 impl Reader for Workspace<'_> {
     fn read(&mut self, path: &Path) -> Result<String, String> {
-        match self.open.get(&normalize(path)) {
-            Some(text) => Ok((*text).to_owned()),
-            None => FileSystem.read(path),
+        let path = normalize(path);
+        if let Some(text) = self.open.get(&path) {
+            return Ok((*text).to_owned());
         }
+        let read = FileSystem.read(&path);
+        self.disk.push((path, read.clone()));
+        read
     }
 }
 

@@ -4,7 +4,9 @@
 //! and a byte offset; this module only speaks the protocol: it reads JSON-RPC messages,
 //! keeps the open documents, maps LSP positions (UTF-16 code units, as LSP requires) to
 //! byte offsets and back ([`text`]), and answers. Each document's analysis is made once
-//! per version, by the first request or publication that needs it.
+//! per version, by the first request or publication that needs it, and again when a
+//! file it read from the disk reads differently there (looked at before every request
+//! and publication, since the editor does not say).
 //!
 //! A `file://` document is analysed with the files it imports, relative to its path,
 //! as `btc` compiles it: an imported file that is open is read from the editor, the
@@ -39,12 +41,12 @@ use std::sync::mpsc;
 
 use bt_dsl::ast::Span;
 use bt_dsl::ide;
-use bt_dsl::sources::normalize;
+use bt_dsl::sources::{FileSystem, Reader as _, normalize};
 use lsp_server::{ErrorCode, Message, Notification};
 use lsp_types as lsp;
 use serde_json::Value;
 
-use files::{Workspace, path_of, uri_of};
+use files::{DiskRead, Workspace, path_of, uri_of};
 use text::Text;
 
 /// The arguments of `btc lsp`.
@@ -202,9 +204,7 @@ fn decode(body: &[u8]) -> Incoming {
             id.as_ref(),
             format!("the method `{method}` is not a string"),
         ),
-        None if object.contains_key("result") || object.contains_key("error") => {
-            Incoming::Response
-        }
+        None if object.contains_key("result") || object.contains_key("error") => Incoming::Response,
         None => invalid(
             id.as_ref(),
             "not a JSON-RPC request, response or notification: it has no method".to_owned(),
@@ -240,7 +240,13 @@ struct Document {
     text: Text,
     /// The path of a `file://` document, which its imports are relative to.
     path: Option<PathBuf>,
-    analysis: OnceCell<ide::Analysis>,
+    analysis: OnceCell<Analyzed>,
+}
+
+/// An analysis and the files it read from the disk, with what each read gave.
+struct Analyzed {
+    analysis: ide::Analysis,
+    disk: Vec<DiskRead>,
 }
 
 impl Document {
@@ -264,27 +270,48 @@ impl Document {
     /// The analysis of this version, with the imports read from `documents` (the open
     /// ones) or the disk.
     fn analysis(&self, documents: &HashMap<lsp::Uri, Document>) -> &ide::Analysis {
-        self.analysis.get_or_init(|| match &self.path {
+        let analyzed = self.analysis.get_or_init(|| match &self.path {
             Some(path) => {
                 let mut reader = Workspace {
                     open: documents
                         .values()
                         .filter_map(|d| Some((d.path.clone()?, d.text.text.as_str())))
                         .collect(),
+                    disk: Vec::new(),
                 };
                 let name = path.display().to_string();
-                ide::Analysis::file(&name, path, &self.text.text, &mut reader)
+                let analysis = ide::Analysis::file(&name, path, &self.text.text, &mut reader);
+                Analyzed {
+                    analysis,
+                    disk: reader.disk,
+                }
             }
-            None => ide::Analysis::new(&self.text.text),
-        })
+            None => Analyzed {
+                analysis: ide::Analysis::new(&self.text.text),
+                disk: Vec::new(),
+            },
+        });
+        &analyzed.analysis
     }
 
     /// Whether the last analysis read the file at `path` (normalised).
     fn imports(&self, path: &PathBuf) -> bool {
-        self.analysis.get().is_some_and(|analysis| {
-            analysis.sources().files[1..]
+        self.analysis.get().is_some_and(|analyzed| {
+            analyzed.analysis.sources().files[1..]
                 .iter()
                 .any(|file| normalize(&file.path) == *path)
+        })
+    }
+
+    /// Whether a file the last analysis read from the disk reads differently now;
+    /// `now` keeps each path's read, for the other documents.
+    fn disk_changed(&self, now: &mut HashMap<PathBuf, Result<String, String>>) -> bool {
+        self.analysis.get().is_some_and(|analyzed| {
+            analyzed.disk.iter().any(|(path, then)| {
+                now.entry(path.clone())
+                    .or_insert_with(|| FileSystem.read(path))
+                    != then
+            })
         })
     }
 }
@@ -432,6 +459,7 @@ impl<W: Write> Server<W> {
                 }
                 next = receiver.try_recv().ok();
             }
+            self.refresh();
             self.publish_stale();
         }
         // The input ended without `exit`.
@@ -447,8 +475,11 @@ impl<W: Write> Server<W> {
                 "error": { "code": code as i32, "message": message },
             })),
             Incoming::Request { id, method, params } => {
+                self.refresh();
                 let response = match self.request(&method, params) {
-                    Ok(result) => serde_json::json!({ "jsonrpc": "2.0", "id": id, "result": result }),
+                    Ok(result) => {
+                        serde_json::json!({ "jsonrpc": "2.0", "id": id, "result": result })
+                    }
                     Err((code, message)) => serde_json::json!({
                         "jsonrpc": "2.0",
                         "id": id,
@@ -684,6 +715,23 @@ impl<W: Write> Server<W> {
         }
     }
 
+    /// Drops the analyses that read a file from the disk that reads differently now,
+    /// and makes their diagnostics stale. The editor tells of changes to open
+    /// documents only, so before every request and every publication the files read
+    /// from the disk are read again: an answer never mixes a file's new text with
+    /// offsets into its old copy (a rename across documents would edit the wrong
+    /// names), and the documents importing a file saved by another program show its
+    /// new diagnostics.
+    fn refresh(&mut self) {
+        let mut now = HashMap::new();
+        for (uri, doc) in &mut self.documents {
+            if doc.disk_changed(&mut now) {
+                doc.analysis.take();
+                self.stale.insert(uri.clone());
+            }
+        }
+    }
+
     fn publish_stale(&mut self) {
         let mut stale: Vec<lsp::Uri> = self.stale.drain().collect();
         stale.sort();
@@ -737,6 +785,7 @@ impl<W: Write> Server<W> {
             let file = &sources.files[sources.file_at(declaration.start)];
             let path = normalize(&file.path);
             let local = declaration.start - file.range.start;
+            let text = &sources.text[file.range.clone()];
             // A document that is not a file has no path another could import.
             if path.is_absolute() {
                 let mut others: Vec<_> = self
@@ -748,7 +797,12 @@ impl<W: Write> Server<W> {
                 for (uri, doc) in others {
                     let view = Locator::new(uri, doc, &self.documents);
                     let files = &view.analysis.sources().files;
-                    if let Some(file) = files.iter().find(|f| normalize(&f.path) == path) {
+                    let Some(file) = files.iter().find(|f| normalize(&f.path) == path) else {
+                        continue;
+                    };
+                    // Offsets into one copy of the file mean nothing in another: a view
+                    // that read it differently is left out rather than edited blindly.
+                    if view.analysis.sources().text[file.range.clone()] == *text {
                         let offset = file.range.start + local;
                         views.push((view, offset));
                     }
