@@ -4,8 +4,12 @@
 //! language's own scanner calls one, every keyword the parser reads gets a keyword
 //! scope, and literals, paths and names get theirs.
 //!
-//! `.ci/run` installs Node.js and the two packages under `target/textmate/`; the test
-//! fails, saying so, when they are missing.
+//! `.ci/run` installs Node.js and the two packages under `target/textmate/`. Without
+//! `node` on `PATH` or without the packages, the tests that run the engine are skipped
+//! with a line saying so, or fail under `BT_REQUIRE_ENGINES` ([`engine`]).
+
+#[path = "support/engine.rs"]
+mod engine;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -73,31 +77,42 @@ impl Tokens {
     }
 }
 
-/// Tokenizes `files` in one run of the engine.
-fn tokenize(files: &[PathBuf]) -> Vec<Tokens> {
+/// Tokenizes `files` in one run of the engine; `None` when the engine is missing
+/// (the test is then skipped, see [`engine::missing`]).
+fn tokenize(files: &[PathBuf]) -> Option<Vec<Tokens>> {
     let modules = std::env::var_os("BT_TEXTMATE_MODULES").map_or_else(
         || root().join("target/textmate/node_modules"),
         PathBuf::from,
     );
-    assert!(
-        modules.join("vscode-textmate").is_dir() && modules.join("vscode-oniguruma").is_dir(),
-        "the TextMate engine is missing: `.ci/run` installs it, or run \
-         `npm install --prefix target/textmate {VERSIONS}` (needs Node.js and npm)"
-    );
-    let output = Command::new("node")
+    let install = format!("npm install --prefix target/textmate {VERSIONS}");
+    let Some(node) = engine::on_path(&["node"]) else {
+        engine::missing(
+            "`node` is not on PATH",
+            &format!("apt install nodejs npm, then {install}; or run .ci/run"),
+        );
+        return None;
+    };
+    if !(modules.join("vscode-textmate").is_dir() && modules.join("vscode-oniguruma").is_dir()) {
+        engine::missing(
+            &format!("the TextMate engine is not in {}", modules.display()),
+            &format!("{install}, or run .ci/run"),
+        );
+        return None;
+    }
+    let output = Command::new(&node)
         .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/textmate/tokenize.js"))
         .arg(&modules)
         .arg(root().join("bt-dsl/editors/bt.tmLanguage.json"))
         .args(files)
         .output()
-        .expect("`node` runs (Node.js is installed by `.ci/run`)");
+        .unwrap_or_else(|error| panic!("cannot run {} ({error})", node.display()));
     assert!(
         output.status.success(),
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
     let out: Value = serde_json::from_slice(&output.stdout).expect("JSON");
-    files
+    let tokens = files
         .iter()
         .map(|file| {
             let source = std::fs::read_to_string(file).unwrap();
@@ -136,7 +151,8 @@ fn tokenize(files: &[PathBuf]) -> Vec<Tokens> {
                 tokens,
             }
         })
-        .collect()
+        .collect();
+    Some(tokens)
 }
 
 fn utf16_to_byte(line: &str, units: usize) -> usize {
@@ -336,7 +352,10 @@ fn arg(file: &Tokens, arg: &Arg) {
 #[test]
 fn every_example_and_fixture_is_tokenized_as_the_language_reads_it() {
     let files = sample_files();
-    for file in tokenize(&files) {
+    let Some(tokenized) = tokenize(&files) else {
+        return;
+    };
+    for file in tokenized {
         comments_match(&file);
         parsed_tokens_match(&file);
     }
@@ -360,7 +379,10 @@ fn grammar_keywords() -> Vec<String> {
 #[test]
 fn every_keyword_and_form_has_its_scope_in_the_sample() {
     let sample = root().join("bt-dsl/tests/textmate/sample.bt");
-    let file = tokenize(std::slice::from_ref(&sample)).remove(0);
+    let Some(mut tokenized) = tokenize(std::slice::from_ref(&sample)) else {
+        return;
+    };
+    let file = tokenized.remove(0);
     let source = file.source.as_str();
     let mut words: Vec<String> = bt_dsl::names::RESERVED
         .iter()

@@ -3,7 +3,12 @@
 //! them), and what the page then shows is read back from the DOM Chromium dumps.
 //!
 //! Needs `chromium` (Debian's package; `.ci/run` installs it when missing), or the
-//! browser named by `BT_CHROMIUM`. The screenshots stay under `target/tmp/`.
+//! browser named by `BT_CHROMIUM`; without one, each test is skipped where it would
+//! first open a page, with a line saying so, or fails under `BT_REQUIRE_ENGINES`
+//! ([`engine`]). The screenshots stay under `target/tmp/`.
+
+#[path = "support/engine.rs"]
+mod engine;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -18,21 +23,37 @@ fn out_dir() -> PathBuf {
     dir
 }
 
-fn chromium() -> PathBuf {
+/// The browser: the one `BT_CHROMIUM` names, else the first of Chromium's names on
+/// `PATH`.
+fn find_chromium() -> Option<PathBuf> {
     if let Some(path) = std::env::var_os("BT_CHROMIUM") {
-        return path.into();
+        return Some(path.into());
     }
-    for name in ["chromium", "chromium-browser", "google-chrome"] {
-        let found = std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
-            .map(|dir| dir.join(name))
-            .find(|path| path.is_file());
-        if let Some(path) = found {
-            return path;
-        }
+    engine::on_path(&["chromium", "chromium-browser", "google-chrome"])
+}
+
+const NO_CHROMIUM: &str =
+    "no `chromium`, `chromium-browser` or `google-chrome` on PATH, and BT_CHROMIUM is not set";
+const GET_CHROMIUM: &str = "apt install chromium, or run .ci/run";
+
+/// Whether there is a browser for the running test. Every test asks before it opens
+/// its first page, and returns when there is none: [`engine::missing`] has then said
+/// that it was skipped, or failed it under `BT_REQUIRE_ENGINES`.
+fn chromium_here() -> bool {
+    let here = find_chromium().is_some();
+    if !here {
+        engine::missing(NO_CHROMIUM, GET_CHROMIUM);
     }
-    panic!(
-        "no headless browser: install Debian's `chromium` (`apt-get install -y chromium`, as .ci/run does) or set BT_CHROMIUM"
-    );
+    here
+}
+
+fn chromium() -> PathBuf {
+    find_chromium().unwrap_or_else(|| {
+        panic!(
+            "{NO_CHROMIUM}: a test that opens a page asks `chromium_here()` first, and returns \
+             when it is false"
+        )
+    })
 }
 
 /// What Chromium made of a page: the DOM after its scripts ran, and its console lines.
@@ -145,6 +166,9 @@ fn tick_4_of_the_worked_example_shows_the_halt_of_pick_object() {
         Path::new("examples/trees/pick_and_place.jsonl"),
         &page,
     );
+    if !chromium_here() {
+        return;
+    }
     // Three presses of Next from tick 1, then the same with the arrow key.
     for (name, fragment) in [
         ("buttons", "press=next,next,next"),
@@ -245,6 +269,9 @@ fn a_trace_of_another_tree_says_so_in_the_page() {
         .unwrap();
     assert!(output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("warning: this trace is not of tree"));
+    if !chromium_here() {
+        return;
+    }
     let opened = open(&url(&page, "press=next"), "mismatch", None);
     no_errors(&opened);
     let message = text(&opened.dom, "id=\"bt-message\"");
@@ -316,6 +343,9 @@ fn a_thousand_ticks_of_fifty_pairs_open_and_step_without_errors() {
         std::fs::read_to_string(&page).unwrap()
     );
 
+    if !chromium_here() {
+        return;
+    }
     let fragment = "tick=500&press=next,next,prev,last,prev,first,play,play,ArrowRight,End,Home,zoom-in,zoom-out,fit";
     let opened = open(&url(&page, fragment), "pairs50", None);
     no_errors(&opened);
@@ -338,6 +368,9 @@ fn a_thousand_ticks_of_fifty_pairs_open_and_step_without_errors() {
 
 #[test]
 fn the_console_check_sees_errors() {
+    if !chromium_here() {
+        return;
+    }
     // The check above can fail: a page with an error in its script is caught.
     let page = out_dir().join("broken.html");
     std::fs::write(

@@ -13,7 +13,16 @@
 //!
 //! Where the two differ by design (`docs/interop.md`), the exporter warns (W0204, W0205):
 //! trees with such a warning are only checked to load, and every tree on which the two
-//! disagree must have one. The test is skipped, loudly, only when `python3` is missing.
+//! disagree must have one.
+//!
+//! The engine counts as missing, and the test is skipped with a line saying why (or
+//! fails under `BT_REQUIRE_ENGINES`, see [`engine`]), when there is no `python3` on
+//! `PATH`, when it cannot make a virtual environment (Debian's `python3-venv` is not
+//! installed), or when pip cannot install the bindings (no access to PyPI, or no wheel
+//! for this Python). Once they are installed, a failure to run them is a failure.
+
+#[path = "../../bt-dsl/tests/support/engine.rs"]
+mod engine;
 
 use std::collections::HashSet;
 use std::io::Write as _;
@@ -54,12 +63,16 @@ fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// The virtual environment's python with the bindings installed, or `None` when there
-/// is no `python3` at all.
+/// The virtual environment's python with the bindings installed, made on first use;
+/// `None` when the engine is missing (the test is then skipped, see [`engine::missing`]).
 fn python() -> Option<PathBuf> {
-    if Command::new("python3").arg("--version").output().is_err() {
+    let Some(python3) = engine::on_path(&["python3"]) else {
+        engine::missing(
+            "`python3` is not on PATH",
+            "apt install python3 python3-venv, or run .ci/run",
+        );
         return None;
-    }
+    };
     let venv = workspace().join("target/btcpp-venv");
     let python = venv.join("bin/python");
     let has_bindings = |python: &Path| {
@@ -68,23 +81,46 @@ fn python() -> Option<PathBuf> {
             .output()
             .is_ok_and(|out| out.status.success())
     };
-    if !has_bindings(&python) {
-        let made = Command::new("python3")
-            .args(["-m", "venv"])
-            .arg(&venv)
-            .status()
-            .expect("python3 runs");
-        assert!(made.success(), "python3 -m venv {} failed", venv.display());
-        let installed = Command::new(&python)
-            .args(["-m", "pip", "install", "--quiet", BINDINGS])
-            .status()
-            .expect("pip runs");
-        assert!(installed.success(), "pip install {BINDINGS} failed");
-        assert!(
-            has_bindings(&python),
-            "{BINDINGS} installed but cannot be imported"
-        );
+    if has_bindings(&python) {
+        return Some(python);
     }
+    // The last line a failed command wrote, which says why.
+    let why = |output: &std::process::Output| {
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        stderr
+            .lines()
+            .rev()
+            .find(|l| !l.trim().is_empty())
+            .unwrap_or("")
+            .trim()
+            .to_owned()
+    };
+    let run = |command: &mut Command| {
+        command
+            .output()
+            .unwrap_or_else(|error| panic!("cannot run {command:?} ({error})"))
+    };
+    // Debian's python3 makes no virtual environment without python3-venv (ensurepip).
+    let made = run(Command::new(&python3).args(["-m", "venv"]).arg(&venv));
+    if !made.status.success() {
+        engine::missing(
+            &format!("`python3 -m venv` failed: {}", why(&made)),
+            "apt install python3-venv, or run .ci/run",
+        );
+        return None;
+    }
+    let installed = run(Command::new(&python).args(["-m", "pip", "install", "--quiet", BINDINGS]));
+    if !installed.status.success() {
+        engine::missing(
+            &format!("pip could not install {BINDINGS}: {}", why(&installed)),
+            "it is fetched from PyPI, so the machine needs access to it; or run .ci/run",
+        );
+        return None;
+    }
+    assert!(
+        has_bindings(&python),
+        "{BINDINGS} installed but cannot be imported"
+    );
     Some(python)
 }
 
@@ -317,12 +353,6 @@ fn describe(kind: StepKind) -> String {
 #[test]
 fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
     let Some(python) = python() else {
-        eprintln!(
-            "\n\n==========================================================================\n\
-             SKIPPED: python3 is not installed, so exported trees were NOT run in\n\
-             BehaviorTree.CPP. Install python3 (with venv) to run this test.\n\
-             ==========================================================================\n"
-        );
         return;
     };
     let cases: Vec<Case> = example_cases().into_iter().chain(random_cases()).collect();

@@ -2,6 +2,8 @@
 //! stdio, the answers checked.
 
 mod client;
+#[path = "../support/engine.rs"]
+mod engine;
 mod imports;
 mod neovim;
 

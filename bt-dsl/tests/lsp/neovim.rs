@@ -1,7 +1,8 @@
 //! `btc lsp` driven by a real editor: Neovim's built-in LSP client, headless. It sends
 //! what a real client sends (its own capabilities, its own incremental changes, its own
 //! UTF-16 conversion), which the hand-written client of the other tests cannot vouch
-//! for. `.ci/run` installs Neovim; the test fails, saying so, when `nvim` is missing.
+//! for. Without `nvim` on `PATH` the test is skipped with a line saying so, or fails
+//! under `BT_REQUIRE_ENGINES` ([`super::engine`]); `.ci/run` installs Neovim.
 
 use std::process::Command;
 
@@ -48,6 +49,12 @@ vim.cmd("qa!")
 
 #[test]
 fn neovim_gets_diagnostics_hover_definition_completion_and_formatting() {
+    let Some(nvim) = super::engine::on_path(&["nvim"]) else {
+        return super::engine::missing(
+            "`nvim` is not on PATH",
+            "apt install neovim, or run .ci/run",
+        );
+    };
     let dir = std::env::temp_dir().join(format!("bt-lsp-neovim-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("pick.bt");
@@ -68,13 +75,14 @@ fn neovim_gets_diagnostics_hover_definition_completion_and_formatting() {
         env!("CARGO_BIN_EXE_btc"),
         nope + " nope".len(),
     );
-    let run = Command::new("nvim")
+    let run = Command::new(&nvim)
         .args(["--headless", "-u", "NONE", "-i", "NONE", "-c", &args, "-c"])
         .arg(format!("luafile {}", script.display()))
         .output();
+    // Found but not runnable is a fault of the machine to be seen, not a skip.
     let run = match run {
         Ok(run) => run,
-        Err(error) => panic!("cannot run `nvim` ({error}): install Neovim, as .ci/run does"),
+        Err(error) => panic!("cannot run {} ({error})", nvim.display()),
     };
     let result: Value = match std::fs::read_to_string(&out) {
         Ok(json) => serde_json::from_str(&json).unwrap(),
