@@ -29,6 +29,7 @@ pub(crate) use grammar::Rule;
 /// Whether `text` is one name as the grammar reads it (`ident`), with nothing around it:
 /// what a name typed by a user, not parsed from a source, must be before it is written
 /// into one (a raw `r#type`, a space or a line break would change what the file says).
+#[cfg(feature = "cli")] // for the editor's rename
 pub(crate) fn is_ident(text: &str) -> bool {
     Grammar::parse(Rule::ident, text)
         .ok()
