@@ -44,27 +44,25 @@ pub fn required() -> bool {
     std::env::var_os(REQUIRE).is_some_and(|value| !value.is_empty() && value != "0")
 }
 
-/// The line saying that the running test did not run: `why` says what is missing,
-/// `how` how to get it.
-pub fn skip_line(why: &str, how: &str) -> String {
-    // The test harness names each test's thread after the test.
-    let current = std::thread::current();
-    let test = match current.name() {
-        Some(name) if name != "main" => name,
-        _ => "a test",
-    };
-    format!("skipped {test}: {why} ({how})")
+/// The name of the running test: the test harness names each test's thread after it.
+fn test_name() -> String {
+    match std::thread::current().name() {
+        Some(name) if name != "main" => name.to_owned(),
+        _ => "a test".to_owned(),
+    }
 }
 
-/// The running test cannot run for want of an engine. Prints [`skip_line`] and
-/// returns, for the test to return and pass; panics with it instead when
-/// [`required`]. The line is written to the process's stderr itself: what a test
-/// prints with `eprintln!` is captured, and shown only when the test fails.
+/// The running test cannot run for want of an engine: `why` says what is missing, `how`
+/// how to get it. Prints one line, `skipped <test>: <why> (<how>)`, and returns, for the
+/// test to return and pass; panics instead when [`required`]. The line is written to
+/// the process's stderr itself: what a test prints with `eprintln!` is captured, and
+/// shown only when the test fails.
 pub fn missing(why: &str, how: &str) {
-    let line = skip_line(why, how);
+    let test = test_name();
     if required() {
-        panic!("{line}; {REQUIRE} is set, so a missing engine fails the test");
+        panic!("{test} needs an engine: {why} ({how}); {REQUIRE} is set, so it fails");
     }
     // One write, so that the harness's own lines do not land inside it.
-    let _ = std::io::stderr().write_all(format!("{line}\n").as_bytes());
+    let line = format!("skipped {test}: {why} ({how})\n");
+    let _ = std::io::stderr().write_all(line.as_bytes());
 }
