@@ -2,6 +2,8 @@
 //! stdio, the answers checked.
 
 mod client;
+#[path = "../support/engine.rs"]
+mod engine;
 mod imports;
 mod neovim;
 
@@ -199,7 +201,7 @@ fn a_whole_session() {
     assert_eq!(edits.len(), 3);
     let renamed = apply_edits(SOURCE, edits);
     assert_eq!(renamed, SOURCE.replace("object_close", "within_reach"));
-    for refused in ["move", "wave", "Main"] {
+    for refused in ["move", "wave", "Main", "import", "assert", "r#type"] {
         params["newName"] = json!(refused);
         let response = client.request("textDocument/rename", params.clone());
         assert_eq!(response["error"]["code"], -32803, "{refused}: {response}");
@@ -208,6 +210,17 @@ fn a_whole_session() {
                 .as_str()
                 .unwrap()
                 .contains(refused)
+        );
+    }
+    // A line break in the name would split the file's line; it is shown escaped.
+    for refused in ["within\nreach", "within_reach\n"] {
+        params["newName"] = json!(refused);
+        let response = client.request("textDocument/rename", params.clone());
+        assert_eq!(response["error"]["code"], -32803, "{refused:?}: {response}");
+        let message = response["error"]["message"].as_str().unwrap();
+        assert!(
+            message.contains(&refused.escape_debug().to_string()),
+            "{message}"
         );
     }
 
@@ -314,6 +327,38 @@ fn broken_messages_are_answered_by_the_protocol_rules() {
     client.send_body("[1, 2]");
     let error = client.wait(|m| m.get("error").is_some());
     assert_eq!(error["error"]["code"], -32600);
+    // A request whose id is not a string or an integer: invalid, answered with id
+    // `null` (not taken for a notification and left without an answer).
+    for id in [
+        "1.5",
+        "{}",
+        "[1]",
+        "true",
+        "null",
+        "18446744073709551616",
+        "-1e3",
+    ] {
+        client.send_body(&format!(
+            "{{\"jsonrpc\": \"2.0\", \"id\": {id}, \"method\": \"shutdown\"}}"
+        ));
+        let error = client.wait(|m| m.get("error").is_some());
+        assert_eq!(error["error"]["code"], -32600, "{id}: {error}");
+        assert_eq!(error["id"], Value::Null, "{id}: {error}");
+    }
+    // Integers beyond LSP's `i32`, as far as they can be echoed exactly, and strings
+    // are ids: answered with the same id.
+    for id in [
+        json!(3_000_000_000_u64),
+        json!(u64::MAX),
+        json!(i64::MIN),
+        json!("7"),
+    ] {
+        let body = json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/hover",
+            "params": at("file:///nowhere.bt", 0, 0)});
+        client.send_body(&body.to_string());
+        let answer = client.response(&id);
+        assert_eq!(answer["error"]["code"], -32803, "{id}: {answer}");
+    }
     // A frame without a length.
     client.send_raw(b"Content-Type: x\r\n\r\n");
     let error = client.wait(|m| m.get("error").is_some());

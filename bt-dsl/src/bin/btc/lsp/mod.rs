@@ -4,7 +4,9 @@
 //! and a byte offset; this module only speaks the protocol: it reads JSON-RPC messages,
 //! keeps the open documents, maps LSP positions (UTF-16 code units, as LSP requires) to
 //! byte offsets and back ([`text`]), and answers. Each document's analysis is made once
-//! per version, by the first request or publication that needs it.
+//! per version, by the first request or publication that needs it, and again when a
+//! file it read from the disk reads differently there (looked at before every request
+//! and publication, since the editor does not say).
 //!
 //! A `file://` document is analysed with the files it imports, relative to its path,
 //! as `btc` compiles it: an imported file that is open is read from the editor, the
@@ -15,7 +17,7 @@
 //!
 //! Robustness: a message that is not JSON, or JSON that is not a request, a response or
 //! a notification, is answered with the JSON-RPC error for it (id `null` when it has
-//! none) and reading goes on. Every request gets a result or an error: unknown methods
+//! none, or one that is not a string or an integer) and reading goes on. Every request gets a result or an error: unknown methods
 //! `MethodNotFound`, bad parameters `InvalidParams`, documents that are not open
 //! `RequestFailed`. Positions past the end of a line or of the document are clamped to
 //! it, as LSP asks. Diagnostics are published once the queue of incoming messages is
@@ -39,12 +41,12 @@ use std::sync::mpsc;
 
 use bt_dsl::ast::Span;
 use bt_dsl::ide;
-use bt_dsl::sources::normalize;
-use lsp_server::{ErrorCode, Message, Notification, Request, Response};
+use bt_dsl::sources::{FileSystem, Reader as _, normalize};
+use lsp_server::{ErrorCode, Message, Notification};
 use lsp_types as lsp;
 use serde_json::Value;
 
-use files::{Workspace, path_of, uri_of};
+use files::{DiskRead, Workspace, path_of, uri_of};
 use text::Text;
 
 /// The arguments of `btc lsp`.
@@ -76,7 +78,15 @@ pub fn main(_args: LspArgs) -> ExitCode {
 
 /// What the reader thread hands the server.
 enum Incoming {
-    Message(Message),
+    /// A request, with its id as the client wrote it, to be answered with that id.
+    Request {
+        id: Value,
+        method: String,
+        params: Value,
+    },
+    Notification(Notification),
+    /// A response: the server sends no requests, so none is waited for.
+    Response,
     /// Something that is not a message: the error to answer it with.
     Malformed {
         id: Value,
@@ -148,6 +158,10 @@ fn read_frame(input: &mut impl BufRead) -> io::Result<Option<Result<Vec<u8>, Str
 }
 
 /// A body as a message, or the JSON-RPC error it deserves.
+///
+/// Read here rather than by `lsp_server::Message`, which takes an object with a method
+/// and an id it cannot hold (`1.5`, `{}`, `null`, or an integer beyond `i32`) for a
+/// notification, so such a request would get no answer at all.
 fn decode(body: &[u8]) -> Incoming {
     let value: Value = match serde_json::from_slice(body) {
         Ok(value) => value,
@@ -159,16 +173,55 @@ fn decode(body: &[u8]) -> Incoming {
             };
         }
     };
-    match serde_json::from_value::<Message>(value.clone()) {
-        Ok(message) => Incoming::Message(message),
-        Err(error) => Incoming::Malformed {
-            id: match value.get("id") {
-                Some(id @ (Value::Number(_) | Value::String(_))) => id.clone(),
-                _ => Value::Null,
-            },
-            code: ErrorCode::InvalidRequest,
-            message: format!("not a JSON-RPC request, response or notification: {error}"),
-        },
+    let invalid = |id: Option<&Value>, message: String| Incoming::Malformed {
+        id: id.filter(|id| valid_id(id)).cloned().unwrap_or(Value::Null),
+        code: ErrorCode::InvalidRequest,
+        message,
+    };
+    let Value::Object(mut object) = value else {
+        return invalid(
+            None,
+            "not a JSON-RPC request, response or notification: not an object".to_owned(),
+        );
+    };
+    let id = object.remove("id");
+    match object.remove("method") {
+        Some(Value::String(method)) => {
+            let params = object.remove("params").unwrap_or(Value::Null);
+            match id {
+                None => Incoming::Notification(Notification { method, params }),
+                Some(id) if valid_id(&id) => Incoming::Request { id, method, params },
+                Some(id) => invalid(
+                    None,
+                    format!(
+                        "`{id}` is not a request id: an id is a string or an integer \
+                         (from -2^63 to 2^64 - 1)"
+                    ),
+                ),
+            }
+        }
+        Some(method) => invalid(
+            id.as_ref(),
+            format!("the method `{method}` is not a string"),
+        ),
+        None if object.contains_key("result") || object.contains_key("error") => Incoming::Response,
+        None => invalid(
+            id.as_ref(),
+            "not a JSON-RPC request, response or notification: it has no method".to_owned(),
+        ),
+    }
+}
+
+/// Whether `id` can identify a request: a string or an integer. JSON-RPC also allows
+/// `null` and fractions but advises against both, and an answer with id `null` is how
+/// it reports a request it could not read, so neither is taken; an integer is taken
+/// as far as it can be echoed exactly, beyond LSP's `i32`, so a client that counts
+/// past it still gets answers.
+fn valid_id(id: &Value) -> bool {
+    match id {
+        Value::String(_) => true,
+        Value::Number(number) => number.is_i64() || number.is_u64(),
+        _ => false,
     }
 }
 
@@ -187,7 +240,13 @@ struct Document {
     text: Text,
     /// The path of a `file://` document, which its imports are relative to.
     path: Option<PathBuf>,
-    analysis: OnceCell<ide::Analysis>,
+    analysis: OnceCell<Analyzed>,
+}
+
+/// An analysis and the files it read from the disk, with what each read gave.
+struct Analyzed {
+    analysis: ide::Analysis,
+    disk: Vec<DiskRead>,
 }
 
 impl Document {
@@ -211,27 +270,48 @@ impl Document {
     /// The analysis of this version, with the imports read from `documents` (the open
     /// ones) or the disk.
     fn analysis(&self, documents: &HashMap<lsp::Uri, Document>) -> &ide::Analysis {
-        self.analysis.get_or_init(|| match &self.path {
+        let analyzed = self.analysis.get_or_init(|| match &self.path {
             Some(path) => {
                 let mut reader = Workspace {
                     open: documents
                         .values()
                         .filter_map(|d| Some((d.path.clone()?, d.text.text.as_str())))
                         .collect(),
+                    disk: Vec::new(),
                 };
                 let name = path.display().to_string();
-                ide::Analysis::file(&name, path, &self.text.text, &mut reader)
+                let analysis = ide::Analysis::file(&name, path, &self.text.text, &mut reader);
+                Analyzed {
+                    analysis,
+                    disk: reader.disk,
+                }
             }
-            None => ide::Analysis::new(&self.text.text),
-        })
+            None => Analyzed {
+                analysis: ide::Analysis::new(&self.text.text),
+                disk: Vec::new(),
+            },
+        });
+        &analyzed.analysis
     }
 
     /// Whether the last analysis read the file at `path` (normalised).
     fn imports(&self, path: &PathBuf) -> bool {
-        self.analysis.get().is_some_and(|analysis| {
-            analysis.sources().files[1..]
+        self.analysis.get().is_some_and(|analyzed| {
+            analyzed.analysis.sources().files[1..]
                 .iter()
                 .any(|file| normalize(&file.path) == *path)
+        })
+    }
+
+    /// Whether a file the last analysis read from the disk reads differently now;
+    /// `now` keeps each path's read, for the other documents.
+    fn disk_changed(&self, now: &mut HashMap<PathBuf, Result<String, String>>) -> bool {
+        self.analysis.get().is_some_and(|analyzed| {
+            analyzed.disk.iter().any(|(path, then)| {
+                now.entry(path.clone())
+                    .or_insert_with(|| FileSystem.read(path))
+                    != then
+            })
         })
     }
 }
@@ -379,6 +459,7 @@ impl<W: Write> Server<W> {
                 }
                 next = receiver.try_recv().ok();
             }
+            self.refresh();
             self.publish_stale();
         }
         // The input ended without `exit`.
@@ -393,15 +474,21 @@ impl<W: Write> Server<W> {
                 "id": id,
                 "error": { "code": code as i32, "message": message },
             })),
-            Incoming::Message(Message::Request(request)) => {
-                let id = request.id.clone();
-                let response = match self.request(request) {
-                    Ok(result) => Response::new_ok(id, result),
-                    Err((code, message)) => Response::new_err(id, code as i32, message),
+            Incoming::Request { id, method, params } => {
+                self.refresh();
+                let response = match self.request(&method, params) {
+                    Ok(result) => {
+                        serde_json::json!({ "jsonrpc": "2.0", "id": id, "result": result })
+                    }
+                    Err((code, message)) => serde_json::json!({
+                        "jsonrpc": "2.0",
+                        "id": id,
+                        "error": { "code": code as i32, "message": message },
+                    }),
                 };
-                self.send(response.into());
+                self.send_value(response);
             }
-            Incoming::Message(Message::Notification(notification)) => {
+            Incoming::Notification(notification) => {
                 if notification.method == "exit" {
                     return Some(u8::from(self.state != State::ShutDown));
                 }
@@ -409,16 +496,15 @@ impl<W: Write> Server<W> {
                     self.notification(notification);
                 }
             }
-            // The server sends no requests, so there are no responses to wait for.
-            Incoming::Message(Message::Response(_)) => {}
+            Incoming::Response => {}
         }
         None
     }
 
-    fn request(&mut self, request: Request) -> Result<Value, Failure> {
-        match (self.state, request.method.as_str()) {
+    fn request(&mut self, method: &str, raw: Value) -> Result<Value, Failure> {
+        match (self.state, method) {
             (State::Starting, "initialize") => {
-                let params: lsp::InitializeParams = params(request.params)?;
+                let params: lsp::InitializeParams = params(raw)?;
                 self.snippets = params
                     .capabilities
                     .text_document
@@ -445,7 +531,7 @@ impl<W: Write> Server<W> {
                 self.state = State::ShutDown;
                 Ok(Value::Null)
             }
-            (State::Running, method) => self.query(method, request.params),
+            (State::Running, method) => self.query(method, raw),
         }
     }
 
@@ -629,6 +715,23 @@ impl<W: Write> Server<W> {
         }
     }
 
+    /// Drops the analyses that read a file from the disk that reads differently now,
+    /// and makes their diagnostics stale. The editor tells of changes to open
+    /// documents only, so before every request and every publication the files read
+    /// from the disk are read again: an answer never mixes a file's new text with
+    /// offsets into its old copy (a rename across documents would edit the wrong
+    /// names), and the documents importing a file saved by another program show its
+    /// new diagnostics.
+    fn refresh(&mut self) {
+        let mut now = HashMap::new();
+        for (uri, doc) in &mut self.documents {
+            if doc.disk_changed(&mut now) {
+                doc.analysis.take();
+                self.stale.insert(uri.clone());
+            }
+        }
+    }
+
     fn publish_stale(&mut self) {
         let mut stale: Vec<lsp::Uri> = self.stale.drain().collect();
         stale.sort();
@@ -682,6 +785,7 @@ impl<W: Write> Server<W> {
             let file = &sources.files[sources.file_at(declaration.start)];
             let path = normalize(&file.path);
             let local = declaration.start - file.range.start;
+            let text = &sources.text[file.range.clone()];
             // A document that is not a file has no path another could import.
             if path.is_absolute() {
                 let mut others: Vec<_> = self
@@ -693,7 +797,12 @@ impl<W: Write> Server<W> {
                 for (uri, doc) in others {
                     let view = Locator::new(uri, doc, &self.documents);
                     let files = &view.analysis.sources().files;
-                    if let Some(file) = files.iter().find(|f| normalize(&f.path) == path) {
+                    let Some(file) = files.iter().find(|f| normalize(&f.path) == path) else {
+                        continue;
+                    };
+                    // Offsets into one copy of the file mean nothing in another: a view
+                    // that read it differently is left out rather than edited blindly.
+                    if view.analysis.sources().text[file.range.clone()] == *text {
                         let offset = file.range.start + local;
                         views.push((view, offset));
                     }
