@@ -7,11 +7,18 @@
 //! for a single file; [`Sources::localize`] turns a diagnostic back into one about the
 //! file at fault, with offsets into that file, for the renderers of [`crate::report`].
 
+use std::collections::HashMap;
+use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
 use crate::ast::{File, Import, Item, Span};
 use crate::diagnostic::{Code, Diagnostic, Label};
 use crate::{Compilation, MAX_DEPTH};
+
+/// The most bytes a file read through [`FileSystem`] may have: 16 MiB, some hundred
+/// times the largest tree written by hand, and little enough to read at once. A larger
+/// import is [`Code::ImportMissing`], told from its size before a byte of it is read.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 /// How imported files are read.
 pub trait Reader {
@@ -20,9 +27,16 @@ pub trait Reader {
     /// # Errors
     /// Why it cannot be read, in words (`No such file or directory`).
     fn read(&mut self, path: &Path) -> Result<String, String>;
+
+    /// What tells the file at `path` from every other: two paths with one key are one
+    /// file, read once. By default the path [`normalize`]d.
+    fn key(&mut self, path: &Path) -> PathBuf {
+        normalize(path)
+    }
 }
 
-/// Reads imported files from the file system.
+/// Reads imported files from the file system: regular files of at most
+/// [`MAX_FILE_BYTES`], one file however its path is spelled.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FileSystem;
 
@@ -37,15 +51,42 @@ impl Reader for FileSystem {
         };
         // Only a regular file: reading a device or a pipe (`/dev/stdin`, a FIFO) could
         // block forever or never end, and opening a FIFO blocks until it has a writer.
-        if !std::fs::metadata(path).map_err(words)?.is_file() {
+        let metadata = std::fs::metadata(path).map_err(words)?;
+        if !metadata.is_file() {
             return Err("not a regular file".to_owned());
         }
-        std::fs::read_to_string(path).map_err(words)
+        let too_large = |bytes: u64| {
+            format!(
+                "it has {bytes} bytes, more than the {} MiB a file may have",
+                MAX_FILE_BYTES >> 20
+            )
+        };
+        if metadata.len() > MAX_FILE_BYTES {
+            return Err(too_large(metadata.len()));
+        }
+        // A file that grows after its size was read still stops at the limit.
+        let mut text = String::new();
+        std::fs::File::open(path)
+            .map_err(words)?
+            .take(MAX_FILE_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(words)?;
+        match text.len() as u64 > MAX_FILE_BYTES {
+            true => Err(too_large(text.len() as u64)),
+            false => Ok(text),
+        }
+    }
+
+    /// The canonical path (links resolved, absolute), so that `leaves.bt`,
+    /// `/abs/dir/leaves.bt` and a link to it are one file; the path [`normalize`]d when
+    /// it has none (it does not exist: reading it says so).
+    fn key(&mut self, path: &Path) -> PathBuf {
+        std::fs::canonicalize(path).unwrap_or_else(|_| normalize(path))
     }
 }
 
 /// Files in memory, by path: texts not saved yet, or files made up by a test.
-impl Reader for std::collections::HashMap<PathBuf, String> {
+impl Reader for HashMap<PathBuf, String> {
     fn read(&mut self, path: &Path) -> Result<String, String> {
         self.get(&normalize(path))
             .cloned()
@@ -274,15 +315,17 @@ pub struct ImportLink {
 /// Reads and parses the source `text` (named `name` in reports, at `path`) and every
 /// file it imports, through `reader`.
 pub fn load(name: &str, path: &Path, text: &str, reader: &mut dyn Reader) -> Loaded {
+    let root_key = reader.key(path);
     let mut loader = Loader {
         sources: Sources::new(name, path, text),
-        keys: vec![normalize(path)],
+        keys: HashMap::from([(root_key, 0)]),
+        reading: vec![true],
         reader,
         file: File::default(),
         imports: Vec::new(),
         diagnostics: Vec::new(),
     };
-    loader.load(0, &mut vec![0]);
+    loader.run();
     let Loader {
         sources,
         file,
@@ -300,8 +343,11 @@ pub fn load(name: &str, path: &Path, text: &str, reader: &mut dyn Reader) -> Loa
 
 struct Loader<'r> {
     sources: Sources,
-    /// The normalised path of each file read, by index: a file is read once.
-    keys: Vec<PathBuf>,
+    /// The index of each file read, by its [`Reader::key`]: a file is read once.
+    keys: HashMap<PathBuf, usize>,
+    /// By index, whether the file is being read: its imports are not all read yet, so
+    /// an import of it closes a cycle.
+    reading: Vec<bool>,
     reader: &'r mut dyn Reader,
     /// The items of every file, each import replaced by the items of the file it reads.
     file: File,
@@ -309,66 +355,105 @@ struct Loader<'r> {
     diagnostics: Vec<Diagnostic>,
 }
 
+/// A file being read: its index, and the items after the import being read.
+struct Frame {
+    file: usize,
+    items: std::vec::IntoIter<Item>,
+}
+
 impl Loader<'_> {
-    /// Parses file `index` into the items, reading its imports on the way; `stack`
-    /// holds the files being read, the root first, to tell a cycle.
-    fn load(&mut self, index: usize, stack: &mut Vec<usize>) {
+    /// Reads the root and every file it imports, each import's items in its place.
+    ///
+    /// The files being read are a stack on the heap, not the call stack: a chain of
+    /// thousands of files, each importing the next, would overflow the call stack (and
+    /// the parser, then short of stack, would take every file for too deep).
+    fn run(&mut self) {
+        let mut stack = vec![self.parse(0)];
+        while let Some(frame) = stack.last_mut() {
+            let Some(item) = frame.items.next() else {
+                self.reading[frame.file] = false;
+                stack.pop();
+                continue;
+            };
+            let index = frame.file;
+            match item {
+                Item::Import(import) => {
+                    if let Some(file) = self.import(index, import, &stack) {
+                        stack.push(self.parse(file));
+                    }
+                }
+                item => self.file.items.push(item),
+            }
+        }
+    }
+
+    /// Parses file `index`, keeping its syntax errors, for [`Loader::run`] to go through.
+    fn parse(&mut self, index: usize) -> Frame {
         let range = self.sources.files[index].range.clone();
         let (parsed, diagnostics) = crate::parse::parse_range(&self.sources.text, range, MAX_DEPTH);
         self.diagnostics.extend(diagnostics);
         self.file.unparsed_names.extend(parsed.unparsed_names);
-        for item in parsed.items {
-            let Item::Import(import) = item else {
-                self.file.items.push(item);
-                continue;
-            };
-            let link = self.imports.len();
-            self.imports.push(ImportLink {
-                import: import.clone(),
-                file: None,
-            });
-            let Some(relative) = &import.path else {
-                self.diagnostics.push(Diagnostic::new(
-                    Code::Syntax,
-                    "the path of an import is a plain string literal",
-                    import.path_span.clone(),
-                    "not a valid string literal",
-                ));
-                continue;
-            };
-            let dir = self.sources.files[index]
-                .path
-                .parent()
-                .unwrap_or(Path::new(""));
-            let path = dir.join(relative);
-            let key = normalize(&path);
-            if let Some(read) = self.keys.iter().position(|k| *k == key) {
-                self.imports[link].file = Some(read);
-                if let Some(at) = stack.iter().position(|&f| f == read) {
-                    self.diagnostics
-                        .push(self.cycle(&stack[at..], import.path_span.clone()));
-                }
-                continue;
+        Frame {
+            file: index,
+            items: parsed.items.into_iter(),
+        }
+    }
+
+    /// Links `import`, an item of file `index`, to the file it reads; the index of that
+    /// file when it is read now for the first time (so its items come next).
+    fn import(&mut self, index: usize, import: Import, stack: &[Frame]) -> Option<usize> {
+        let link = self.imports.len();
+        self.imports.push(ImportLink {
+            import: import.clone(),
+            file: None,
+        });
+        let Some(relative) = &import.path else {
+            self.diagnostics.push(Diagnostic::new(
+                Code::Syntax,
+                "the path of an import is a plain string literal",
+                import.path_span.clone(),
+                "not a valid string literal",
+            ));
+            return None;
+        };
+        let dir = self.sources.files[index]
+            .path
+            .parent()
+            .unwrap_or(Path::new(""));
+        let path = dir.join(relative);
+        let key = self.reader.key(&path);
+        if let Some(&read) = self.keys.get(&key) {
+            self.imports[link].file = Some(read);
+            if self.reading[read] {
+                let at = stack.iter().position(|frame| frame.file == read);
+                let cycle: Vec<usize> = stack[at.unwrap_or(0)..]
+                    .iter()
+                    .map(|frame| frame.file)
+                    .collect();
+                self.diagnostics
+                    .push(self.cycle(&cycle, import.path_span.clone()));
             }
-            // Named in reports as the importer is, with the import's path after its directory.
-            let name = Path::new(&self.sources.files[index].name)
-                .parent()
-                .unwrap_or(Path::new(""))
-                .join(relative)
-                .display()
-                .to_string();
-            match self.reader.read(&path) {
-                Ok(text) => {
-                    let file = self
-                        .sources
-                        .push(name, path, &text, Some(import.path_span.clone()));
-                    self.keys.push(key);
-                    self.imports[link].file = Some(file);
-                    stack.push(file);
-                    self.load(file, stack);
-                    stack.pop();
-                }
-                Err(error) => self.diagnostics.push(
+            return None;
+        }
+        // Named in reports as the importer is, with the import's path after its directory.
+        let name = Path::new(&self.sources.files[index].name)
+            .parent()
+            .unwrap_or(Path::new(""))
+            .join(relative)
+            .display()
+            .to_string();
+        match self.reader.read(&path) {
+            Ok(text) => {
+                let file = self
+                    .sources
+                    .push(name, path, &text, Some(import.path_span.clone()));
+                self.keys.insert(key, file);
+                self.reading.push(true);
+                self.imports[link].file = Some(file);
+                Some(file)
+            }
+            Err(error) => {
+                self.diagnostics.push(
                     Diagnostic::new(
                         Code::ImportMissing,
                         format!("cannot read `{name}`: {error}"),
@@ -378,7 +463,8 @@ impl Loader<'_> {
                     .with_help(
                         "an import's path is relative to the directory of the file that imports it",
                     ),
-                ),
+                );
+                None
             }
         }
     }
@@ -422,7 +508,7 @@ pub fn normalize(path: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use std::collections::HashMap;
-    use std::path::{Path, PathBuf};
+    use std::path::{Component, Path, PathBuf};
 
     use super::{Reader, compile_file};
     use crate::Code;
@@ -599,6 +685,117 @@ mod tests {
             messages[2].ends_with("No such file or directory"),
             "{messages:?}"
         );
+    }
+
+    /// A fresh directory for one test's files.
+    fn scratch(test: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("bt-sources-{test}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("a scratch directory");
+        dir
+    }
+
+    #[test]
+    fn one_file_is_read_once_however_its_path_is_spelled() {
+        let dir = scratch("spellings");
+        std::fs::write(dir.join("leaves.bt"), LEAVES).unwrap();
+        std::os::unix::fs::symlink(dir.join("leaves.bt"), dir.join("link.bt")).unwrap();
+        let root = format!(
+            "import \"leaves.bt\" import \"{}\" import \"link.bt\"\ntree Main {{ navigate(1) }}",
+            dir.join("leaves.bt").display()
+        );
+        // The root by an absolute path, and by one relative to the working directory
+        // (the directory's path from `/`, so the test needs no change of directory).
+        let relative = dir.strip_prefix("/").unwrap().join("main.bt");
+        let from_root: PathBuf = std::iter::repeat_n(Component::ParentDir, 64)
+            .map(|c| c.as_os_str().to_owned())
+            .collect::<PathBuf>()
+            .join(&relative);
+        let cwd_depth = std::env::current_dir().unwrap().components().count();
+        assert!(
+            cwd_depth < 64,
+            "the working directory is too deep for this test"
+        );
+        for main in [dir.join("main.bt"), from_root] {
+            let (compilation, sources) =
+                compile_file("main.bt", &main, &root, &mut super::FileSystem);
+            assert!(
+                compilation.diagnostics.iter().all(|d| !d.is_error()),
+                "{main:?}: {:?}",
+                compilation.diagnostics
+            );
+            assert_eq!(sources.files.len(), 2, "{main:?}: {:?}", sources.files);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_file_larger_than_the_limit_is_refused_before_it_is_read() {
+        let dir = scratch("large");
+        // Sparse: the size of a huge file without its bytes on the disk.
+        let huge = std::fs::File::create(dir.join("huge.bt")).unwrap();
+        huge.set_len(4 << 30).unwrap();
+        let just_over = std::fs::File::create(dir.join("just_over.bt")).unwrap();
+        just_over.set_len(super::MAX_FILE_BYTES + 1).unwrap();
+        let root =
+            "import \"huge.bt\"\nimport \"just_over.bt\"\nleaves L { action a } tree A { a }";
+        let (compilation, sources) = compile_file(
+            "main.bt",
+            &dir.join("main.bt"),
+            root,
+            &mut super::FileSystem,
+        );
+        let refused: Vec<&str> = compilation
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == Code::ImportMissing)
+            .map(|d| &root[d.span()])
+            .collect();
+        assert_eq!(
+            refused,
+            ["\"huge.bt\"", "\"just_over.bt\""],
+            "{:?}",
+            compilation.diagnostics
+        );
+        assert!(
+            compilation.diagnostics[0]
+                .message
+                .ends_with("it has 4294967296 bytes, more than the 16 MiB a file may have"),
+            "{:?}",
+            compilation.diagnostics[0]
+        );
+        assert_eq!(sources.files.len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_chain_of_thousands_of_imports_is_read_without_running_out_of_stack() {
+        // Each file imports the next; read recursively, this overflowed the stack well
+        // before the end (a test thread has 2 MiB of it).
+        const FILES: usize = 3000;
+        let dir = scratch("chain");
+        for i in 0..FILES {
+            let text = match i + 1 < FILES {
+                true => format!("import \"f{}.bt\"\ntree T{i} {{ a }}\n", i + 1),
+                false => format!("leaves L {{ action a }}\ntree T{i} {{ a }}\n"),
+            };
+            std::fs::write(dir.join(format!("f{i}.bt")), text).unwrap();
+        }
+        let root = std::fs::read_to_string(dir.join("f0.bt")).unwrap();
+        let (compilation, sources) =
+            compile_file("f0.bt", &dir.join("f0.bt"), &root, &mut super::FileSystem);
+        assert!(
+            compilation.diagnostics.is_empty(),
+            "{} diagnostics, the first {:?}",
+            compilation.diagnostics.len(),
+            compilation.diagnostics.first()
+        );
+        assert_eq!(sources.files.len(), FILES);
+        let program = compilation.program.expect("compiles");
+        assert_eq!(program.trees.len(), FILES);
+        // Items in the order of a depth-first read, as before: each file's imports in place.
+        assert_eq!(program.trees[0].name.name, format!("T{}", FILES - 1));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
