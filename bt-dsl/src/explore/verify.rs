@@ -298,11 +298,15 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
     trees.sort_unstable();
     trees.dedup();
     let mut out = Vec::new();
+    // A use never ticked in a subtree is never ticked in the trees that use it either.
+    let mut warned = std::collections::HashSet::new();
     for tree in trees {
         let name = &program.trees[tree].name.name;
         match verify(program, tree, Limits::default()) {
             Ok(report) => {
-                out.extend(report.unreachable_warnings());
+                let mut warnings = report.unreachable_warnings();
+                warnings.retain(|warning| warned.insert(warning.span()));
+                out.extend(warnings);
                 for verdict in &report.verdicts {
                     let Some(counterexample) = &verdict.counterexample else {
                         continue;

@@ -26,20 +26,19 @@ pub struct ExportArgs {
 /// has no such tree.
 pub fn main(args: ExportArgs) -> ExitCode {
     let style = args.color.style();
-    let input::Compiled {
-        source, program, ..
-    } = match input::compile_tree(&args.file, style, args.tree.as_deref()) {
+    let compiled = match input::compile_tree(&args.file, style, args.tree.as_deref()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
-    let unwritable = bt_dsl::xml::unwritable(&program);
+    let program = &compiled.program;
+    let unwritable = bt_dsl::xml::unwritable(program);
     if !unwritable.is_empty() {
-        input::print_diagnostics(&unwritable, &source, style);
+        compiled.print_diagnostics(&unwritable, style);
         return input::exit(input::FOUND);
     }
-    let xml = bt_dsl::xml::export(&program, args.tree.as_deref());
+    let xml = bt_dsl::xml::export(program, args.tree.as_deref());
     if xml.is_ok() {
-        input::print_diagnostics(&bt_dsl::xml::differences(&program), &source, style);
+        compiled.print_diagnostics(&bt_dsl::xml::differences(program), style);
     }
     input::finish(xml)
 }

@@ -257,15 +257,7 @@ pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
         let reports = compilation
             .diagnostics
             .iter()
-            .map(|diagnostic| {
-                let (file, local) = sources.localize(diagnostic);
-                let text = match file {
-                    0 => unit.shown.clone(),
-                    _ => sources.file_text(file).to_owned(),
-                };
-                let name = sources.files[file].name.clone();
-                (local, Source { name, text })
-            })
+            .map(|diagnostic| localize(diagnostic, &sources, &unit.shown))
             .collect();
         // The text the program's spans are offsets into, with the file shown first.
         let text = format!("{}{}", unit.shown, &sources.text[unit.text.len()..]);
@@ -280,6 +272,32 @@ pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
         });
     }
     Ok((loaded, unreadable))
+}
+
+/// `diagnostic`, with offsets into the whole text of `sources`, as one about the file it
+/// points into: offsets into that file, with its name and text (`shown` for the root).
+fn localize(diagnostic: &Diagnostic, sources: &Sources, shown: &str) -> (Diagnostic, Source) {
+    let (file, local) = sources.localize(diagnostic);
+    let text = match file {
+        0 => shown.to_owned(),
+        _ => sources.file_text(file).to_owned(),
+    };
+    let name = sources.files[file].name.clone();
+    (local, Source { name, text })
+}
+
+impl Compiled {
+    /// Prints `diagnostics` of the program (about its trees, with offsets into
+    /// [`Compiled::source`]'s text) on stderr in `style`, each in the file it points
+    /// into, as [`compile`] prints those of compiling it.
+    pub fn print_diagnostics(&self, diagnostics: &[Diagnostic], style: Style) {
+        let shown = &self.source.text[..self.sources.files[0].range.end];
+        let mut err = Sink::stderr();
+        for diagnostic in diagnostics {
+            let (local, source) = localize(diagnostic, &self.sources, shown);
+            err.text(&human(&local, &source, style));
+        }
+    }
 }
 
 /// Reads and compiles `path` as [`load`] does, printing every diagnostic on stderr in
@@ -368,7 +386,8 @@ pub fn finish(output: Result<String, impl std::fmt::Display>) -> ExitCode {
     }
 }
 
-/// Prints `diagnostics` of `source` on stderr in `style`, as [`compile`] does.
+/// Prints `diagnostics` of `source` on stderr in `style`, as [`compile`] does; for those
+/// of a compiled program, whose source may have imports, [`Compiled::print_diagnostics`].
 pub fn print_diagnostics(diagnostics: &[Diagnostic], source: &Source, style: Style) {
     let mut err = Sink::stderr();
     for diagnostic in diagnostics {

@@ -39,14 +39,13 @@ pub struct VerifyArgs {
 /// Runs `btc verify`.
 pub fn main(args: VerifyArgs) -> ExitCode {
     let style = args.color.style();
-    let input::Compiled {
-        source, program, ..
-    } = match input::compile(&args.file, style) {
+    let compiled = match input::compile(&args.file, style) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
+    let (source, program) = (&compiled.source, &compiled.program);
     let trees = match &args.tree {
-        Some(_) => match crate::run::pick_tree(&program, args.tree.as_deref(), &source.name) {
+        Some(_) => match crate::run::pick_tree(program, args.tree.as_deref(), &source.name) {
             Ok(tree) => vec![tree],
             Err(message) => {
                 input::Sink::stderr().line(&format!("error: {message}"));
@@ -66,15 +65,20 @@ pub fn main(args: VerifyArgs) -> ExitCode {
     };
     let mut out = input::Sink::stdout();
     let mut refuted = false;
+    // A use never ticked in a subtree is never ticked in the trees that use it either:
+    // one warning, for the first tree verified, not one per tree.
+    let mut warned = std::collections::HashSet::new();
     for tree in trees {
-        let report = match verify::verify(&program, tree, Limits::default()) {
+        let report = match verify::verify(program, tree, Limits::default()) {
             Ok(report) => report,
             Err(error) => {
                 input::Sink::stderr().line(&format!("error: {error}"));
                 return input::exit(input::TROUBLE);
             }
         };
-        input::print_diagnostics(&report.unreachable_warnings(), &source, style);
+        let mut warnings = report.unreachable_warnings();
+        warnings.retain(|warning| warned.insert(warning.span()));
+        compiled.print_diagnostics(&warnings, style);
         refuted |= !report.all_hold();
         match args.format {
             VerifyFormat::Json => out.line(&report.to_json()),
