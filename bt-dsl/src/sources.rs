@@ -271,13 +271,27 @@ pub fn compile_file(
     text: &str,
     reader: &mut dyn Reader,
 ) -> (Compilation, Sources) {
+    let loaded = load(name, path, text, reader);
+    let program = loaded.is_program();
     let Loaded {
         sources,
         file,
         diagnostics,
         ..
-    } = load(name, path, text, reader);
-    (crate::compile_parsed(&file, diagnostics), sources)
+    } = loaded;
+    (compile_loaded(&file, diagnostics, program), sources)
+}
+
+/// Resolves and checks `file`, keeping the warnings about unused leaves only for a
+/// whole `program` (see [`Loaded::is_program`]).
+fn compile_loaded(file: &File, diagnostics: Vec<Diagnostic>, program: bool) -> Compilation {
+    let mut compilation = crate::compile_parsed(file, diagnostics);
+    if !program {
+        compilation
+            .diagnostics
+            .retain(|diagnostic| diagnostic.code != Code::UnusedLeaf);
+    }
+    compilation
 }
 
 /// A source and the files it imports, read and parsed but not yet resolved: what
@@ -298,7 +312,28 @@ pub struct Loaded {
 impl Loaded {
     /// Resolves and checks what was loaded, as [`compile_file`] does.
     pub fn compile(&self) -> Compilation {
-        crate::compile_parsed(&self.file, self.diagnostics.clone())
+        compile_loaded(&self.file, self.diagnostics.clone(), self.is_program())
+    }
+
+    /// Whether the root file is a whole program, whose leaves no tree uses are worth a
+    /// warning ([`Code::UnusedLeaf`]): it has a tree, and it either declares the leaves
+    /// block itself or has a `pub` tree, an entry point. A file of leaves alone, or a
+    /// part of a program that imports the leaves, cannot know which leaves the files
+    /// that import it use.
+    pub fn is_program(&self) -> bool {
+        let in_root = |span: &Span| self.sources.file_at(span.start) == 0;
+        let (mut trees, mut entry, mut own_leaves) = (false, false, false);
+        for item in &self.file.items {
+            match item {
+                Item::Tree(tree) => {
+                    trees = true;
+                    entry |= tree.vis.is_some() && in_root(&tree.span);
+                }
+                Item::Leaves(leaves) => own_leaves |= in_root(&leaves.span),
+                _ => {}
+            }
+        }
+        trees && (entry || own_leaves)
     }
 }
 
@@ -685,6 +720,55 @@ mod tests {
             messages[2].ends_with("No such file or directory"),
             "{messages:?}"
         );
+    }
+
+    #[test]
+    fn only_a_whole_program_warns_about_unused_leaves() {
+        let files = [
+            (
+                "leaves.bt",
+                "leaves L {\n    action a\n    action b\n    action unused\n}",
+            ),
+            ("part.bt", "import \"leaves.bt\"\ntree Part { a }"),
+            (
+                "main.bt",
+                "import \"part.bt\"\npub tree Main { sequence { Part b } }",
+            ),
+            (
+                "private.bt",
+                "import \"part.bt\"\ntree Main { sequence { Part b } }",
+            ),
+            (
+                "alone.bt",
+                "leaves L { action a action unused } tree A { a }",
+            ),
+        ];
+        let unused = |root: &str| {
+            let mut memory = Memory::with(&files);
+            let text = files.iter().find(|(name, _)| *name == root).unwrap().1;
+            let (compilation, sources) = compile_file(root, Path::new(root), text, &mut memory);
+            let warned: Vec<String> = compilation
+                .diagnostics
+                .iter()
+                .filter(|d| d.code == Code::UnusedLeaf)
+                .map(|d| {
+                    let (file, local) = sources.localize(d);
+                    format!(
+                        "{}: {}",
+                        sources.files[file].name,
+                        &sources.file_text(file)[local.span()]
+                    )
+                })
+                .collect();
+            warned
+        };
+        // Parts of a program: the files that import them may use every leaf.
+        assert_eq!(unused("leaves.bt"), Vec::<String>::new());
+        assert_eq!(unused("part.bt"), Vec::<String>::new());
+        assert_eq!(unused("private.bt"), Vec::<String>::new());
+        // Programs: one with an entry point, one that declares its own leaves.
+        assert_eq!(unused("main.bt"), ["leaves.bt: unused"]);
+        assert_eq!(unused("alone.bt"), ["alone.bt: unused"]);
     }
 
     /// A fresh directory for one test's files.

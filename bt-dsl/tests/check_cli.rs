@@ -310,3 +310,98 @@ fn emit_survives_the_deepest_tree_allowed() {
         .unwrap();
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
 }
+
+/// A program of three files: `main.bt` uses `Part` of `part.bt`, which imports the
+/// leaves and holds a tree whose name breaks the style (W0202), a use never ticked
+/// (W0230 for `btc verify`) and two `retry` that BehaviorTree.CPP reads otherwise (W0205
+/// for `btc export`).
+fn program_of_three_files(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("btc-check-cli-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let main = dir.join("main.bt");
+    std::fs::write(&main, "import \"part.bt\"\npub tree Main { Part }\n").unwrap();
+    std::fs::write(
+        dir.join("leaves.bt"),
+        "leaves L {\n    action a\n    action b\n    action c\n}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("part.bt"),
+        "import \"leaves.bt\"\ntree Part { fallback { retry(2) a retry(2) b c } }\ntree extra_part { c }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("script.json"),
+        "{\"a\": \"F\", \"b\": \"F\", \"c\": \"S\"}",
+    )
+    .unwrap();
+    std::fs::write(dir.join("trace.jsonl"), "").unwrap();
+    main
+}
+
+#[test]
+fn every_command_names_the_imported_file_at_fault() {
+    let main = program_of_three_files("names");
+    let dir = main.parent().unwrap();
+    let file = |name: &str| dir.join(name).display().to_string();
+    let main_name = file("main.bt");
+    let (script, trace, page) = (file("script.json"), file("trace.jsonl"), file("view.html"));
+    let commands: [&[&str]; 8] = [
+        &["check", &main_name],
+        &["verify", &main_name],
+        &["export", "--xml", &main_name],
+        &["fsm", &main_name, "--tree", "Main"],
+        &["run", &main_name, "--tree", "Main", "--script", &script],
+        &["emit", &main_name],
+        &["graph", &main_name],
+        &[
+            "view", &main_name, "--tree", "Main", "--trace", &trace, "-o", &page,
+        ],
+    ];
+    for args in commands {
+        let output = btc().args(args).arg("--color=never").output().unwrap();
+        let err = stderr(&output);
+        // The style warning, at `extra_part` in `part.bt`, from every command.
+        assert!(err.contains("part.bt:3:6]"), "{args:?}: {err}");
+        assert!(!err.contains("main.bt:"), "{args:?}: {err}");
+        let count = |code: &str| err.matches(code).count();
+        match args[0] {
+            // `c` is never ticked: once, in `part.bt`, though Part, Main and extra_part
+            // are all verified and two of them tick it never.
+            "verify" => {
+                assert_eq!(count("W0230"), 1, "{err}");
+                assert!(err.contains("part.bt:2:46]"), "{err}");
+            }
+            "export" => {
+                assert_eq!(count("W0205"), 2, "{err}");
+                assert!(
+                    err.contains("part.bt:2:24]") && err.contains("part.bt:2:35]"),
+                    "{err}"
+                );
+            }
+            _ => assert_eq!(count("W0230") + count("W0205"), 0, "{args:?}: {err}"),
+        }
+    }
+}
+
+#[test]
+fn a_part_of_a_program_checked_alone_does_not_warn_about_unused_leaves() {
+    let main = program_of_three_files("parts");
+    let dir = main.parent().unwrap();
+    for part in ["leaves.bt", "part.bt"] {
+        let output = btc().arg("check").arg(dir.join(part)).output().unwrap();
+        let err = stderr(&output);
+        assert_eq!(output.status.code(), Some(0), "{err}");
+        assert!(!err.contains("W0201"), "{part}: {err}");
+    }
+    // The program with its entry point warns about the leaf no tree uses.
+    std::fs::write(
+        dir.join("leaves.bt"),
+        "leaves L {\n    action a\n    action b\n    action c\n    action d\n}\n",
+    )
+    .unwrap();
+    let output = btc().arg("check").arg(&main).output().unwrap();
+    let err = stderr(&output);
+    assert_eq!(err.matches("W0201").count(), 1, "{err}");
+    assert!(err.contains("leaves.bt:5:12]"), "{err}");
+}
