@@ -1,8 +1,9 @@
 //! Checks of what the resolved structure implies: recursive trees, trees too large once
 //! their subtrees are in place, unreachable children, unused leaves and tree parameters,
-//! and naming style.
+//! lifetimes the generated code does not declare, and naming style.
 
 mod cycles;
+mod lifetimes;
 mod params;
 mod reachability;
 mod size;
@@ -22,6 +23,7 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
     // Uses that failed to resolve are missing from the program, so the warnings that
     // depend on seeing every use wait until the errors are fixed.
     let complete = !diagnostics.iter().any(Diagnostic::is_error);
+    lifetimes::check(program, diagnostics);
     let recursive = cycles::check(program, diagnostics);
     size::check(program, &recursive, diagnostics);
     if complete {
