@@ -30,16 +30,18 @@ pub fn check(program: &Program, diagnostics: &mut Vec<Diagnostic>) {
     }
 }
 
-/// The check of the type `ty` of the parameter `param` of `owner` (its state when `None`).
-fn check_type(
-    owner: &Ident,
-    param: Option<&Ident>,
-    ty: &TypeText,
-    diagnostics: &mut Vec<Diagnostic>,
-) {
-    // A type that does not parse is E0116 already.
-    let Ok(tokens) = ty.text.parse::<TokenStream>() else {
-        return;
+/// Whether a parameter or the state of `decl` names a lifetime other than `'static`
+/// (reported by this check): code written for it would fail again, the same way.
+pub fn names_lifetime(decl: &crate::ast::LeafDecl) -> bool {
+    let named = |ty: &TypeText| !undeclared(&ty.text).is_empty();
+    decl.params.iter().any(|param| named(&param.ty)) || decl.state.as_ref().is_some_and(named)
+}
+
+/// The lifetimes other than `'static` that the type `text` names, each once; none for
+/// a type that does not parse (E0116 already).
+fn undeclared(text: &str) -> Vec<String> {
+    let Ok(tokens) = text.parse::<TokenStream>() else {
+        return Vec::new();
     };
     let mut all = Vec::new();
     lifetimes(tokens, &mut all);
@@ -49,6 +51,17 @@ fn check_type(
             named.push(lifetime);
         }
     }
+    named
+}
+
+/// The check of the type `ty` of the parameter `param` of `owner` (its state when `None`).
+fn check_type(
+    owner: &Ident,
+    param: Option<&Ident>,
+    ty: &TypeText,
+    diagnostics: &mut Vec<Diagnostic>,
+) {
+    let named = undeclared(&ty.text);
     let Some(first) = named.first() else {
         return;
     };
@@ -127,5 +140,22 @@ mod tests {
             errors[2].1.contains("the lifetime `'c`, which"),
             "{errors:?}"
         );
+    }
+
+    #[test]
+    fn the_skeleton_after_the_error_leaves_out_the_leaf_so_rustc_says_nothing_more() {
+        let source = "leaves L { action say(text: &'a str) action keep state Vec<&'b str> action go(n: &'static u8) }\n\
+                      tree T { sequence { say(\"x\") keep go(&1) } }";
+        let (file, _) = crate::parse::parse(source, crate::MAX_DEPTH);
+        let skeleton = crate::codegen::skeleton(&file, &crate::codegen::CallSite).to_string();
+        assert!(
+            !skeleton.contains("'a") && !skeleton.contains("'b"),
+            "{skeleton}"
+        );
+        assert!(
+            !skeleton.contains("fn say") && !skeleton.contains("fn keep"),
+            "{skeleton}"
+        );
+        assert!(skeleton.contains("fn go"), "{skeleton}");
     }
 }

@@ -14,6 +14,7 @@ use crate::diagnostic::Diagnostic;
 use crate::ir::Program;
 use crate::resolve::Resolved;
 
+pub use lifetimes::names_lifetime;
 pub use reachability::{Statuses, statuses};
 
 /// Runs every check, reporting into `diagnostics`.

@@ -5,7 +5,8 @@
 //! that one error instead of one more for every use of the tree's struct. For the same
 //! reason it leaves out whatever the errors make impossible to write (a name that is
 //! not a Rust identifier, a tree with the trait's name, a leaf named like a halt hook, a
-//! leaf with two parameters of one name): each of those was reported once already.
+//! leaf with two parameters of one name or a lifetime in a type): each of those was
+//! reported once already.
 
 use std::collections::HashSet;
 
@@ -57,6 +58,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
             .filter(|decl| {
                 let mut params = HashSet::new();
                 !hooks.contains(&decl.name.name)
+                    && !crate::check::names_lifetime(decl)
                     && decl
                         .params
                         .iter()
