@@ -405,3 +405,37 @@ fn a_part_of_a_program_checked_alone_does_not_warn_about_unused_leaves() {
     assert_eq!(err.matches("W0201").count(), 1, "{err}");
     assert!(err.contains("leaves.bt:5:12]"), "{err}");
 }
+
+#[test]
+fn a_source_larger_than_16_mib_is_refused_before_it_is_read() {
+    let path = temp_file("huge.bt", "");
+    // Sparse: 4 GiB that take no room on the disk.
+    std::fs::File::options()
+        .write(true)
+        .open(&path)
+        .unwrap()
+        .set_len(4 << 30)
+        .unwrap();
+    let output = btc().arg("check").arg(&path).output().unwrap();
+    let err = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("it has 4294967296 bytes, more than the 16 MiB a file may have"),
+        "{err}"
+    );
+    // The same for an import of it, at the import.
+    let main = temp_file("imports_huge.bt", "import \"huge.bt\"\n");
+    std::fs::rename(&path, main.parent().unwrap().join("huge.bt")).unwrap();
+    let output = btc()
+        .args(["check", "--format", "json"])
+        .arg(&main)
+        .output()
+        .unwrap();
+    let json = stdout(&output);
+    assert_eq!(output.status.code(), Some(1), "{json}");
+    assert!(
+        json.contains("\"E0151\"")
+            && json.contains("it has 4294967296 bytes, more than the 16 MiB a file may have"),
+        "{json}"
+    );
+}

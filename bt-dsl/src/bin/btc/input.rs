@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bt_dsl::report::{self, Style};
-use bt_dsl::sources::{FileSystem, Sources};
+use bt_dsl::sources::{FileSystem, MAX_FILE_BYTES, Sources};
 use bt_dsl::{Compilation, Diagnostic};
 
 /// Nothing is wrong.
@@ -38,15 +38,42 @@ pub struct Source {
 
 /// Reads `path`, or standard input for `-`. The error is one line that names the file.
 pub fn read(path: &Path) -> Result<Source, String> {
+    read_up_to(path, u64::MAX)
+}
+
+/// Reads `path` as [`read`] does, refusing a file of more than `limit` bytes: from its
+/// size, before it is read (standard input, whose size is not known, once that much has
+/// been read).
+fn read_up_to(path: &Path, limit: u64) -> Result<Source, String> {
     let name = name(path);
-    let bytes = if is_stdin(path) {
-        let mut bytes = Vec::new();
-        std::io::stdin().read_to_end(&mut bytes).map(|_| bytes)
-    } else {
-        std::fs::read(path)
+    let cannot = |error: &std::io::Error| format!("btc: cannot read `{name}`: {}", describe(error));
+    let too_large = |bytes: Option<u64>| {
+        let size = bytes.map_or(String::new(), |bytes| format!("it has {bytes} bytes, "));
+        format!(
+            "btc: cannot read `{name}`: {size}more than the {} MiB a file may have",
+            limit >> 20
+        )
     };
-    let bytes =
-        bytes.map_err(|error| format!("btc: cannot read `{name}`: {}", describe(&error)))?;
+    let mut bytes = Vec::new();
+    if is_stdin(path) {
+        std::io::stdin()
+            .take(limit.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(|error| cannot(&error))?;
+        if bytes.len() as u64 > limit {
+            return Err(too_large(None));
+        }
+    } else {
+        let mut file = std::fs::File::open(path).map_err(|error| cannot(&error))?;
+        if let Ok(metadata) = file.metadata()
+            && metadata.is_file()
+            && metadata.len() > limit
+        {
+            return Err(too_large(Some(metadata.len())));
+        }
+        file.read_to_end(&mut bytes)
+            .map_err(|error| cannot(&error))?;
+    }
     match String::from_utf8(bytes) {
         Ok(text) => Ok(Source { name, text }),
         Err(error) => Err(format!(
@@ -140,6 +167,15 @@ pub fn open(path: &Path) -> Result<Source, Failure> {
     })
 }
 
+/// Opens a source as [`open`] does, one of at most [`MAX_FILE_BYTES`], as an import is
+/// (scripts and traces, which a long run makes large, have no limit).
+fn open_source(path: &Path) -> Result<Source, Failure> {
+    read_up_to(path, MAX_FILE_BYTES).map_err(|message| {
+        Sink::stderr().line(&message);
+        Failure::Unreadable
+    })
+}
+
 /// One source in the language that a path given to a command holds: a `.bt` file, or in
 /// a Rust file the body of a `bt!` call, or the file a `bt_file!` call names.
 pub struct Unit {
@@ -174,7 +210,7 @@ pub struct Units {
 /// one per `bt!` call and one per `bt_file!` call, whose path is relative to the
 /// directory of the nearest `Cargo.toml` above the file, as the macro's is.
 pub fn units(path: &Path) -> Result<Units, Failure> {
-    let source = open(path)?;
+    let source = open_source(path)?;
     if !is_rust(path) {
         return Ok(Units {
             units: vec![Unit {
@@ -217,7 +253,7 @@ pub fn units(path: &Path) -> Result<Units, Failure> {
                     continue;
                 };
                 let file = manifest_dir.join(relative);
-                let Ok(read) = open(&file).inspect_err(|_| {
+                let Ok(read) = open_source(&file).inspect_err(|_| {
                     // Which call names it, since the path is not the one given.
                     Sink::stderr().line(&format!(
                         "btc: `{}`:{line}:{column}: the file of this `bt_file!` call, \
