@@ -78,6 +78,10 @@ impl Reader for Workspace<'_> {
             None => FileSystem.read(path),
         }
     }
+
+    fn key(&mut self, path: &Path) -> PathBuf {
+        FileSystem.key(path)
+    }
 }
 
 #[cfg(test)]
