@@ -88,6 +88,10 @@ impl Reader for Workspace<'_> {
         self.disk.push((path, read.clone()));
         read
     }
+
+    fn key(&mut self, path: &Path) -> PathBuf {
+        FileSystem.key(path)
+    }
 }
 
 #[cfg(test)]
