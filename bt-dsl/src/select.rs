@@ -4,12 +4,101 @@
 //! The tree named by `--tree` if given; else the tree that no other tree uses; if several
 //! trees are unused, the one among them that is `pub`; else the command asks for
 //! `--tree`. Trees with parameters run only through the uses that give them arguments,
-//! so they are never chosen.
+//! so they are never chosen by the rule; `--tree` may give such a use itself
+//! (`--tree 'GoTo(Place::ShelfA)'`), which [`compile_with_use`] adds to the program.
 
 use std::fmt;
+use std::path::Path;
 
+use crate::Compilation;
+use crate::ast::{self, Item, TreeDef};
 use crate::ir::{Node, Program};
 use crate::names::did_you_mean;
+use crate::sources::{self, Reader, Sources};
+
+/// The name, in reports, of the file that holds a use given to `--tree`.
+pub const USE_FILE: &str = "--tree";
+
+/// Whether a `--tree` argument is a use with arguments (`GoTo(Place::ShelfA)`) rather
+/// than a tree's name.
+pub fn is_use(requested: &str) -> bool {
+    requested.contains('(')
+}
+
+/// The tree's name in a `--tree` argument: the whole name, or the name of a use.
+pub fn requested_name(requested: &str) -> &str {
+    requested
+        .split_once('(')
+        .map_or(requested, |(name, _)| name)
+        .trim()
+}
+
+/// Compiles the source `text` as [`sources::compile_file`] does, with the use `use_text`
+/// (`GoTo(Place::ShelfA)`) as the root of one more tree, read from a file of its own named
+/// [`USE_FILE`]: the use is checked as any use is (unknown tree, arity, literal types),
+/// its tree's instance is made, and the leaves that instance uses count as used.
+/// [`main_tree`] then picks that instance for the same `use_text`.
+pub fn compile_with_use(
+    name: &str,
+    path: &Path,
+    text: &str,
+    reader: &mut dyn Reader,
+    use_text: &str,
+) -> (Compilation, Sources) {
+    let mut loaded = sources::load(name, path, text, reader);
+    let file = loaded.sources.push_text(USE_FILE, use_text.trim());
+    let range = loaded.sources.files[file].range.clone();
+    match crate::parse::parse_use(&loaded.sources.text, range) {
+        Ok(use_) => {
+            let taken = |name: &str| {
+                loaded
+                    .file
+                    .items
+                    .iter()
+                    .any(|item| matches!(item, Item::Tree(tree) if tree.name.name == name))
+            };
+            // A name no tree of the source has; [`main_tree`] finds the tree by its spans.
+            let name = (1..)
+                .map(|n| match n {
+                    1 => "CommandLineTree".to_owned(),
+                    n => format!("CommandLineTree{n}"),
+                })
+                .find(|name| !taken(name))
+                .expect("some name is free");
+            let span = use_.name.span.start
+                ..use_
+                    .args
+                    .as_ref()
+                    .map_or(use_.name.span.end, |a| a.span.end);
+            loaded.file.items.push(Item::Tree(TreeDef {
+                vis: None,
+                keyword: span.clone(),
+                name: ast::Ident {
+                    name,
+                    span: span.clone(),
+                },
+                params: Vec::new(),
+                body: vec![ast::Node {
+                    kind: ast::NodeKind::Use(use_),
+                    span: span.clone(),
+                }],
+                body_span: span.clone(),
+                span,
+            }));
+        }
+        Err(diagnostic) => loaded.diagnostics.push(diagnostic),
+    }
+    (loaded.compile(), loaded.sources)
+}
+
+/// The tree that [`compile_with_use`] added for a use: the one whose name, definition and
+/// root are the same text, which no tree written in a source can be.
+fn added_use(program: &Program) -> Option<&crate::ir::Tree> {
+    program
+        .source_trees()
+        .map(|(_, tree)| tree)
+        .find(|tree| tree.name.span == tree.span && tree.root.span() == &tree.span)
+}
 
 /// Why no tree could be chosen.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,6 +118,17 @@ pub enum SelectError {
     Template {
         /// Its name.
         name: String,
+    },
+    /// `--tree` gave a use of a leaf, not of a tree.
+    NotATree {
+        /// The use as given.
+        text: String,
+    },
+    /// `--tree` gave a use, and the program was compiled without it (see
+    /// [`compile_with_use`]).
+    UseNotCompiled {
+        /// The use as given.
+        text: String,
     },
     /// Several trees are unused and not exactly one of them is `pub`.
     Ambiguous {
@@ -55,7 +155,15 @@ impl fmt::Display for SelectError {
             ),
             SelectError::Template { name } => write!(
                 f,
-                "the tree `{name}` has parameters: pick a tree that uses it with arguments"
+                "the tree `{name}` has parameters: give their arguments, as in --tree '{name}(...)', or pick a tree that uses it"
+            ),
+            SelectError::NotATree { text } => write!(
+                f,
+                "`{text}` is a use of a leaf: --tree takes a tree, or a use of a tree with its arguments"
+            ),
+            SelectError::UseNotCompiled { text } => write!(
+                f,
+                "`{text}` was not compiled with the program: this command takes only the name of a tree"
             ),
             SelectError::Ambiguous { candidates } => write!(
                 f,
@@ -76,6 +184,17 @@ pub fn main_tree(program: &Program, requested: Option<&str>) -> Result<usize, Se
         .source_trees()
         .filter(|(_, tree)| !tree.is_template())
         .collect();
+    if let Some(text) = requested.filter(|text| is_use(text)) {
+        let added = added_use(program).ok_or_else(|| SelectError::UseNotCompiled {
+            text: text.to_owned(),
+        })?;
+        return match &added.root {
+            Node::Subtree { tree, .. } => Ok(*tree),
+            _ => Err(SelectError::NotATree {
+                text: text.to_owned(),
+            }),
+        };
+    }
     if let Some(name) = requested {
         if let Some(tree) = program.tree(name).filter(|tree| tree.is_template()) {
             return Err(SelectError::Template {

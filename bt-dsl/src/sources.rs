@@ -122,6 +122,13 @@ impl Sources {
         self.files.len() - 1
     }
 
+    /// Adds `text`, named `name` in reports, as a file that no import read (a use given
+    /// on the command line); its index.
+    pub fn push_text(&mut self, name: &str, text: &str) -> usize {
+        let path = self.files[0].path.clone();
+        self.push(name.to_owned(), path, text, None)
+    }
+
     /// The index of the file that holds byte `offset` of [`Sources::text`].
     pub fn file_at(&self, offset: usize) -> usize {
         self.files

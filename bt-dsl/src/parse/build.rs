@@ -184,7 +184,7 @@ impl Builder<'_> {
     }
 
     /// `use_ = { ident ~ args? }`
-    fn use_(&self, pair: Pair<'_, Rule>) -> Use {
+    pub(crate) fn use_(&self, pair: Pair<'_, Rule>) -> Use {
         let mut parts = pair.into_inner();
         let name = self.ident(parts.next().expect("ident"));
         let args = parts.next().map(|p| self.args(p));

@@ -10,7 +10,7 @@ pub mod split;
 use pest::Parser as _;
 use pest::error::{ErrorVariant, InputLocation};
 
-use crate::ast::File;
+use crate::ast::{File, Use};
 use crate::diagnostic::{Code, Diagnostic};
 
 mod grammar {
@@ -122,6 +122,32 @@ pub fn parse_range(
         }
     }
     (file, diagnostics)
+}
+
+/// Parses the part `range` of `source` as one use of a leaf or a tree, with its
+/// arguments (`GoTo(Place::ShelfA)`); spans are offsets into `source`.
+///
+/// # Errors
+/// The syntax error, when the text is not one use.
+pub fn parse_use(source: &str, range: std::ops::Range<usize>) -> Result<Use, Diagnostic> {
+    let text = &source[range.clone()];
+    match Grammar::parse(Rule::use_only, text) {
+        Ok(mut pairs) => {
+            let pair = pairs.next().expect("the use_only rule yields one pair");
+            let use_ = pair
+                .into_inner()
+                .find(|p| p.as_rule() == Rule::use_)
+                .expect("use_only holds a use");
+            let mut diagnostics = Vec::new();
+            let builder = build::Builder {
+                base: range.start,
+                max_depth: crate::MAX_DEPTH,
+                diagnostics: &mut diagnostics,
+            };
+            Ok(builder.use_(use_))
+        }
+        Err(error) => Err(errors::syntax_error(&error, source, range.start)),
+    }
 }
 
 /// The names that a chunk which failed to parse seems to declare: each word after

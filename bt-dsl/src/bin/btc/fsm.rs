@@ -42,7 +42,7 @@ pub struct FsmArgs {
 pub fn main(args: FsmArgs) -> ExitCode {
     let input::Compiled {
         source, program, ..
-    } = match input::compile(&args.file, args.color.style()) {
+    } = match input::compile_tree(&args.file, args.color.style(), args.tree.as_deref()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };

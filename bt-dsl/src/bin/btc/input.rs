@@ -249,11 +249,29 @@ pub fn units(path: &Path) -> Result<Units, Failure> {
 /// Reads `path` (or standard input for `-`) as [`units`] does and compiles each source
 /// with the files it imports; with them, how many `bt_file!` files could not be read.
 pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
+    load_with(path, None)
+}
+
+/// Reads and compiles `path` as [`load`] does; with `tree` a use of a tree with its
+/// arguments (`--tree 'GoTo(Place::ShelfA)'`), each source is compiled with that use
+/// added ([`bt_dsl::select::compile_with_use`]).
+pub fn load_with(path: &Path, tree: Option<&str>) -> Result<(Vec<Loaded>, usize), Failure> {
     let mut loaded = Vec::new();
     let Units { units, unreadable } = units(path)?;
+    let use_text = tree.filter(|tree| bt_dsl::select::is_use(tree));
     for unit in units {
-        let (compilation, sources) =
-            bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem);
+        let (compilation, sources) = match use_text {
+            Some(text) => bt_dsl::select::compile_with_use(
+                &unit.name,
+                &unit.path,
+                &unit.text,
+                &mut FileSystem,
+                text,
+            ),
+            None => {
+                bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem)
+            }
+        };
         let reports = compilation
             .diagnostics
             .iter()
@@ -293,7 +311,8 @@ pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
 /// none).
 pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Compiled, Failure> {
     let mut err = Sink::stderr();
-    let (loaded, unreadable) = load(path)?;
+    let (loaded, unreadable) = load_with(path, tree)?;
+    let tree = tree.map(bt_dsl::select::requested_name);
     // Without a tree named, any of the calls may be the one meant, the unreadable too.
     if unreadable > 0 && tree.is_none() {
         return Err(Failure::Unreadable);
@@ -303,8 +322,15 @@ pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Com
             let tree_named = |t: &bt_dsl::ir::Tree| t.name.name == tree;
             match &loaded.compilation.program {
                 Some(program) => program.trees.iter().any(tree_named),
-                // A source with errors: whether it seems to declare the tree.
-                None => loaded.sources.text.contains(tree),
+                // A source with errors: whether it seems to declare the tree (in its
+                // files, not in the use given to `--tree`).
+                None => loaded
+                    .sources
+                    .files
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, file)| file.name != bt_dsl::select::USE_FILE)
+                    .any(|(index, _)| loaded.sources.file_text(index).contains(tree)),
             }
         })
     };

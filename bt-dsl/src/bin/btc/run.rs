@@ -78,7 +78,7 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     }
     let input::Compiled {
         source, program, ..
-    } = input::compile(&args.file, args.color.style())?;
+    } = input::compile_tree(&args.file, args.color.style(), args.tree.as_deref())?;
     let tree = pick_tree(&program, args.tree.as_deref(), &source.name).map_err(Failure::Usage)?;
 
     let script_file = input::open(&args.script)?;

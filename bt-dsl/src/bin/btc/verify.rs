@@ -41,7 +41,7 @@ pub fn main(args: VerifyArgs) -> ExitCode {
     let style = args.color.style();
     let input::Compiled {
         source, program, ..
-    } = match input::compile(&args.file, style) {
+    } = match input::compile_tree(&args.file, style, args.tree.as_deref()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };

@@ -38,7 +38,7 @@ pub fn main(args: ViewArgs) -> ExitCode {
     }
     let input::Compiled {
         source, program, ..
-    } = match input::compile(&args.file, args.color.style()) {
+    } = match input::compile_tree(&args.file, args.color.style(), args.tree.as_deref()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
