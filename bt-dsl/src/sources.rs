@@ -148,6 +148,12 @@ impl Sources {
         crate::report::line_col(self.file_text(file), offset.saturating_sub(start))
     }
 
+    /// `name:line:column` of byte `offset`, in its own file, as reports name a place.
+    pub fn place(&self, offset: usize) -> String {
+        let (line, column) = self.line_col(offset);
+        format!("{}:{line}:{column}", self.files[self.file_at(offset)].name)
+    }
+
     /// The span in the root file that stands for `span`: itself when it is in the root,
     /// else the import, in the root, through which its file was read.
     pub fn root_span(&self, span: &Span) -> Span {
@@ -225,6 +231,11 @@ impl crate::codegen::SpanMap for Imported<'_> {
             0 => self.root.line_col(lines, offset),
             _ => self.sources.line_col(offset),
         }
+    }
+
+    /// A place in an imported file: its span is the root's `import`.
+    fn elsewhere(&self, offset: usize) -> Option<String> {
+        (self.sources.file_at(offset) != 0).then(|| self.sources.place(offset))
     }
 }
 

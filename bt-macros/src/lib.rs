@@ -95,7 +95,26 @@ pub fn bt_file(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
             span,
         )
     };
-    codegen::with_runtime(runtime, || expand(compilation, &sources, &sources, report)).into()
+    let spans = InFile(&sources);
+    codegen::with_runtime(runtime, || expand(compilation, &sources, &spans, report)).into()
+}
+
+/// The spans of a `bt_file!` program, every one the path's: each node's line and column,
+/// and each argument's place, are those in its own file.
+struct InFile<'a>(&'a Sources);
+
+impl SpanMap for InFile<'_> {
+    fn span(&self, range: &bt_dsl::ast::Span) -> Span {
+        self.0.span(range)
+    }
+
+    fn line_col(&self, lines: &codegen::LineIndex<'_>, offset: usize) -> (usize, usize) {
+        SpanMap::line_col(self.0, lines, offset)
+    }
+
+    fn elsewhere(&self, offset: usize) -> Option<String> {
+        Some(self.0.place(offset))
+    }
 }
 
 /// The runtime's path before the first top-level `;` of `input` (the runtime's macros

@@ -37,6 +37,16 @@ pub trait SpanMap {
     fn line_col(&self, lines: &LineIndex<'_>, offset: usize) -> (usize, usize) {
         lines.line_col(offset)
     }
+
+    /// Where byte `offset` of the source is, as `file:line:column`, when the span that
+    /// [`SpanMap::span`] gives it is not there: a `bt_file!` file, a file imported into
+    /// `bt!`. rustc quotes only the `.rs` line of a span, so an error that rustc itself
+    /// finds (an argument of the wrong type) names this place in a generated helper
+    /// instead. `None`, the default, where the span points at the source itself.
+    fn elsewhere(&self, offset: usize) -> Option<String> {
+        let _ = offset;
+        None
+    }
 }
 
 /// The [`SpanMap`] that gives every token the call-site span.

@@ -378,6 +378,12 @@ impl ArgConsts {
                 let index = *shared.entry(key).or_insert_with(|| {
                     let value = user_text(&arg.text, &arg.span, spans)
                         .expect("the parser accepts only literals and paths as arguments");
+                    let value = match spans.elsewhere(arg.span.start) {
+                        Some(place) if crate::resolve::args::left_to_rustc(arg, &ty.text) => {
+                            located(&place, value)
+                        }
+                        _ => value,
+                    };
                     let ty = user_text(&ty.text, &ty.span, spans)
                         .expect("resolution rejects parameter types that are not Rust tokens");
                     let name = internal("__BT_ARG_", format!("{id}_{i}"));
@@ -401,6 +407,32 @@ impl ArgConsts {
         });
         let items = quote! { #(#items)* };
         ArgConsts { names, items }
+    }
+}
+
+/// `value` passed through an identity function named after `place` (`trees/mission.bt:12:9`
+/// gives `mission_bt_12_9`: the file's name, line and column), for an argument whose span
+/// cannot point into its file. When the argument has the wrong type, rustc's help says
+/// "this argument influences the return type of `mission_bt_12_9`": the one place in its
+/// message that names the use.
+fn located(place: &str, value: TokenStream) -> TokenStream {
+    let file_name = place.rsplit(['/', '\\']).next().unwrap_or(place);
+    let mut name: String = file_name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        name.insert_str(0, "at_");
+    }
+    let name = proc_macro2::Ident::new(&name, proc_macro2::Span::call_site());
+    quote! {
+        {
+            #[allow(non_snake_case)]
+            const fn #name<T>(argument: T) -> T {
+                argument
+            }
+            #name(#value)
+        }
     }
 }
 

@@ -220,6 +220,12 @@ pub fn check_literal(arg: &Arg) -> Option<Diagnostic> {
     )
 }
 
+/// Whether only rustc can tell that `arg` has the type `ty`: a path, or a literal for a
+/// type that is not a primitive this module knows.
+pub(crate) fn left_to_rustc(arg: &Arg, ty: &str) -> bool {
+    arg.kind == ArgKind::Path || primitive(ty).is_none()
+}
+
 /// A diagnostic when the literal `arg` cannot be a value of `param`'s type, a parameter
 /// of the leaf or tree `owner`.
 pub fn check(arg: &Arg, param: &Ident, ty: &TypeText, owner: &str) -> Option<Diagnostic> {

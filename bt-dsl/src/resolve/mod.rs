@@ -4,7 +4,7 @@
 //! Resolution never stops at the first problem: a node that cannot be resolved is
 //! reported and left out of its parent, so the checks after it still see the rest.
 
-mod args;
+pub(crate) mod args;
 pub mod duration;
 mod nodes;
 mod properties;
