@@ -20,6 +20,9 @@ pub(crate) struct LeafSig<'a> {
     pub params: Vec<(&'a ast::Ident, &'a ast::TypeText)>,
     /// The per-use state type, for an action declared with `state Type`.
     pub state: Option<&'a ast::TypeText>,
+    /// Every use of the leaf in the trees, as scripts name it (`at(Place::ShelfA)`); none
+    /// in the skeleton.
+    pub uses: Vec<String>,
 }
 
 /// The trait `name` with the methods of `leaves`. Leaves whose names or parameter types

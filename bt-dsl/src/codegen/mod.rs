@@ -67,14 +67,17 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         .map(|(_, tree)| tree.name.name.as_str())
         .collect();
     let leaves = program.leaves.as_ref().and_then(|block| {
+        let mut uses = leaf_uses(program, block.decls.len());
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls
             .iter()
-            .map(|decl| leaves::LeafSig {
+            .zip(&mut uses)
+            .map(|(decl, uses)| leaves::LeafSig {
                 kind: decl.kind,
                 name: &decl.name,
                 params: decl.params.iter().map(|(name, ty)| (name, ty)).collect(),
                 state: decl.state.as_ref(),
+                uses: std::mem::take(uses),
             })
             .collect();
         leaves::leaves_trait(
@@ -96,6 +99,21 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         #leaves
         #(#trees)*
     }
+}
+
+/// For each of the `count` declared leaves, its uses in the trees that run (instances
+/// included), as scripts name them, each once, in the order of first use.
+fn leaf_uses(program: &Program, count: usize) -> Vec<Vec<String>> {
+    let mut uses = vec![Vec::new(); count];
+    let mut seen = std::collections::HashSet::new();
+    for index in (0..program.trees.len()).filter(|&i| !program.trees[i].is_template()) {
+        for (decl, text) in crate::interpret::leaf_uses(program, index) {
+            if seen.insert(text.clone()) {
+                uses[decl].push(text);
+            }
+        }
+    }
+    uses
 }
 
 /// The lints that generated code allows, on the items that hold code.

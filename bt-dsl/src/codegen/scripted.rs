@@ -79,6 +79,13 @@ fn methods(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
         LeafKind::Condition => quote! { #rt::testing::Leaf::condition(#text, &[#(#args),*]) },
         LeafKind::Action => quote! { #rt::testing::Leaf::action(#text, &[#(#args),*], #state) },
     };
+    // A leaf with parameters names its uses, so that a script keyed by them
+    // (`at(Place::ShelfA)`, as `btc run` and counterexamples write) can be matched.
+    let uses = &leaf.uses;
+    let leaf_value = match leaf.params.is_empty() || uses.is_empty() {
+        true => leaf_value,
+        false => quote! { #leaf_value.with_uses(&[#(#uses),*]) },
+    };
     let call = |method: TokenStream| {
         quote! {
             #traits

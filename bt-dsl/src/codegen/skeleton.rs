@@ -68,6 +68,7 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                 name: &decl.name,
                 params: decl.params.iter().map(|p| (&p.name, &p.ty)).collect(),
                 state: decl.state.as_ref(),
+                uses: Vec::new(),
             })
             .collect();
         let names: Vec<&str> = trees.iter().map(|tree| tree.name.name.as_str()).collect();

@@ -69,6 +69,10 @@ pub struct Leaf<'a> {
     pub args: &'a [&'a dyn Debug],
     /// For an action declared with `state Type`: the use's state, as the tree passes it.
     pub state: Option<&'a dyn Debug>,
+    /// For a leaf with parameters: every use of it in the trees, as written there with the
+    /// arguments of each instance (`at(Place::ShelfA)`), the way `btc run` scripts and
+    /// counterexamples name uses; empty otherwise.
+    pub uses: &'a [&'a str],
 }
 
 impl Debug for Leaf<'_> {
@@ -78,6 +82,7 @@ impl Debug for Leaf<'_> {
             .field("kind", &self.kind)
             .field("args", &self.args)
             .field("state", &self.state)
+            .field("uses", &self.uses)
             .finish()
     }
 }
@@ -90,6 +95,7 @@ impl<'a> Leaf<'a> {
             kind: LeafKind::Condition,
             args,
             state: None,
+            uses: &[],
         }
     }
 
@@ -104,7 +110,14 @@ impl<'a> Leaf<'a> {
             kind: LeafKind::Action,
             args,
             state,
+            uses: &[],
         }
+    }
+
+    /// The call with the uses of its leaf (see [`Leaf::uses`]).
+    pub const fn with_uses(mut self, uses: &'a [&'a str]) -> Self {
+        self.uses = uses;
+        self
     }
 
     /// Writes the call as `name` or `name(arg, arg)`, each argument by `Debug`.
@@ -218,6 +231,7 @@ mod tests {
             kind: LeafKind::Action,
             args: &args,
             state: None,
+            uses: &[],
         };
         let mut text = Text::default();
         leaf.write_call(&mut text).unwrap();
