@@ -285,6 +285,59 @@ mod tests {
     }
 
     #[test]
+    fn a_use_given_with_the_program_picks_its_instance() {
+        let source = "leaves L { action go(to: u8) }\ntree GoTo(to: u8) { go(to) }\n";
+        let path = std::path::Path::new("part.bt");
+        let compile = |text: &str| {
+            super::compile_with_use("part.bt", path, source, &mut crate::sources::NoFiles, text)
+        };
+        let (compilation, sources) = compile(" GoTo(7) ");
+        let program = compilation.program.expect("the use fits");
+        let index = main_tree(&program, Some("GoTo(7)")).expect("the instance");
+        assert_eq!(
+            program.trees[index].instance_of,
+            program.trees.iter().position(|t| t.name.name == "GoTo")
+        );
+        assert_eq!(
+            sources.files.last().map(|f| f.name.as_str()),
+            Some(super::USE_FILE)
+        );
+        assert!(
+            compilation.diagnostics.is_empty(),
+            "{:?}",
+            compilation.diagnostics
+        );
+        // Without the use compiled in, the command says so instead of guessing.
+        let plain = crate::compile(source).program.expect("a valid source");
+        assert_eq!(
+            main_tree(&plain, Some("GoTo(7)")),
+            Err(SelectError::UseNotCompiled {
+                text: "GoTo(7)".to_owned()
+            })
+        );
+        // A use of a leaf is no tree.
+        let (compilation, _) = compile("go(7)");
+        let program = compilation.program.expect("a valid use of a leaf");
+        assert_eq!(
+            main_tree(&program, Some("go(7)")),
+            Err(SelectError::NotATree {
+                text: "go(7)".to_owned()
+            })
+        );
+        // An argument that does not fit is the diagnostic of any use, in the use's file.
+        let (compilation, sources) = compile("GoTo(300)");
+        let error = compilation
+            .diagnostics
+            .iter()
+            .find(|d| d.is_error())
+            .expect("an error");
+        assert_eq!(
+            sources.files[sources.file_at(error.span().start)].name,
+            super::USE_FILE
+        );
+    }
+
+    #[test]
     fn unknown_names_get_a_suggestion_and_no_trees_is_an_error() {
         let two = format!("{LEAVES} tree PickAndPlace {{ a }} tree Grasp {{ a }}");
         assert_eq!(
