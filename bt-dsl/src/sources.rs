@@ -163,6 +163,13 @@ impl Sources {
         self.files.len() - 1
     }
 
+    /// Adds `text`, named `name` in reports, as a file that no import read (a use given
+    /// on the command line); its index.
+    pub fn push_text(&mut self, name: &str, text: &str) -> usize {
+        let path = self.files[0].path.clone();
+        self.push(name.to_owned(), path, text, None)
+    }
+
     /// The index of the file that holds byte `offset` of [`Sources::text`].
     pub fn file_at(&self, offset: usize) -> usize {
         self.files
@@ -180,6 +187,12 @@ impl Sources {
         let file = self.file_at(offset);
         let start = self.files[file].range.start;
         crate::report::line_col(self.file_text(file), offset.saturating_sub(start))
+    }
+
+    /// `name:line:column` of byte `offset`, in its own file, as reports name a place.
+    pub fn place(&self, offset: usize) -> String {
+        let (line, column) = self.line_col(offset);
+        format!("{}:{line}:{column}", self.files[self.file_at(offset)].name)
     }
 
     /// The span in the root file that stands for `span`: itself when it is in the root,
@@ -259,6 +272,11 @@ impl crate::codegen::SpanMap for Imported<'_> {
             0 => self.root.line_col(lines, offset),
             _ => self.sources.line_col(offset),
         }
+    }
+
+    /// A place in an imported file: its span is the root's `import`.
+    fn elsewhere(&self, offset: usize) -> Option<String> {
+        (self.sources.file_at(offset) != 0).then(|| self.sources.place(offset))
     }
 }
 

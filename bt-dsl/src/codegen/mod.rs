@@ -37,6 +37,16 @@ pub trait SpanMap {
     fn line_col(&self, lines: &LineIndex<'_>, offset: usize) -> (usize, usize) {
         lines.line_col(offset)
     }
+
+    /// Where byte `offset` of the source is, as `file:line:column`, when the span that
+    /// [`SpanMap::span`] gives it is not there: a `bt_file!` file, a file imported into
+    /// `bt!`. rustc quotes only the `.rs` line of a span, so an error that rustc itself
+    /// finds (an argument of the wrong type) names this place in a generated helper
+    /// instead. `None`, the default, where the span points at the source itself.
+    fn elsewhere(&self, offset: usize) -> Option<String> {
+        let _ = offset;
+        None
+    }
 }
 
 /// The [`SpanMap`] that gives every token the call-site span.
@@ -57,14 +67,17 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         .map(|(_, tree)| tree.name.name.as_str())
         .collect();
     let leaves = program.leaves.as_ref().and_then(|block| {
+        let mut uses = leaf_uses(program, block.decls.len());
         let sigs: Vec<leaves::LeafSig<'_>> = block
             .decls
             .iter()
-            .map(|decl| leaves::LeafSig {
+            .zip(&mut uses)
+            .map(|(decl, uses)| leaves::LeafSig {
                 kind: decl.kind,
                 name: &decl.name,
                 params: decl.params.iter().map(|(name, ty)| (name, ty)).collect(),
                 state: decl.state.as_ref(),
+                uses: std::mem::take(uses),
             })
             .collect();
         leaves::leaves_trait(
@@ -86,6 +99,21 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
         #leaves
         #(#trees)*
     }
+}
+
+/// For each of the `count` declared leaves, its uses in the trees that run (instances
+/// included), as scripts name them, each once, in the order of first use.
+fn leaf_uses(program: &Program, count: usize) -> Vec<Vec<String>> {
+    let mut uses = vec![Vec::new(); count];
+    let mut seen = std::collections::HashSet::new();
+    for index in (0..program.trees.len()).filter(|&i| !program.trees[i].is_template()) {
+        for (decl, text) in crate::interpret::leaf_uses(program, index) {
+            if seen.insert(text.clone()) {
+                uses[decl].push(text);
+            }
+        }
+    }
+    uses
 }
 
 /// The lints that generated code allows, on the items that hold code.

@@ -39,7 +39,7 @@ pub struct VerifyArgs {
 /// Runs `btc verify`.
 pub fn main(args: VerifyArgs) -> ExitCode {
     let style = args.color.style();
-    let compiled = match input::compile(&args.file, style) {
+    let compiled = match input::compile_tree(&args.file, style, args.tree.as_deref()) {
         Ok(compiled) => compiled,
         Err(failure) => return failure.into(),
     };
