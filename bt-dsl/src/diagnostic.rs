@@ -142,6 +142,11 @@ codes! {
     XmlLeavesName = "E0310", Error, "leaves name is not an identifier";
     /// An imported source that the compiler rejects all the same: a limit of the importer.
     XmlOutputRejected = "E0311", Error, "imported source does not compile";
+    /// What `btc export` writes for what BehaviorTree.CPP has no word for (`state`,
+    /// `ensures`, `doc`, `visibility`, `<Assert>`), holding what the source cannot hold.
+    XmlAnnotation = "E0312", Error, "source annotation cannot be read back";
+    /// An element with more attributes than the importer reads.
+    XmlTooManyAttributes = "E0313", Error, "too many attributes";
     /// A leaf declared and never used.
     UnusedLeaf = "W0201", Warning, "unused leaf";
     /// A name that does not follow the naming style.

@@ -15,6 +15,162 @@ fn program(source: &str) -> Program {
     compilation.program.expect("no errors")
 }
 
+/// Every `.bt` of the examples, the valid fixtures and the XML fixtures: its name, its
+/// program, and the text the program's spans index (the file and the files it imports).
+fn every_source() -> Vec<(String, Program, String)> {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut out = Vec::new();
+    for dir in [
+        "../examples/trees",
+        "tests/fixtures/valid",
+        "tests/fixtures/xml",
+    ] {
+        let mut paths: Vec<_> = std::fs::read_dir(format!("{root}/{dir}"))
+            .unwrap()
+            .map(|entry| entry.unwrap().path())
+            .filter(|path| path.extension().is_some_and(|ext| ext == "bt"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let name = path.display().to_string();
+            let (compilation, sources) = bt_dsl::sources::compile_file(
+                &name,
+                &path,
+                &text,
+                &mut bt_dsl::sources::FileSystem,
+            );
+            assert!(
+                !compilation.has_errors(),
+                "{name}: {:#?}",
+                compilation.diagnostics
+            );
+            out.push((name, compilation.program.unwrap(), sources.text));
+        }
+    }
+    assert!(out.len() >= 8, "the sources are found");
+    out
+}
+
+/// Generated code without the line and column of each node and tree (`NodeInfo::new(..,
+/// 29, 5)`, `(line 28 of its source)`): where the source writes them, which the import
+/// lays out anew and where comments that are not docs no longer push them down. Without
+/// whitespace too, since a call breaks over lines by its length.
+fn without_positions(code: &str) -> String {
+    let mut text = String::new();
+    for line in code.lines() {
+        match (line.find(" (line "), line.find("of its source)")) {
+            (Some(at), Some(end)) => {
+                text.push_str(&line[..at]);
+                text.push_str(&line[end + "of its source)".len()..]);
+            }
+            _ => text.push_str(line),
+        }
+    }
+    let text: String = text.split_whitespace().collect();
+    let mut out = String::new();
+    let mut rest = text.as_str();
+    while let Some(at) = rest.find("NodeInfo::new(") {
+        out.push_str(&rest[..at]);
+        // The call's end: the parenthesis that closes it, outside string literals.
+        let call = &rest[at..];
+        let (mut depth, mut in_string, mut escaped, mut end) = (0, false, false, call.len());
+        for (i, c) in call.char_indices() {
+            match (in_string, escaped, c) {
+                (true, true, _) => escaped = false,
+                (true, false, '\\') => escaped = true,
+                (true, false, '"') => in_string = false,
+                (false, _, '"') => in_string = true,
+                (false, _, '(') => depth += 1,
+                (false, _, ')') => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = i;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        let args = call[..end].trim_end_matches(',');
+        let kept: Vec<&str> = args.rsplitn(3, ',').collect();
+        out.push_str(kept.last().unwrap());
+        rest = &call[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The `assert` items of `program` as text: each tree's name and its properties.
+fn asserts(program: &Program) -> Vec<String> {
+    program
+        .asserts
+        .iter()
+        .map(|a| {
+            let properties: Vec<&str> = a.properties.iter().map(|p| p.text.as_str()).collect();
+            format!(
+                "{}: {}",
+                program.trees[a.tree].name.name,
+                properties.join("; ")
+            )
+        })
+        .collect()
+}
+
+/// The acceptance test of a round trip: for every source, export (with its doc
+/// comments) then import as recorded gives a program whose generated code (`btc emit`)
+/// is the same, and the same `assert` items; the import says nothing.
+#[test]
+fn round_trips_keep_what_behaviortree_cpp_has_no_word_for() {
+    let mut with = std::collections::BTreeSet::new();
+    for (name, original, text) in every_source() {
+        // A source with several trees to run names the first, as `btc export --tree`.
+        let first = original.source_trees().next().unwrap().1.name.name.clone();
+        let exported = xml::export(&original, &text, None)
+            .or_else(|_| xml::export(&original, &text, Some(&first)))
+            .unwrap();
+        let imported = xml::import_as_recorded(&exported);
+        assert!(
+            imported.diagnostics.is_empty(),
+            "{name}:\n{}",
+            render_all(&imported, &exported)
+        );
+        let back = program(&imported.text);
+        assert_eq!(
+            without_positions(&bt_dsl::codegen::emit(&back, &imported.text)),
+            without_positions(&bt_dsl::codegen::emit(&original, &text)),
+            "{name}: the generated code differs; imported:\n{}",
+            imported.text
+        );
+        assert_eq!(asserts(&back), asserts(&original), "{name}");
+        // Which of the constructs were there to keep, so that none goes untested.
+        let leaves = original.leaves.as_ref();
+        let decls = || leaves.into_iter().flat_map(|l| &l.decls);
+        for (construct, present) in [
+            ("state", decls().any(|d| d.state.is_some())),
+            ("ensures", decls().any(|d| !d.ensures.is_empty())),
+            ("clock", leaves.is_some_and(|l| l.clock.is_some())),
+            ("assert", !original.asserts.is_empty()),
+            ("doc", text.contains("///") && text.contains("/**")),
+            ("visibility", original.trees.iter().any(|t| t.vis.is_some())),
+            ("parameters", original.trees.iter().any(|t| t.is_template())),
+            (
+                "parallel",
+                original.trees.iter().any(|t| has_plain_parallel(&t.root)),
+            ),
+            (
+                "import",
+                text.len() > std::fs::read_to_string(&name).unwrap().len(),
+            ),
+        ] {
+            if present {
+                with.insert(construct);
+            }
+        }
+    }
+    assert_eq!(with.len(), 9, "only {with:?} were round-tripped");
+}
+
 /// The programs of the example trees, each with the files it imports.
 fn example_programs() -> Vec<Program> {
     let examples = format!("{}/../examples/trees", env!("CARGO_MANIFEST_DIR"));
@@ -106,13 +262,13 @@ fn render_all(import: &xml::Import, source: &str) -> String {
 
 #[test]
 fn export_pick_and_place() {
-    let xml = xml::export(&program(&fixture("pick_and_place.bt")), None).unwrap();
+    let xml = xml::export(&program(&fixture("pick_and_place.bt")), "", None).unwrap();
     insta::assert_snapshot!(xml);
 }
 
 #[test]
 fn export_every_construct() {
-    let xml = xml::export(&program(&fixture("every_construct.bt")), None).unwrap();
+    let xml = xml::export(&program(&fixture("every_construct.bt")), "", None).unwrap();
     assert!(roxmltree::Document::parse(&xml).is_ok());
     insta::assert_snapshot!(xml);
 }
@@ -122,19 +278,19 @@ fn main_tree_is_the_requested_one_or_the_one_no_other_tree_uses() {
     let source = "leaves L { action a } tree Sub { a } tree Top { Sub } tree Other { Sub }";
     let p = program(source);
     let main = |xml: String| xml.contains(r#"main_tree_to_execute="Other""#);
-    assert!(main(xml::export(&p, Some("Other")).unwrap()));
+    assert!(main(xml::export(&p, "", Some("Other")).unwrap()));
     // Top and Other are both unused: the rule of bt_dsl::select asks.
     assert!(matches!(
-        xml::export(&p, None),
+        xml::export(&p, "", None),
         Err(bt_dsl::select::SelectError::Ambiguous { .. })
     ));
-    let error = xml::export(&p, Some("Nope")).unwrap_err();
+    let error = xml::export(&p, "", Some("Nope")).unwrap_err();
     assert_eq!(
         error.to_string(),
         "there is no tree `Nope`; the trees are: Sub, Top, Other"
     );
     assert_eq!(
-        xml::export(&program("leaves L { action a }"), None),
+        xml::export(&program("leaves L { action a }"), "", None),
         Err(bt_dsl::select::SelectError::NoTrees)
     );
 }
@@ -151,7 +307,7 @@ fn round_trips_give_back_the_same_program() {
             .leaves
             .as_ref()
             .map_or("Leaves", |l| l.name.name.as_str());
-        let exported = xml::export(&original, None).unwrap();
+        let exported = xml::export(&original, "", None).unwrap();
         let imported = xml::import(&exported, leaves);
         assert!(
             imported.diagnostics.is_empty(),
@@ -164,7 +320,7 @@ fn round_trips_give_back_the_same_program() {
         // so the main tree is named).
         let main = bt_dsl::select::main_tree(&original, None).unwrap();
         let main = Some(original.trees[main].name.name.as_str());
-        assert_eq!(xml::export(&back, main).unwrap(), exported);
+        assert_eq!(xml::export(&back, "", main).unwrap(), exported);
     }
 }
 
@@ -311,7 +467,7 @@ fn export_tree_parameters_as_subtree_ports() {
          tree Visit(first: Place) { sequence { GoTo(first) GoTo(Place::Door) } }\n\
          tree Main { sequence { GoTo(Place::Kitchen) Visit(Place::Desk) GoTo(Place::Kitchen) } }",
     );
-    let out = xml::export(&program, Some("Main")).expect("exports");
+    let out = xml::export(&program, "", Some("Main")).expect("exports");
     assert_eq!(
         out.matches(r#"<BehaviorTree ID="GoTo">"#).count(),
         1,
@@ -334,7 +490,7 @@ fn export_tree_parameters_as_subtree_ports() {
 }
 
 /// Whether `node` or a node under it is a `parallel` without memory, which exports to a
-/// `<Parallel>` that imports as `parallel*`: the one construct a round trip changes.
+/// `<Parallel _memory="false">`.
 fn has_plain_parallel(node: &Node) -> bool {
     matches!(node, Node::Parallel { memory: false, children, .. } if children.len() > 1)
         || node.children().iter().any(has_plain_parallel)
@@ -370,14 +526,11 @@ fn round_trips_tick_the_same() {
     programs.extend(example_programs());
     let mut compared = 0;
     for original in programs {
-        if original.trees.iter().any(|t| has_plain_parallel(&t.root)) {
-            continue;
-        }
         let leaves = original
             .leaves
             .as_ref()
             .map_or("Leaves", |l| l.name.name.as_str());
-        let exported = xml::export(&original, None).unwrap();
+        let exported = xml::export(&original, "", None).unwrap();
         let imported = xml::import(&exported, leaves);
         assert!(
             !imported.has_errors(),
@@ -590,7 +743,7 @@ fn main_tree_to_execute_stays_the_tree_chosen() {
         "{}",
         imported.text
     );
-    let exported = xml::export(&program(&imported.text), None).unwrap();
+    let exported = xml::export(&program(&imported.text), "", None).unwrap();
     assert!(
         exported.contains(r#"main_tree_to_execute="Second""#),
         "{exported}"

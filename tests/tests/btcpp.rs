@@ -344,7 +344,8 @@ fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
         let program = bt_dsl::compile(&case.source)
             .program
             .unwrap_or_else(|| panic!("{} does not compile", case.label));
-        let xml = bt_dsl::xml::export(&program, Some(&case.tree)).expect("the tree exports");
+        let xml = bt_dsl::xml::export(&program, &case.source, Some(&case.tree))
+            .expect("the tree exports");
         warned.push(!bt_dsl::xml::differences(&program).is_empty());
         let runs: Vec<Vec<Step>> = case
             .scripts

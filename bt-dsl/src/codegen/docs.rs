@@ -29,6 +29,21 @@ impl<'s> Docs<'s> {
     /// an empty line, so that the description the generator writes stays a paragraph of
     /// its own. Nothing when there are none.
     pub(crate) fn before(&self, name: usize) -> TokenStream {
+        let lines: Vec<&str> = self
+            .comments_before(name)
+            .into_iter()
+            .filter_map(doc_text)
+            .collect();
+        if lines.is_empty() {
+            return TokenStream::new();
+        }
+        quote! { #(#[doc = #lines])* #[doc = ""] }
+    }
+
+    /// The doc comments written right before the item whose name begins at byte `name`,
+    /// each as written (`/// The door.`), in source order: what [`Docs::before`] makes
+    /// its attributes from, and what an export keeps to write them back.
+    pub(crate) fn comments_before(&self, name: usize) -> Vec<&'s str> {
         let mut lines: Vec<&str> = Vec::new();
         let mut end = name;
         let mut next = self.comments.partition_point(|c| c.span.end <= name);
@@ -42,17 +57,15 @@ impl<'s> Docs<'s> {
             if !joins {
                 break;
             }
-            if let Some(text) = doc_text(&self.source[comment.span.clone()]) {
-                lines.push(text);
+            let text = &self.source[comment.span.clone()];
+            if doc_text(text).is_some() {
+                lines.push(text.strip_suffix('\r').unwrap_or(text));
             }
             end = comment.span.start;
             next -= 1;
         }
-        if lines.is_empty() {
-            return TokenStream::new();
-        }
         lines.reverse();
-        quote! { #(#[doc = #lines])* #[doc = ""] }
+        lines
     }
 }
 
@@ -76,7 +89,7 @@ fn is_item_head(text: &str) -> bool {
 
 /// The text of a doc comment as Rust reads it (`/// a` is ` a`), or `None` for a plain
 /// comment: `////`, `/***`, `/**/` and the inner `//!`, `/*!` are not outer docs.
-fn doc_text(comment: &str) -> Option<&str> {
+pub(crate) fn doc_text(comment: &str) -> Option<&str> {
     if let Some(text) = comment.strip_prefix("///") {
         return (!text.starts_with('/')).then(|| text.strip_suffix('\r').unwrap_or(text));
     }

@@ -6,7 +6,7 @@
 //! errors, [`skeleton`] gives the same items with no behaviour, so code around a `bt!`
 //! call keeps type-checking.
 
-mod docs;
+pub(crate) mod docs;
 mod info;
 mod layout;
 mod leaves;

@@ -2,9 +2,10 @@
 
 use std::fmt::Write as _;
 
-use crate::ast::{Arg, ArgKind, Ident, LeafKind, TypeText};
+use crate::ast::{Arg, ArgKind, Ident, LeafKind, TypeText, Visibility};
+use crate::codegen::docs::Docs;
 use crate::diagnostic::{Code, Diagnostic};
-use crate::ir::{Decorator, Node, Program, Tree};
+use crate::ir::{Decorator, Effect, EffectArg, Node, Program, Tree};
 
 use super::escape;
 use crate::select::{SelectError, main_tree};
@@ -12,11 +13,33 @@ use crate::select::{SelectError, main_tree};
 /// The program as a `BTCPP_format="4"` document: every tree, the main one chosen by
 /// [`main_tree`] (the rule every command follows), and a `<TreeNodesModel>` declaring every leaf with its typed ports.
 ///
+/// What BehaviorTree.CPP has no word for is written where it and Groot2 skip it, so that
+/// [`import`](super::import()) gives the same program back: the leaves trait's name,
+/// visibility and clock as attributes of the `<TreeNodesModel>`; each leaf's `state` and
+/// `ensures` as attributes of its entry; each tree's visibility on its `<BehaviorTree>`
+/// and its parameters' types in a `<SubTree>` entry of the model; a `parallel` without
+/// memory as `_memory="false"`; the `assert` items as `<Assert>` elements; the doc
+/// comments of `source` (the text the program's spans index; empty for none) as `doc`
+/// attributes. `docs/interop.md` has the table.
+///
 /// An argument holding a character XML 1.0 cannot hold, not even as a character
 /// reference, is written as it is: [`unwritable`] finds them, and `btc export` refuses
 /// to write a program that has any.
-pub fn export(program: &Program, requested: Option<&str>) -> Result<String, SelectError> {
+pub fn export(
+    program: &Program,
+    source: &str,
+    requested: Option<&str>,
+) -> Result<String, SelectError> {
     let main = main_tree(program, requested)?;
+    let docs = Docs::new(source);
+    // A doc comment before the name at `at`, as the `doc` attribute, when there is one.
+    let doc = |at: usize| -> String {
+        let comments = docs.comments_before(at);
+        match comments.is_empty() {
+            true => String::new(),
+            false => format!(r#" doc="{}""#, escape(&comments.join("\n"))),
+        }
+    };
     let mut out = String::new();
     let _ = writeln!(out, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
@@ -26,31 +49,120 @@ pub fn export(program: &Program, requested: Option<&str>) -> Result<String, Sele
     );
     // The trees as written: a tree with parameters once, its parameters read as ports.
     for (_, tree) in program.source_trees() {
-        let _ = writeln!(out, r#"  <BehaviorTree ID="{}">"#, escape(&tree.name.name));
+        let _ = writeln!(
+            out,
+            r#"  <BehaviorTree ID="{}"{}{}>"#,
+            escape(&tree.name.name),
+            visibility(tree.vis.as_ref()),
+            doc(tree.name.span.start)
+        );
         node(&mut out, program, tree, &tree.root, 2);
         out.push_str("  </BehaviorTree>\n");
     }
-    out.push_str("  <TreeNodesModel>\n");
+    match &program.leaves {
+        Some(leaves) => {
+            let clock = leaves.clock.as_ref().map_or_else(String::new, |clock| {
+                let clock_doc = docs.comments_before(clock.span.start);
+                let clock_doc = match clock_doc.is_empty() {
+                    true => String::new(),
+                    false => format!(r#" clock_doc="{}""#, escape(&clock_doc.join("\n"))),
+                };
+                format!(r#" clock="{}"{clock_doc}"#, escape(&clock.name))
+            });
+            let _ = writeln!(
+                out,
+                r#"  <TreeNodesModel leaves="{}"{}{clock}{}>"#,
+                escape(&leaves.name.name),
+                visibility(leaves.vis.as_ref()),
+                doc(leaves.name.span.start)
+            );
+        }
+        None => out.push_str("  <TreeNodesModel>\n"),
+    }
     for decl in program.leaves.iter().flat_map(|leaves| &leaves.decls) {
         let element = element_of(decl.kind);
         let _ = write!(out, r#"    <{element} ID="{}""#, escape(&decl.name.name));
+        if let Some(state) = &decl.state {
+            let _ = write!(out, r#" state="{}""#, escape(&state.text));
+        }
+        if !decl.ensures.is_empty() {
+            let effects: Vec<String> = decl
+                .ensures
+                .iter()
+                .map(|effect| effect_text(program, decl, effect))
+                .collect();
+            let _ = write!(out, r#" ensures="{}""#, escape(&effects.join(", ")));
+        }
+        out.push_str(&doc(decl.name.span.start));
         if decl.params.is_empty() {
             out.push_str("/>\n");
             continue;
         }
         out.push_str(">\n");
-        for (name, ty) in &decl.params {
-            let _ = writeln!(
-                out,
-                r#"      <input_port name="{}" type="{}"/>"#,
-                escape(&name.name),
-                escape(&ty.text)
-            );
-        }
+        input_ports(&mut out, &decl.params);
         let _ = writeln!(out, "    </{element}>");
     }
-    out.push_str("  </TreeNodesModel>\n</root>\n");
+    // Groot2 declares the ports of a subtree here; BehaviorTree.CPP reads them too, and
+    // every use sets them all, so the types ride along without changing a tick.
+    for (_, tree) in program.source_trees().filter(|(_, t)| t.is_template()) {
+        let _ = writeln!(out, r#"    <SubTree ID="{}">"#, escape(&tree.name.name));
+        input_ports(&mut out, &tree.params);
+        out.push_str("    </SubTree>\n");
+    }
+    out.push_str("  </TreeNodesModel>\n");
+    for assert in &program.asserts {
+        let _ = writeln!(
+            out,
+            r#"  <Assert tree="{}">"#,
+            escape(&program.trees[assert.tree].name.name)
+        );
+        for property in &assert.properties {
+            let _ = writeln!(out, "    <Property>{}</Property>", escape(&property.text));
+        }
+        out.push_str("  </Assert>\n");
+    }
+    out.push_str("</root>\n");
     Ok(out)
+}
+
+/// ` visibility="pub(crate)"`, or nothing for an item without one.
+fn visibility(vis: Option<&Visibility>) -> String {
+    vis.map_or_else(String::new, |vis| {
+        format!(r#" visibility="{}""#, escape(&vis.text))
+    })
+}
+
+/// One `<input_port>` per parameter, the Rust type as written.
+fn input_ports(out: &mut String, params: &[(Ident, TypeText)]) {
+    for (name, ty) in params {
+        let _ = writeln!(
+            out,
+            r#"      <input_port name="{}" type="{}"/>"#,
+            escape(&name.name),
+            escape(&ty.text)
+        );
+    }
+}
+
+/// An effect of `decl` as the source writes it: `at(place)`, `!path_blocked`.
+fn effect_text(program: &Program, decl: &crate::ir::LeafDecl, effect: &Effect) -> String {
+    let mut text = String::new();
+    if effect.negated {
+        text.push('!');
+    }
+    text.push_str(&program.leaf(effect.condition).name.name);
+    if !effect.args.is_empty() {
+        let args: Vec<&str> = effect
+            .args
+            .iter()
+            .map(|arg| match arg {
+                EffectArg::Param(i) => decl.params[*i].0.name.as_str(),
+                EffectArg::Value(value) => value.as_str(),
+            })
+            .collect();
+        let _ = write!(text, "({})", args.join(", "));
+    }
+    text
 }
 
 fn element_of(kind: LeafKind) -> &'static str {
@@ -85,13 +197,20 @@ fn node(out: &mut String, program: &Program, owner: &Tree, node: &Node, depth: u
             (element, String::new(), children)
         }
         Node::Parallel {
+            memory,
             threshold,
             children,
             ..
         } => {
             // Ours fails as soon as success can no longer be reached.
             let failures = children.len() - threshold + 1;
-            let attributes = format!(r#" success_count="{threshold}" failure_count="{failures}""#);
+            let mut attributes =
+                format!(r#" success_count="{threshold}" failure_count="{failures}""#);
+            // `Parallel` is `parallel*`; BehaviorTree.CPP skips attributes that begin
+            // with `_` and are not its own.
+            if !memory {
+                attributes.push_str(r#" _memory="false""#);
+            }
             ("Parallel", attributes, children)
         }
         Node::Decorator { kind, child, .. } => {

@@ -4,7 +4,7 @@
 //! cannot carry over: nothing is dropped silently. Spans in the diagnostics are byte
 //! ranges into the XML, so [`crate::report::render`] with the XML text shows the line.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 
 use roxmltree::{Document, Node, ParsingOptions};
@@ -84,7 +84,17 @@ const UNSUPPORTED: &[&str] = &[
 /// halt hook is `halt_foo`) gets a number and a warning (W0210), and the text is then
 /// compiled, anything the compiler still rejects becoming an error (E0311).
 pub fn import(xml: &str, leaves_name: &str) -> Import {
-    if !valid_name(leaves_name) {
+    import_with(xml, Some(leaves_name))
+}
+
+/// As [`import`], the leaves trait named as the document records it (the `leaves`
+/// attribute of its `<TreeNodesModel>`, which `btc export` writes), else `Leaves`.
+pub fn import_as_recorded(xml: &str) -> Import {
+    import_with(xml, None)
+}
+
+fn import_with(xml: &str, explicit: Option<&str>) -> Import {
+    if let Some(leaves_name) = explicit.filter(|name| !valid_name(name)) {
         return Import {
             text: String::new(),
             diagnostics: vec![
@@ -105,16 +115,36 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
         allow_dtd: false,
         ..ParsingOptions::default()
     };
-    if let Some(at) = too_deep(xml) {
-        return Import {
-            text: String::new(),
-            diagnostics: vec![Diagnostic::new(
-                Code::TooDeep,
-                format!("elements nested deeper than {XML_DEPTH}"),
-                at..at + 1,
-                "too deep",
-            )],
-        };
+    match too_deep(xml) {
+        Some(Limit::Depth(at)) => {
+            return Import {
+                text: String::new(),
+                diagnostics: vec![Diagnostic::new(
+                    Code::TooDeep,
+                    format!("elements nested deeper than {XML_DEPTH}"),
+                    at..at + 1,
+                    "too deep",
+                )],
+            };
+        }
+        Some(Limit::Attributes(at)) => {
+            return Import {
+                text: String::new(),
+                diagnostics: vec![
+                    Diagnostic::new(
+                        Code::XmlTooManyAttributes,
+                        format!("an element with more than {MAX_ATTRIBUTES} attributes"),
+                        at..at + 1,
+                        "this element",
+                    )
+                    .with_help(format!(
+                        "a node has a port per attribute, and leaves take at most {MAX_ATTRIBUTES} \
+                         parameters here; nothing was imported"
+                    )),
+                ],
+            };
+        }
+        None => {}
     }
     let doc = match Document::parse_with_options(xml, options) {
         Ok(doc) => doc,
@@ -133,30 +163,110 @@ pub fn import(xml: &str, leaves_name: &str) -> Import {
         has_model: false,
         trees: HashMap::new(),
         names: Names::default(),
+        leaves_name: String::new(),
         origins: Vec::new(),
         params: HashMap::new(),
         current: None,
         clock: false,
+        recorded: Recorded::default(),
+        subtree_models: HashMap::new(),
+        tree_extras: Vec::new(),
+        asserts: Vec::new(),
     };
-    importer
-        .names
-        .claim_exact(leaves_name, "the leaves trait".to_owned());
-    let text = importer.document(&doc, leaves_name);
+    let text = importer.document(&doc, explicit);
     if !importer.diagnostics.iter().any(Diagnostic::is_error) {
         importer.check_output(&text, tag_span(doc.root_element()));
     }
     let mut diagnostics = importer.diagnostics;
     diagnostics.sort_by_key(|d| (d.span().start, d.code));
-    Import { text, diagnostics }
+    Import {
+        text,
+        diagnostics: merge_repeats(diagnostics, &crate::report::LineIndex::new(xml)),
+    }
+}
+
+/// The diagnostics with each repeat of a warning (the same code and message: one cause,
+/// such as an attribute ignored on each of 70,000 siblings) folded into its first: a label at
+/// the next two places, and the lines of the rest in its help. Nothing is lost, and the
+/// report stays as long as the causes, not the document.
+fn merge_repeats(
+    diagnostics: Vec<Diagnostic>,
+    lines: &crate::report::LineIndex<'_>,
+) -> Vec<Diagnostic> {
+    const LABELLED: usize = 2;
+    const LISTED: usize = 5;
+    let mut first: HashMap<(Code, String), usize> = HashMap::new();
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut repeats: Vec<Vec<Span>> = Vec::new();
+    for diagnostic in diagnostics {
+        // An error is a place to fix; each keeps its own report.
+        if diagnostic.is_error() {
+            out.push(diagnostic);
+            repeats.push(Vec::new());
+            continue;
+        }
+        match first.get(&(diagnostic.code, diagnostic.message.clone())) {
+            Some(&index) => repeats[index].push(diagnostic.span()),
+            None => {
+                first.insert((diagnostic.code, diagnostic.message.clone()), out.len());
+                out.push(diagnostic);
+                repeats.push(Vec::new());
+            }
+        }
+    }
+    for (diagnostic, spans) in out.iter_mut().zip(repeats) {
+        if spans.is_empty() {
+            continue;
+        }
+        for span in spans.iter().take(LABELLED) {
+            diagnostic.labels.push(crate::diagnostic::Label {
+                span: span.clone(),
+                message: "the same here".into(),
+            });
+        }
+        let listed: Vec<String> = spans
+            .iter()
+            .take(LISTED)
+            .map(|span| lines.line_col(span.start).0.to_string())
+            .collect();
+        let rest = spans.len().saturating_sub(LISTED);
+        let more = match rest {
+            0 => String::new(),
+            n => format!(" and {n} more"),
+        };
+        let note = format!(
+            "the same at {} more place{} (line {}{more})",
+            spans.len(),
+            if spans.len() == 1 { "" } else { "s" },
+            listed.join(", ")
+        );
+        diagnostic.help = Some(match diagnostic.help.take() {
+            Some(help) => format!("{help}; {note}"),
+            None => note,
+        });
+    }
+    out
+}
+
+/// The most attributes one element may have: a leaf's ports are its parameters, and
+/// no node has this many. Refused before parsing, as the XML parser looks for a
+/// duplicate among an element's attributes for each one.
+const MAX_ATTRIBUTES: usize = 256;
+
+/// What [`too_deep`] found past a limit, at the offset of the start tag.
+enum Limit {
+    Depth(usize),
+    Attributes(usize),
 }
 
 /// How deeply elements may nest: the language's limit and room for `<root>` and
 /// `<BehaviorTree>`. The XML parser recurses, so deeper input is refused before it.
 const XML_DEPTH: usize = MAX_DEPTH + 8;
 
-/// The offset of the first start tag nested deeper than [`XML_DEPTH`], by a scan that
-/// skips comments, CDATA, declarations and quoted attribute values.
-fn too_deep(xml: &str) -> Option<usize> {
+/// The first start tag nested deeper than [`XML_DEPTH`], or with more than
+/// [`MAX_ATTRIBUTES`] attributes, by one scan that skips comments, CDATA, declarations
+/// and quoted attribute values.
+fn too_deep(xml: &str) -> Option<Limit> {
     let bytes = xml.as_bytes();
     let skip_past = |from: usize, end: &str| {
         xml[from..]
@@ -185,20 +295,27 @@ fn too_deep(xml: &str) -> Option<usize> {
         } else {
             let start = i;
             let mut quote = None;
+            let mut attributes = 0;
             i += 1;
             while i < bytes.len() {
                 match (quote, bytes[i]) {
                     (Some(q), c) if c == q => quote = None,
-                    (None, c @ (b'"' | b'\'')) => quote = Some(c),
+                    (None, c @ (b'"' | b'\'')) => {
+                        quote = Some(c);
+                        attributes += 1;
+                    }
                     (None, b'>') => break,
                     _ => {}
                 }
                 i += 1;
             }
+            if attributes > MAX_ATTRIBUTES {
+                return Some(Limit::Attributes(start));
+            }
             if bytes.get(i.wrapping_sub(1)) != Some(&b'/') {
                 depth += 1;
                 if depth > XML_DEPTH {
-                    return Some(start);
+                    return Some(Limit::Depth(start));
                 }
             }
             i += 1;
@@ -245,6 +362,30 @@ struct Leaf {
     /// The names of the model's output and inout ports, which have no equivalent.
     outputs: Vec<String>,
     /// Where it is declared: its model entry, or its first use.
+    span: Span,
+    /// What the model entry records that BehaviorTree.CPP has no word for: ` state T`,
+    /// ` ensures c, !d` as they follow the parameters, and the doc comments.
+    state: Option<String>,
+    ensures: Option<String>,
+    doc: Option<String>,
+}
+
+/// What the document records of the source that BehaviorTree.CPP has no word for, on
+/// its `<TreeNodesModel>` (`docs/interop.md`, "What only the language has").
+#[derive(Default)]
+struct Recorded {
+    leaves: Option<String>,
+    vis: Option<String>,
+    doc: Option<String>,
+    clock: Option<String>,
+    clock_doc: Option<String>,
+}
+
+/// An `<Assert tree="T">`: the XML ID of the tree, its properties with the spans of
+/// their elements, and its own span.
+struct AssertItem {
+    tree: String,
+    properties: Vec<(String, Span)>,
     span: Span,
 }
 
@@ -342,6 +483,14 @@ struct Importer<'x> {
     current: Option<String>,
     /// Whether a timing node was imported, so that the leaves block needs a clock.
     clock: bool,
+    recorded: Recorded,
+    /// XML tree ID to the ports its `<SubTree>` model entry declares: XML name, Rust type.
+    subtree_models: HashMap<String, Vec<(String, String, Span)>>,
+    /// The visibility and doc comments of each `<BehaviorTree>`, in document order.
+    tree_extras: Vec<(Option<String>, Option<String>)>,
+    asserts: Vec<AssertItem>,
+    /// The leaves trait's name.
+    leaves_name: String,
 }
 
 /// A parameter of an imported tree: a port that `<SubTree>` uses of it set.
@@ -394,7 +543,7 @@ impl Importer<'_> {
         self.diagnostics.last_mut().expect("just pushed")
     }
 
-    fn document(&mut self, doc: &Document<'_>, leaves_name: &str) -> String {
+    fn document(&mut self, doc: &Document<'_>, explicit: Option<&str>) -> String {
         let root = doc.root_element();
         if root.tag_name().name() != "root" {
             self.error(
@@ -409,7 +558,21 @@ impl Importer<'_> {
             return String::new();
         }
         self.root_attributes(root);
-        for model in elements(root).filter(|n| n.tag_name().name() == "TreeNodesModel") {
+        let models: Vec<Node<'_, '_>> = elements(root)
+            .filter(|n| n.tag_name().name() == "TreeNodesModel")
+            .collect();
+        for model in &models {
+            self.model_attributes(*model);
+        }
+        // `--leaves` wins over the name the document records.
+        self.leaves_name = explicit
+            .map(str::to_owned)
+            .or_else(|| self.recorded.leaves.clone())
+            .unwrap_or_else(|| "Leaves".to_owned());
+        let leaves_name = self.leaves_name.clone();
+        self.names
+            .claim_exact(&leaves_name, "the leaves trait".to_owned());
+        for model in models {
             self.has_model = true;
             self.model(model);
         }
@@ -424,6 +587,7 @@ impl Importer<'_> {
         for child in elements(root) {
             match child.tag_name().name() {
                 "BehaviorTree" | "TreeNodesModel" => {}
+                "Assert" => self.assert_item(child),
                 "include" => {
                     self.error(
                         Code::XmlUnsupportedNode,
@@ -462,11 +626,21 @@ impl Importer<'_> {
                 }
                 _ => name.clone(),
             };
-            let keyword = match main.is_some() && main == tree.attribute("ID") {
-                true => "pub tree",
-                false => "tree",
+            let (vis, doc) = self
+                .tree_extras
+                .get(bodies.len())
+                .cloned()
+                .unwrap_or_default();
+            // A document that records the source records its visibilities: the main
+            // tree stays as the source wrote it (chosen there by `--tree`).
+            let promote =
+                main.is_some() && main == tree.attribute("ID") && self.recorded.leaves.is_none();
+            let keyword = match (vis, promote) {
+                (Some(vis), _) => format!("{vis} tree"),
+                (None, true) => "pub tree".to_owned(),
+                (None, false) => "tree".to_owned(),
             };
-            bodies.push((format!("{keyword} {header}"), span.clone(), body));
+            bodies.push((format!("{keyword} {header}"), span.clone(), body, doc));
         }
         self.current = None;
         if trees.is_empty() {
@@ -477,7 +651,149 @@ impl Importer<'_> {
                 "no tree in here",
             );
         }
-        self.print(leaves_name, &bodies)
+        self.print(&leaves_name, &bodies)
+    }
+
+    /// What the `<TreeNodesModel>` records of the leaves block: `leaves`, `visibility`,
+    /// `doc`, `clock` and `clock_doc`. Other attributes get W0305.
+    fn model_attributes(&mut self, model: Node<'_, '_>) {
+        for attribute in model.attributes() {
+            let value = attribute.value();
+            let range = attribute.range();
+            match attribute.name() {
+                "leaves" | "clock" => {
+                    if valid_name(value) {
+                        let slot = match attribute.name() {
+                            "leaves" => &mut self.recorded.leaves,
+                            _ => &mut self.recorded.clock,
+                        };
+                        *slot = Some(value.to_owned());
+                    } else {
+                        self.annotation_error(&attribute, "is not an identifier");
+                    }
+                }
+                "visibility" => self.recorded.vis = self.visibility(&attribute),
+                "doc" => self.recorded.doc = self.doc(&attribute),
+                "clock_doc" => self.recorded.clock_doc = self.doc(&attribute),
+                other => {
+                    self.error(
+                        Code::XmlIgnoredAttribute,
+                        format!("attribute `{other}` of `<TreeNodesModel>` is ignored"),
+                        range,
+                        "ignored",
+                    );
+                }
+            }
+        }
+    }
+
+    /// E0312 at `attribute`, a value export writes, that `why` cannot be read back.
+    fn annotation_error(&mut self, attribute: &roxmltree::Attribute<'_, '_>, why: &str) {
+        self.error(
+            Code::XmlAnnotation,
+            format!("`{}=\"{}\"` {why}", attribute.name(), attribute.value()),
+            attribute.range(),
+            "not imported",
+        )
+        .help = Some(
+            "`btc export` writes this attribute for what BehaviorTree.CPP has no word for; \
+             write it as export does, or remove it"
+                .into(),
+        );
+    }
+
+    /// A `visibility` attribute: a Rust visibility, `pub` or `pub(...)`.
+    fn visibility(&mut self, attribute: &roxmltree::Attribute<'_, '_>) -> Option<String> {
+        let value = attribute.value().trim();
+        match syn::parse_str::<syn::Visibility>(value) {
+            Ok(syn::Visibility::Public(_) | syn::Visibility::Restricted(_)) => {
+                Some(value.to_owned())
+            }
+            _ => {
+                self.annotation_error(attribute, "is not a Rust visibility such as `pub`");
+                None
+            }
+        }
+    }
+
+    /// A `doc` attribute: doc comments (`/// ...`, `/** ... */`) and whitespace only.
+    fn doc(&mut self, attribute: &roxmltree::Attribute<'_, '_>) -> Option<String> {
+        let value = attribute.value();
+        let comments = crate::parse::comments::comments(value);
+        let mut end = 0;
+        let mut ok = !comments.is_empty();
+        for comment in &comments {
+            let text = &value[comment.span.clone()];
+            ok &= value[end..comment.span.start].trim().is_empty()
+                && crate::codegen::docs::doc_text(text).is_some()
+                && !text.starts_with("/*") | text.ends_with("*/");
+            end = comment.span.end;
+        }
+        if ok && value[end..].trim().is_empty() {
+            Some(value.to_owned())
+        } else {
+            self.annotation_error(attribute, "is not doc comments");
+            None
+        }
+    }
+
+    /// A `state` or `ensures` attribute: text that stays inside its declaration, one
+    /// line of Rust tokens without braces (the compiler checks the rest).
+    fn declaration_part(&mut self, attribute: &roxmltree::Attribute<'_, '_>) -> Option<String> {
+        let value = attribute.value().trim();
+        if stays_inside(value)
+            && (attribute.name() != "state" || syn::parse_str::<syn::Type>(value).is_ok())
+        {
+            Some(value.to_owned())
+        } else {
+            let why = match attribute.name() {
+                "state" => "is not a Rust type",
+                _ => "is not a list of conditions such as `at(p), !busy`",
+            };
+            self.annotation_error(attribute, why);
+            None
+        }
+    }
+
+    /// An `<Assert tree="T">` with a `<Property>` per property, as export writes the
+    /// `assert` items.
+    fn assert_item(&mut self, el: Node<'_, '_>) {
+        let Some(tree) = el.attribute("tree") else {
+            self.error(
+                Code::XmlAnnotation,
+                "an `<Assert>` without a `tree`".into(),
+                tag_span(el),
+                "needs `tree=\"...\"`",
+            );
+            return;
+        };
+        let mut properties = Vec::new();
+        for property in elements(el) {
+            let text = property.text().unwrap_or_default().trim();
+            if property.tag_name().name() == "Property" && stays_inside(text) && !text.is_empty() {
+                properties.push((text.to_owned(), tag_span(property)));
+            } else {
+                self.error(
+                    Code::XmlAnnotation,
+                    format!(
+                        "`<{}>` in `<Assert>` is not a property",
+                        property.tag_name().name()
+                    ),
+                    tag_span(property),
+                    "not imported",
+                )
+                .help = Some(
+                    "export writes one `<Property>` per property: `converges`, \
+                     `a requires c`, `exclusive a, b`"
+                        .into(),
+                );
+            }
+        }
+        self.asserts.push(AssertItem {
+            tree: tree.to_owned(),
+            properties,
+            span: tag_span(el),
+        });
     }
 
     fn root_attributes(&mut self, root: Node<'_, '_>) {
@@ -522,9 +838,12 @@ impl Importer<'_> {
             let kind = match entry.tag_name().name() {
                 "Action" => LeafKind::Action,
                 "Condition" => LeafKind::Condition,
-                // Custom controls and decorators are reported where they are used; the
-                // subtrees are in the file.
-                "Control" | "Decorator" | "SubTree" => continue,
+                // Custom controls and decorators are reported where they are used.
+                "Control" | "Decorator" => continue,
+                "SubTree" => {
+                    self.subtree_model(entry);
+                    continue;
+                }
                 other => {
                     self.error(
                         Code::XmlIgnoredAttribute,
@@ -553,12 +872,14 @@ impl Importer<'_> {
                 );
                 continue;
             }
-            let mut ports = Vec::new();
+            let mut ports: Vec<Port> = Vec::new();
+            let mut port_names = HashSet::new();
             let mut outputs = Vec::new();
             for port in elements(entry) {
                 match port.tag_name().name() {
                     "input_port" => {
-                        if let Some(port) = self.port(port, id, &ports) {
+                        if let Some(port) = self.port(port, id, &port_names) {
+                            port_names.insert(port.name.clone());
                             ports.push(port);
                         }
                     }
@@ -582,10 +903,51 @@ impl Importer<'_> {
             }
             let index = self.add_leaf(id, kind, ports, tag_span(entry));
             self.leaves[index].outputs = outputs;
+            for attribute in entry.attributes() {
+                match attribute.name() {
+                    "state" => self.leaves[index].state = self.declaration_part(&attribute),
+                    "ensures" => self.leaves[index].ensures = self.declaration_part(&attribute),
+                    "doc" => self.leaves[index].doc = self.doc(&attribute),
+                    // Groot2's `editable` and the like.
+                    _ => {}
+                }
+            }
         }
     }
 
-    fn port(&mut self, port: Node<'_, '_>, id: &str, others: &[Port]) -> Option<Port> {
+    /// A `<SubTree ID="T">` entry of the model, which Groot2 writes and export writes for
+    /// a tree with parameters: its input ports are the parameters, typed.
+    fn subtree_model(&mut self, entry: Node<'_, '_>) {
+        let Some(id) = entry.attribute("ID") else {
+            return;
+        };
+        let mut ports = Vec::new();
+        for port in elements(entry).filter(|p| p.tag_name().name() == "input_port") {
+            let Some(name) = port.attribute("name") else {
+                continue;
+            };
+            let ty = match port.attribute("type") {
+                Some(ty) => match rust_type(ty) {
+                    Some(ty) => ty,
+                    None => {
+                        self.error(
+                            Code::XmlBadValue,
+                            format!("the type `{ty}` of port `{name}` is not a Rust type"),
+                            tag_span(port),
+                            "imported as `&str`",
+                        );
+                        "&str".to_owned()
+                    }
+                },
+                // Typed by the leaves that read it, as without a model.
+                None => String::new(),
+            };
+            ports.push((name.to_owned(), ty, tag_span(port)));
+        }
+        self.subtree_models.insert(id.to_owned(), ports);
+    }
+
+    fn port(&mut self, port: Node<'_, '_>, id: &str, others: &HashSet<String>) -> Option<Port> {
         let Some(xml_name) = port.attribute("name") else {
             self.error(
                 Code::XmlStructure,
@@ -628,14 +990,14 @@ impl Importer<'_> {
         })
     }
 
-    /// The parameter name for the port `xml_name` of `id`, beside the ports `others`:
-    /// `None`, with E0307, when it cannot be one.
+    /// The parameter name for the port `xml_name` of `id`, beside the ports named
+    /// `others`: `None`, with E0307, when it cannot be one.
     fn param_name(
         &mut self,
         xml_name: &str,
         id: &str,
         span: Span,
-        others: &[Port],
+        others: &HashSet<String>,
     ) -> Option<String> {
         let wanted = names::to_snake_case(xml_name);
         if !valid_name(&wanted) {
@@ -649,7 +1011,7 @@ impl Importer<'_> {
         }
         let mut name = wanted.clone();
         let mut n = 2;
-        while others.iter().any(|port| port.name == name) {
+        while others.contains(&name) {
             name = format!("{wanted}_{n}");
             n += 1;
         }
@@ -701,6 +1063,9 @@ impl Importer<'_> {
             ports,
             outputs: Vec::new(),
             span,
+            state: None,
+            ensures: None,
+            doc: None,
         });
         self.leaf_index.insert(id.to_owned(), self.leaves.len() - 1);
         self.leaves.len() - 1
@@ -715,6 +1080,7 @@ impl Importer<'_> {
                 "needs `ID=\"...\"`",
             );
             let wanted = format!("Tree{}", taken.len() + 1);
+            self.tree_extras.push((None, None));
             return self.names.claim(&wanted, "_", false, "a tree").0;
         };
         let wanted = names::to_upper_camel_case(id);
@@ -735,8 +1101,13 @@ impl Importer<'_> {
             wanted
         };
         self.trees.insert(id.to_owned(), name.clone());
+        let mut extras = (None, None);
         for attribute in tree.attributes() {
-            if attribute.name() != "ID" {
+            if attribute.name() == "visibility" {
+                extras.0 = self.visibility(&attribute);
+            } else if attribute.name() == "doc" {
+                extras.1 = self.doc(&attribute);
+            } else if attribute.name() != "ID" {
                 self.error(
                     Code::XmlIgnoredAttribute,
                     format!(
@@ -748,6 +1119,7 @@ impl Importer<'_> {
                 );
             }
         }
+        self.tree_extras.push(extras);
         name
     }
 
@@ -773,7 +1145,7 @@ impl Importer<'_> {
             .help = close.map(|close| format!("did you mean `{close}`?"));
             return None;
         }
-        let used: Vec<&str> = trees
+        let used: HashSet<&str> = trees
             .iter()
             .flat_map(|tree| {
                 let id = tree.attribute("ID");
@@ -799,6 +1171,31 @@ impl Importer<'_> {
         let is_port = |name: &str| {
             !matches!(name, "ID" | "name" | "_autoremap") && !SCRIPT_ATTRIBUTES.contains(&name)
         };
+        // The names taken in each tree's parameters, XML and ours, so that each port is
+        // looked up once however many a use sets.
+        let mut known: HashMap<String, (HashSet<String>, HashSet<String>)> = HashMap::new();
+        // A `<SubTree>` model entry gives the parameters in its order, with their types.
+        for tree in trees {
+            let Some(id) = tree.attribute("ID") else {
+                continue;
+            };
+            let Some(ports) = self.subtree_models.get(id).cloned() else {
+                continue;
+            };
+            let (xml_names, names) = known.entry(id.to_owned()).or_default();
+            for (xml_name, ty, span) in ports {
+                if !xml_names.insert(xml_name.clone()) {
+                    continue;
+                }
+                if let Some(name) = self.param_name(&xml_name, id, span, names) {
+                    names.insert(name.clone());
+                    self.params
+                        .entry(id.to_owned())
+                        .or_default()
+                        .push(TreeParam { xml_name, name, ty });
+                }
+            }
+        }
         for tree in trees {
             for use_ in tree
                 .descendants()
@@ -810,31 +1207,15 @@ impl Importer<'_> {
                 else {
                     continue;
                 };
+                let (xml_names, names) = known.entry(id.to_owned()).or_default();
                 for attribute in use_.attributes().filter(|a| is_port(a.name())) {
-                    let known = self.params.get(id).is_some_and(|params| {
-                        params.iter().any(|p| p.xml_name == attribute.name())
-                    });
-                    if known {
+                    if !xml_names.insert(attribute.name().to_owned()) {
                         continue;
                     }
-                    let others: Vec<Port> = self
-                        .params
-                        .get(id)
-                        .map(|params| {
-                            params
-                                .iter()
-                                .map(|p| Port {
-                                    xml_name: p.xml_name.clone(),
-                                    name: p.name.clone(),
-                                    ty: String::new(),
-                                    default: None,
-                                })
-                                .collect()
-                        })
-                        .unwrap_or_default();
                     if let Some(name) =
-                        self.param_name(attribute.name(), id, attribute.range(), &others)
+                        self.param_name(attribute.name(), id, attribute.range(), names)
                     {
+                        names.insert(name.clone());
                         self.params
                             .entry(id.to_owned())
                             .or_default()
@@ -847,11 +1228,27 @@ impl Importer<'_> {
                 }
             }
         }
+        // Where each tree reads each `{key}`, in document order: the element and the
+        // port, found in one pass over the tree.
+        type Reads<'a, 'input> = HashMap<&'a str, Vec<(Node<'a, 'input>, &'a str)>>;
+        let mut reads: Vec<Reads<'_, '_>> = Vec::new();
+        for tree in trees {
+            let mut first: Reads<'_, '_> = HashMap::new();
+            for el in tree.descendants().filter(Node::is_element) {
+                for attribute in el.attributes() {
+                    let value = attribute.value().trim();
+                    if let Some(key) = value.strip_prefix('{').and_then(|v| v.strip_suffix('}')) {
+                        first.entry(key).or_default().push((el, attribute.name()));
+                    }
+                }
+            }
+            reads.push(first);
+        }
         // Types, from the leaves that read a parameter, then passed on through uses until
         // nothing changes (a tree reads its parameter only through the tree it passes it to).
         for _ in 0..=trees.len() {
             let mut changed = false;
-            for tree in trees {
+            for (tree, reads) in trees.iter().zip(&reads) {
                 let Some(id) = tree.attribute("ID") else {
                     continue;
                 };
@@ -865,10 +1262,10 @@ impl Importer<'_> {
                     .map(|(i, p)| (i, p.xml_name.clone()))
                     .collect();
                 for (i, port) in untyped {
-                    let reference = format!("{{{port}}}");
-                    let ty = tree.descendants().filter(Node::is_element).find_map(|el| {
-                        let attribute = el.attributes().find(|a| a.value().trim() == reference)?;
-                        self.port_type(el, attribute.name())
+                    let ty = reads.get(port.as_str()).and_then(|reads| {
+                        reads
+                            .iter()
+                            .find_map(|(el, attribute)| self.port_type(*el, attribute))
                     });
                     if let Some(ty) = ty {
                         self.params.get_mut(id).expect("has parameters")[i].ty = ty;
@@ -996,7 +1393,7 @@ impl Importer<'_> {
             "ReactiveFallback" => self.control(el, "fallback", depth),
             "Fallback" => self.control(el, "fallback*", depth),
             "Parallel" => {
-                handled.extend(["success_count", "failure_count"]);
+                handled.extend(["success_count", "failure_count", "_memory"]);
                 self.parallel(el, depth)
             }
             "Inverter" => self.decorator(el, "invert".into(), depth),
@@ -1012,14 +1409,14 @@ impl Importer<'_> {
             "Timeout" => {
                 handled.push("msec");
                 match self.millis(el, "msec") {
-                    Some(ms) => self.decorator(el, format!("timeout({ms}ms)"), depth),
+                    Some(ms) => self.decorator(el, format!("timeout({})", duration(ms)), depth),
                     None => Out::Missing(format!("line {line}: <Timeout>")),
                 }
             }
             "Delay" => {
                 handled.push("delay_msec");
                 match self.millis(el, "delay_msec") {
-                    Some(ms) => self.decorator(el, format!("delay({ms}ms)"), depth),
+                    Some(ms) => self.decorator(el, format!("delay({})", duration(ms)), depth),
                     None => Out::Missing(format!("line {line}: <Delay>")),
                 }
             }
@@ -1066,9 +1463,10 @@ impl Importer<'_> {
 
     /// Attributes every node may carry; `handled` are the ones the node itself read.
     fn common_attributes(&mut self, el: Node<'_, '_>, handled: &[&str]) {
+        let handled: HashSet<&str> = handled.iter().copied().collect();
         for attribute in el.attributes() {
             let name = attribute.name();
-            if handled.contains(&name) || name == "name" {
+            if handled.contains(name) || name == "name" {
                 continue;
             }
             if SCRIPT_ATTRIBUTES.contains(&name) {
@@ -1175,8 +1573,18 @@ impl Importer<'_> {
                 "out of range",
             );
         }
-        // BehaviorTree.CPP's `Parallel` does not tick a finished child again: `parallel*`.
-        Out::Control(format!("parallel*({success})"), children)
+        // BehaviorTree.CPP's `Parallel` does not tick a finished child again: `parallel*`,
+        // unless export wrote down that the source's has no memory.
+        let star = match el.attributes().find(|a| a.name() == "_memory") {
+            Some(attribute) if is_false(attribute.value()) => "",
+            Some(attribute) if matches!(attribute.value(), "true" | "1") => "*",
+            Some(attribute) => {
+                self.annotation_error(&attribute, "is neither `true` nor `false`");
+                "*"
+            }
+            None => "*",
+        };
+        Out::Control(format!("parallel{star}({success})"), children)
     }
 
     fn decorator(&mut self, el: Node<'_, '_>, keyword: String, depth: usize) -> Out {
@@ -1344,10 +1752,12 @@ impl Importer<'_> {
                     .collect()
             })
             .unwrap_or_default();
+        let given: HashMap<&str, roxmltree::Attribute<'_, '_>> =
+            el.attributes().map(|a| (a.name(), a)).collect();
         let mut args = Vec::new();
         let mut ok = true;
         for (port, ty) in &params {
-            let Some(attribute) = el.attributes().find(|a| a.name() == port) else {
+            let Some(attribute) = given.get(port.as_str()).cloned() else {
                 self.error(
                     Code::XmlPortMismatch,
                     format!("this use of `{id}` does not set its port `{port}`"),
@@ -1439,10 +1849,12 @@ impl Importer<'_> {
             None => {
                 // Without a model entry, the first use decides the ports, all strings.
                 let mut ports: Vec<Port> = Vec::new();
+                let mut names = HashSet::new();
                 for attribute in &ports_given {
                     if let Some(name) =
-                        self.param_name(attribute.name(), id, attribute.range(), &ports)
+                        self.param_name(attribute.name(), id, attribute.range(), &names)
                     {
+                        names.insert(name.clone());
                         ports.push(Port {
                             xml_name: attribute.name().to_owned(),
                             name,
@@ -1487,8 +1899,11 @@ impl Importer<'_> {
             .map(|p| (p.xml_name.clone(), p.ty.clone(), p.default.clone()))
             .collect();
         let name = self.leaves[index].name.clone();
+        let by_name: HashMap<&str, &roxmltree::Attribute<'_, '_>> =
+            ports_given.iter().map(|a| (a.name(), a)).collect();
+        let declared: HashSet<&str> = ports.iter().map(|(p, _, _)| p.as_str()).collect();
         for (xml_name, ty, default) in &ports {
-            let given = ports_given.iter().find(|a| a.name() == xml_name);
+            let given = by_name.get(xml_name.as_str()).copied();
             let (value, value_span) = match (given, default) {
                 (Some(a), _) => (a.value().to_owned(), a.range()),
                 (None, Some(default)) => (default.clone(), span.clone()),
@@ -1509,10 +1924,7 @@ impl Importer<'_> {
                 None => ok = false,
             }
         }
-        for extra in ports_given
-            .iter()
-            .filter(|a| !ports.iter().any(|(p, _, _)| p == a.name()))
-        {
+        for extra in ports_given.iter().filter(|a| !declared.contains(a.name())) {
             if self.leaves[index].outputs.iter().any(|o| o == extra.name()) {
                 self.error(
                     Code::XmlBlackboard,
@@ -1575,20 +1987,33 @@ impl Importer<'_> {
     }
 
     /// The source: the leaves block, then each tree as its header (`pub tree T(p: P)`)
-    /// and its body.
-    fn print(&mut self, leaves_name: &str, trees: &[(String, Span, Out)]) -> String {
+    /// and its body, then the `assert` items; each item after its doc comments.
+    fn print(
+        &mut self,
+        leaves_name: &str,
+        trees: &[(String, Span, Out, Option<String>)],
+    ) -> String {
         let mut out = String::new();
-        // A method of the trait like the leaves: a name none of theirs has.
-        let clock = self
-            .clock
-            .then(|| self.names.claim("now", "_", false, "the clock").0);
+        // A method of the trait like the leaves: a name none of theirs has; or the
+        // clock the document records, as the source named it.
+        let clock = match self.recorded.clock.clone() {
+            Some(clock) => Some(clock),
+            None => self
+                .clock
+                .then(|| self.names.claim("now", "_", false, "the clock").0),
+        };
         if !self.leaves.is_empty() || clock.is_some() {
+            print_doc(&mut out, self.recorded.doc.as_deref(), "");
+            if let Some(vis) = &self.recorded.vis {
+                let _ = write!(out, "{vis} ");
+            }
             let _ = writeln!(out, "leaves {leaves_name} {{");
             for leaf in &self.leaves {
                 let kind = match leaf.kind {
                     LeafKind::Condition => "condition",
                     LeafKind::Action => "action",
                 };
+                print_doc(&mut out, leaf.doc.as_deref(), "    ");
                 let start = out.len();
                 let _ = write!(out, "    {kind} {}", leaf.name);
                 if !leaf.ports.is_empty() {
@@ -1599,18 +2024,26 @@ impl Importer<'_> {
                         .collect();
                     let _ = write!(out, "({})", params.join(", "));
                 }
+                if let Some(state) = &leaf.state {
+                    let _ = write!(out, " state {state}");
+                }
+                if let Some(ensures) = &leaf.ensures {
+                    let _ = write!(out, " ensures {ensures}");
+                }
                 self.origins.push((start..out.len(), leaf.span.clone()));
                 out.push('\n');
             }
             if let Some(clock) = clock {
+                print_doc(&mut out, self.recorded.clock_doc.as_deref(), "    ");
                 let _ = writeln!(out, "    clock {clock}");
             }
             out.push_str("}\n");
         }
-        for (header, span, body) in trees {
+        for (header, span, body, doc) in trees {
             if !out.is_empty() {
                 out.push('\n');
             }
+            print_doc(&mut out, doc.as_deref(), "");
             let start = out.len();
             let _ = write!(out, "{header} {{");
             self.origins.push((start..out.len(), span.clone()));
@@ -1618,8 +2051,57 @@ impl Importer<'_> {
             print_node(&mut out, &mut self.origins, body, 1);
             out.push_str("\n}\n");
         }
+        for assert in &self.asserts {
+            if !out.is_empty() {
+                out.push('\n');
+            }
+            let tree = self.trees.get(&assert.tree).unwrap_or(&assert.tree);
+            let start = out.len();
+            let _ = write!(out, "assert {tree} {{");
+            self.origins.push((start..out.len(), assert.span.clone()));
+            out.push('\n');
+            for (property, span) in &assert.properties {
+                out.push_str("    ");
+                let start = out.len();
+                out.push_str(property);
+                self.origins.push((start..out.len(), span.clone()));
+                out.push('\n');
+            }
+            out.push_str("}\n");
+        }
         out
     }
+}
+
+/// Writes the doc comments `doc` (checked to be nothing else), each on a line of its
+/// own after `indent`; a block comment's inner lines as written.
+fn print_doc(out: &mut String, doc: Option<&str>, indent: &str) {
+    let Some(doc) = doc else {
+        return;
+    };
+    for comment in crate::parse::comments::comments(doc) {
+        let _ = writeln!(out, "{indent}{}", &doc[comment.span]);
+    }
+}
+
+/// Whether `text` stays inside the item it is printed in: one line of Rust tokens
+/// without braces, so that no item can end or begin in it.
+fn stays_inside(text: &str) -> bool {
+    fn no_braces(tokens: proc_macro2::TokenStream) -> bool {
+        tokens.into_iter().all(|token| match token {
+            proc_macro2::TokenTree::Group(group) => {
+                group.delimiter() != proc_macro2::Delimiter::Brace && no_braces(group.stream())
+            }
+            proc_macro2::TokenTree::Punct(punct) => punct.as_char() != ';',
+            _ => true,
+        })
+    }
+    !text.contains(['\n', '\r'])
+        && !text.contains("//")
+        && !text.contains("/*")
+        && text
+            .parse::<proc_macro2::TokenStream>()
+            .is_ok_and(no_braces)
 }
 
 /// Prints `node` at `depth`, noting in `origins` where each use came from.
@@ -1652,6 +2134,16 @@ fn print_node(out: &mut String, origins: &mut Vec<(Span, Span)>, node: &Out, dep
             let what = what.replace("*/", "* /").replace("/*", "/ *");
             let _ = write!(out, "/* not imported: {what} */");
         }
+    }
+}
+
+/// `ms` milliseconds as a duration literal: in whole seconds when it is some (`8s`, as
+/// sources mostly write them), else in milliseconds (`250ms`, `0ms`).
+fn duration(ms: u64) -> String {
+    match ms {
+        0 => "0ms".to_owned(),
+        ms if ms % 1000 == 0 => format!("{}s", ms / 1000),
+        ms => format!("{ms}ms"),
     }
 }
 

@@ -10,7 +10,7 @@ pub mod import;
 
 pub use differences::differences;
 pub use export::{export, unwritable};
-pub use import::{Import, import};
+pub use import::{Import, import, import_as_recorded};
 
 /// `text` with the five XML special characters escaped, fit for an attribute value
 /// in double quotes or for element text.

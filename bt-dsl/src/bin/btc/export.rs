@@ -37,7 +37,7 @@ pub fn main(args: ExportArgs) -> ExitCode {
         input::print_diagnostics(&unwritable, &source, style);
         return input::exit(input::FOUND);
     }
-    let xml = bt_dsl::xml::export(&program, args.tree.as_deref());
+    let xml = bt_dsl::xml::export(&program, &source.text, args.tree.as_deref());
     if xml.is_ok() {
         input::print_diagnostics(&bt_dsl::xml::differences(&program), &source, style);
     }

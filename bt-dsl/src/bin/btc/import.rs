@@ -10,9 +10,10 @@ use crate::input;
 pub struct ImportArgs {
     /// The XML file; `-` reads standard input.
     pub file: PathBuf,
-    /// The name of the leaves trait, which the XML does not give.
-    #[arg(long, value_name = "NAME", default_value = "Leaves")]
-    pub leaves: String,
+    /// The name of the leaves trait; by default the one the document records (`btc
+    /// export` writes it), else `Leaves`.
+    #[arg(long, value_name = "NAME")]
+    pub leaves: Option<String>,
     #[command(flatten)]
     pub color: input::Color,
 }
@@ -27,7 +28,10 @@ pub fn main(args: ImportArgs) -> ExitCode {
         Ok(xml) => xml,
         Err(failure) => return failure.into(),
     };
-    let imported = bt_dsl::xml::import(&xml.text, &args.leaves);
+    let imported = match &args.leaves {
+        Some(name) => bt_dsl::xml::import(&xml.text, name),
+        None => bt_dsl::xml::import_as_recorded(&xml.text),
+    };
     input::print_diagnostics(&imported.diagnostics, &xml, args.color.style());
     let mut out = input::Sink::stdout();
     out.text(&imported.text);
