@@ -7,6 +7,9 @@ Reads one JSON object from stdin:
                 "scripts": [{"lists": {"c0": "SFS", "near(3)": "F"}, "halt_after": 5}],
                 "ticks": 24}]}
 
+A case with `"load": true` is a whole exported program: it is only loaded, and its one
+run is {"steps": []} or the error.
+
 `uses` describes every leaf element of the document, in document order, as the leaf's
 name and its arguments, each either written out or read from a port of the tree around
 it (a tree parameter): {"name": "near", "args": [{"text": "3"}, {"port": "p"}]}. Ports
@@ -33,7 +36,8 @@ import behaviortreepy as bt
 STRUCTURE = {
     "root", "BehaviorTree", "TreeNodesModel", "Sequence", "ReactiveSequence",
     "Fallback", "ReactiveFallback", "Parallel", "Inverter", "ForceSuccess",
-    "ForceFailure", "RetryUntilSuccessful", "Repeat", "SubTree",
+    "ForceFailure", "RetryUntilSuccessful", "Repeat", "SubTree", "Timeout", "Delay",
+    "Assert", "Property",
 }
 
 LETTER = {
@@ -46,14 +50,17 @@ STATUS = {letter: status for status, letter in LETTER.items()}
 
 def prepare(text, uses):
     """The document with each leaf named after its place in `uses` and without its
-    ports, and the leaf IDs the model declares as conditions and as actions."""
+    ports, and the leaf IDs the model declares as conditions and as actions. The rest
+    stays as exported, the model and what only the language has included."""
     root = ET.fromstring(text)
     conditions, actions = [], []
     model = root.find("TreeNodesModel")
     if model is not None:
         for decl in model:
-            (conditions if decl.tag == "Condition" else actions).append(decl.get("ID"))
-        root.remove(model)
+            if decl.tag == "Condition":
+                conditions.append(decl.get("ID"))
+            elif decl.tag == "Action":
+                actions.append(decl.get("ID"))
     leaves = [el for tree in root.findall("BehaviorTree") for el in tree.iter()
               if el.tag not in STRUCTURE]
     if len(leaves) != len(uses):
@@ -121,6 +128,22 @@ def run(xml, uses, conditions, actions, script, ticks):
     return {"steps": steps}
 
 
+def load(xml, conditions, actions):
+    """Loads the document into BehaviorTree.CPP, every leaf registered, and makes an
+    instance of each of its trees."""
+    factory = bt.BehaviorTreeFactory()
+    for name in conditions:
+        factory.register_simple_condition(name, lambda node: bt.NodeStatus.SUCCESS)
+    for name in actions:
+        factory.register_simple_action(name, lambda node: bt.NodeStatus.SUCCESS)
+    factory.register_behavior_tree_from_text(xml)
+    trees = factory.registered_behavior_trees()
+    if not trees:
+        raise ValueError("no tree registered")
+    for tree in trees:
+        factory.create_tree(tree)
+
+
 def main():
     request = json.load(sys.stdin)
     results = []
@@ -132,6 +155,14 @@ def main():
             runs = [{"error": f"prepare: {error}"} for _ in case["scripts"]]
             results.append(runs)
             continue
+        if case.get("load"):
+            # A whole exported program: loaded, not ticked (its timing nodes would run
+            # on the wall clock there).
+            try:
+                load(xml, conditions, actions)
+                runs.append({"steps": []})
+            except Exception as error:
+                runs.append({"error": str(error)})
         for script in case["scripts"]:
             try:
                 runs.append(run(xml, case["uses"], conditions, actions, script, case["ticks"]))

@@ -474,3 +474,91 @@ fn exported_trees_tick_in_behaviortree_cpp_as_in_the_interpreter() {
         failures[0]
     );
 }
+
+/// Every `.bt` of the examples and of the valid and XML fixtures of `bt-dsl`, exported
+/// whole with what only the language has (`state`, `ensures`, `assert` items, doc
+/// comments, visibilities, the clock, typed `<SubTree>` models, `_memory="false"`), as
+/// `btc export` writes it: BehaviorTree.CPP loads each document, model included, and
+/// makes an instance of every tree. The trees that read the clock are among them: they
+/// are loaded, not ticked.
+#[test]
+fn every_exported_program_loads_in_behaviortree_cpp() {
+    let Some(python) = python() else {
+        eprintln!(
+            "\n\nSKIPPED: python3 is not installed, so exported programs were NOT loaded in \
+             BehaviorTree.CPP.\n"
+        );
+        return;
+    };
+    let mut labels = Vec::new();
+    let mut requests = Vec::new();
+    for dir in [
+        "examples/trees",
+        "bt-dsl/tests/fixtures/valid",
+        "bt-dsl/tests/fixtures/xml",
+    ] {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(workspace().join(dir))
+            .expect("a directory of sources")
+            .map(|entry| entry.expect("an entry").path())
+            .filter(|path| path.extension().is_some_and(|ext| ext == "bt"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let text = std::fs::read_to_string(&path).expect("a readable source");
+            let (compilation, sources) = bt_dsl::sources::compile_file(
+                &path.display().to_string(),
+                &path,
+                &text,
+                &mut bt_dsl::sources::FileSystem,
+            );
+            let program = compilation
+                .program
+                .unwrap_or_else(|| panic!("{} does not compile", path.display()));
+            let first = program.source_trees().next().expect("a tree").1;
+            let xml = bt_dsl::xml::export(&program, &sources.text, None)
+                .or_else(|_| bt_dsl::xml::export(&program, &sources.text, Some(&first.name.name)))
+                .expect("the program exports");
+            labels.push(path.display().to_string());
+            requests.push(json!({
+                "xml": xml,
+                "uses": document_uses(&program),
+                "scripts": [],
+                "load": true,
+                "ticks": 0,
+            }));
+        }
+    }
+    assert!(requests.len() >= 8, "{} sources", requests.len());
+    let mut child = Command::new(&python)
+        .arg(workspace().join("tests/btcpp/harness.py"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("the harness starts");
+    child
+        .stdin
+        .take()
+        .expect("a stdin")
+        .write_all(json!({ "cases": requests }).to_string().as_bytes())
+        .expect("the harness reads its request");
+    let output = child.wait_with_output().expect("the harness finishes");
+    assert!(output.status.success(), "the harness failed");
+    let response: Value = serde_json::from_slice(&output.stdout).expect("the harness prints JSON");
+    let results = response["results"].as_array().expect("results");
+    assert_eq!(results.len(), labels.len(), "a result per program");
+    let refused: Vec<String> = labels
+        .iter()
+        .zip(results)
+        .filter_map(|(label, runs)| {
+            let run = &runs.as_array().expect("runs")[0];
+            run.get("error").map(|error| format!("{label}: {error}"))
+        })
+        .collect();
+    assert!(
+        refused.is_empty(),
+        "BehaviorTree.CPP refused:\n{}",
+        refused.join("\n")
+    );
+    eprintln!("BehaviorTree.CPP loaded {} exported programs", labels.len());
+}
