@@ -1,5 +1,6 @@
 //! Reading a long script (`btc run --script`) and importing a long XML document (`btc
-//! import`), each at a size N and at 4N in one run: linear code takes four times as long
+//! import`: many actions, many attributes on one element, many siblings on one line),
+//! each at a size N and at 4N in one run: linear code takes four times as long
 //! at 4N, code that scans from the start for each line number sixteen times. Run with
 //! `cargo bench -p bt-dsl --bench linear`.
 
@@ -19,6 +20,11 @@ const KEYED_USES: &[usize] = &[5_000, 20_000];
 /// Actions in the document: the 40,000 (9.5 MB here), and four times as many
 /// (38 MB, past the 37 MB document that scanning for lines never finished).
 const ACTIONS: &[usize] = &[40_000, 160_000];
+
+/// Attributes on one element: the 40,000, and four times as many.
+const ATTRIBUTES: &[usize] = &[40_000, 160_000];
+/// Sibling leaves on one line: the 70,000, and four times as many.
+const SIBLINGS: &[usize] = &[70_000, 280_000];
 
 /// A script of `n` statuses for the four leaves of a door tree, one per line.
 fn script(n: usize) -> String {
@@ -113,6 +119,45 @@ fn import_actions(bencher: divan::Bencher, n: usize) {
     bencher.bench(|| {
         let imported = bt_dsl::xml::import(divan::black_box(&xml), "Leaves");
         assert!(!imported.has_errors(), "{:?}", imported.diagnostics.first());
+        imported
+    });
+}
+
+/// One element with `n` attributes: refused (E0313) by the scan that measures nesting,
+/// before the XML parser, which compares each attribute with those before it.
+#[divan::bench(args = ATTRIBUTES, sample_count = 5, sample_size = 1)]
+fn import_attributes(bencher: divan::Bencher, n: usize) {
+    let mut xml = String::from("<root BTCPP_format=\"4\"><BehaviorTree ID=\"Main\"><Move");
+    for i in 0..n {
+        write!(xml, " port{i}=\"{i}\"").unwrap();
+    }
+    xml.push_str("/></BehaviorTree></root>\n");
+    bencher.bench(|| {
+        let imported = bt_dsl::xml::import(divan::black_box(&xml), "Leaves");
+        assert_eq!(imported.diagnostics.len(), 1, "one E0313");
+        imported
+    });
+}
+
+/// `n` sibling leaves on one line, each with the same ignored attribute: one warning
+/// (W0305) for the one cause, the other places in its help.
+#[divan::bench(args = SIBLINGS, sample_count = 3, sample_size = 1)]
+fn import_siblings(bencher: divan::Bencher, n: usize) {
+    let mut xml = String::from("<root BTCPP_format=\"4\"><BehaviorTree ID=\"Main\"><Sequence>");
+    for _ in 0..n {
+        xml.push_str("<Beep _note=\"x\"/>");
+    }
+    xml.push_str(
+        "</Sequence></BehaviorTree><TreeNodesModel><Action ID=\"Beep\"/></TreeNodesModel></root>\n",
+    );
+    bencher.bench(|| {
+        let imported = bt_dsl::xml::import(divan::black_box(&xml), "Leaves");
+        let warnings = imported
+            .diagnostics
+            .iter()
+            .filter(|d| !d.is_error())
+            .count();
+        assert_eq!(warnings, 1, "one warning for the one cause");
         imported
     });
 }

@@ -161,3 +161,70 @@ fn import_refuses_a_leaves_name_that_is_not_an_identifier() {
         assert!(stderr.contains("E0310"), "{leaves:?}: {stderr}");
     }
 }
+
+/// `btc export` then `btc import` without `--leaves`: the file's own trees and the ones
+/// it imports come back in one source, with what BehaviorTree.CPP has no word for.
+#[test]
+fn export_then_import_keeps_what_only_the_language_has() {
+    let export = |path: &str| {
+        let out = btc()
+            .args(["export", "--xml"])
+            .arg(path)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        String::from_utf8(out).unwrap()
+    };
+    let import = |xml: String, leaves: Option<&str>| {
+        let mut cmd = btc();
+        cmd.arg("import");
+        if let Some(leaves) = leaves {
+            cmd.args(["--leaves", leaves]);
+        }
+        let out = cmd
+            .arg("-")
+            .write_stdin(xml)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        String::from_utf8(out).unwrap()
+    };
+    let manipulator = format!(
+        "{}/../examples/trees/mobile_manipulator.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = import(export(&manipulator), None);
+    for line in [
+        "pub leaves Robot {",
+        "    action navigate_to(place: Place) state Goal",
+        "    clock now",
+        "pub tree Mission {",
+        "pub(crate) tree FetchTask {",
+        "        parallel(2) {",
+        // From `parts/navigation.bt`, which the file imports.
+        "tree GoTo(place: Place) {",
+        "                timeout(8s) navigate_to(place)",
+    ] {
+        assert!(text.lines().any(|l| l == line), "{line:?} in:\n{text}");
+    }
+    let text = import(export(&fixture("source_only.bt")), None);
+    for line in [
+        "/// What the door robot can sense and do.",
+        "pub(crate) leaves Door {",
+        "     * Pushes the door; each use keeps its push count.",
+        "    action push(force: u8) state Pushes ensures door_open, !busy",
+        "    /// The robot's monotonic clock.",
+        "pub(in crate::door) tree GoTo(place: Place, count: u8) {",
+        "assert Enter {",
+        "    exclusive push(3), say(\"in\")",
+    ] {
+        assert!(text.lines().any(|l| l == line), "{line:?} in:\n{text}");
+    }
+    // `--leaves` names the trait all the same.
+    let text = import(export(&fixture("source_only.bt")), Some("Robot"));
+    assert!(text.contains("pub(crate) leaves Robot {"), "{text}");
+}

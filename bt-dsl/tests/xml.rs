@@ -843,3 +843,77 @@ fn cpp_std_types_are_not_taken_for_rust_types() {
         }
     }
 }
+
+/// One cause, one warning: an attribute ignored on each of many siblings is one W0305 at
+/// the first, with the next two labelled and every other place counted in its help;
+/// errors keep one report each.
+#[test]
+fn a_warning_repeated_on_siblings_is_reported_once() {
+    let source = "<root BTCPP_format=\"4\"><BehaviorTree ID=\"Main\"><Sequence>\n\
+                  <Beep _note=\"a\"/>\n<Beep _note=\"b\"/>\n<Beep _note=\"c\"/>\n\
+                  <Beep _note=\"d\"/>\n<Beep loud=\"1\"/>\n<Beep loud=\"1\"/>\n\
+                  </Sequence></BehaviorTree>\
+                  <TreeNodesModel><Action ID=\"Beep\"/></TreeNodesModel></root>";
+    let imported = xml::import(source, "Leaves");
+    let warnings: Vec<_> = imported
+        .diagnostics
+        .iter()
+        .filter(|d| d.code.as_str() == "W0305")
+        .collect();
+    assert_eq!(warnings.len(), 1, "{}", render_all(&imported, source));
+    let warning = warnings[0];
+    assert_eq!(warning.span().start, source.find("_note").unwrap());
+    assert_eq!(warning.labels.len(), 3, "the first place and the next two");
+    assert_eq!(
+        warning.help.as_deref(),
+        Some("the same at 3 more places (3:7, 4:7, 5:7)")
+    );
+    // The port the model lacks is an error at each use.
+    let errors = imported
+        .diagnostics
+        .iter()
+        .filter(|d| d.code.as_str() == "E0308")
+        .count();
+    assert_eq!(errors, 2);
+}
+
+/// What the document records must be what export writes: anything else is E0312 at
+/// the attribute, and the source printed holds none of it.
+#[test]
+fn annotations_that_are_not_what_export_writes_are_errors_at_the_attribute() {
+    let source = r#"<root BTCPP_format="4"><BehaviorTree ID="Main" visibility="pub(crate) struct">
+        <Beep/></BehaviorTree>
+        <TreeNodesModel leaves="Door" clock="not a name">
+          <Action ID="Beep" state="u8" ensures="beeped } tree Evil { Beep" doc="/// ok&#10;tree X { Beep }"/>
+          <Condition ID="beeped"/>
+        </TreeNodesModel>
+        <Assert tree="Main"><Property>converges } tree Evil {</Property></Assert></root>"#;
+    let imported = xml::import_as_recorded(source);
+    let at = |attribute: &str| source.find(attribute).unwrap();
+    let errors: Vec<(usize, &str)> = imported
+        .diagnostics
+        .iter()
+        .map(|d| (d.span().start, d.code.as_str()))
+        .collect();
+    assert_eq!(
+        errors,
+        [
+            (at("visibility="), "E0312"),
+            (at("clock="), "E0312"),
+            (at("ensures="), "E0312"),
+            (at("doc="), "E0312"),
+            (at("<Property"), "E0312"),
+        ],
+        "{}",
+        render_all(&imported, source)
+    );
+    assert!(!imported.text.contains("Evil"), "{}", imported.text);
+    assert!(!imported.text.contains("tree X"), "{}", imported.text);
+    // What is right is kept: the recorded name and the state.
+    assert!(imported.text.contains("leaves Door {"), "{}", imported.text);
+    assert!(
+        imported.text.contains("action beep state u8"),
+        "{}",
+        imported.text
+    );
+}

@@ -227,7 +227,10 @@ fn merge_repeats(
         let listed: Vec<String> = spans
             .iter()
             .take(LISTED)
-            .map(|span| lines.line_col(span.start).0.to_string())
+            .map(|span| {
+                let (line, column) = lines.line_col(span.start);
+                format!("{line}:{column}")
+            })
             .collect();
         let rest = spans.len().saturating_sub(LISTED);
         let more = match rest {
@@ -235,7 +238,7 @@ fn merge_repeats(
             n => format!(" and {n} more"),
         };
         let note = format!(
-            "the same at {} more place{} (line {}{more})",
+            "the same at {} more place{} ({}{more})",
             spans.len(),
             if spans.len() == 1 { "" } else { "s" },
             listed.join(", ")
