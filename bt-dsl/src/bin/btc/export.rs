@@ -36,7 +36,7 @@ pub fn main(args: ExportArgs) -> ExitCode {
         compiled.print_diagnostics(&unwritable, style);
         return input::exit(input::FOUND);
     }
-    let xml = bt_dsl::xml::export(program, args.tree.as_deref());
+    let xml = bt_dsl::xml::export(program, &compiled.source.text, args.tree.as_deref());
     if xml.is_ok() {
         compiled.print_diagnostics(&bt_dsl::xml::differences(program), style);
     }
