@@ -106,6 +106,9 @@ codes! {
     NotALeaf = "E0161", Error, "not a leaf";
     /// A property names a leaf use that its tree never has.
     UseNotInTree = "E0162", Error, "the tree has no such use";
+    /// A literal of `requires`, or a use of `exclusive`, names a tree parameter that the
+    /// property's leaf does not bind to an instance.
+    UnboundParam = "E0165", Error, "a parameter the property does not bind";
     /// `converges` in a source whose actions declare no effects.
     NoEffects = "E0163", Error, "converges without effects";
     /// `ensures` on a condition: conditions change nothing.

@@ -173,6 +173,11 @@ pub struct Property {
     pub kind: PropertyKind,
     /// The property in canonical form: `place_object requires !object_placed`.
     pub text: String,
+    /// What is decided: `kind` with each instance's arguments in place of the tree
+    /// parameters it names (`place(item) requires holding(item)` is `place(1) requires
+    /// holding(1)` for the instance `Fetch(1)`), one kind per instance; `kind` alone when
+    /// it names no parameter. The property holds when every one of them does.
+    pub instances: Vec<PropertyKind>,
     /// The property as written.
     pub span: Span,
 }

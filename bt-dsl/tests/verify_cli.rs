@@ -249,3 +249,110 @@ fn a_counterexample_that_no_clock_gives_says_so() {
         false
     );
 }
+
+/// The tree of a new user's trial: `Fetch(1)` places the item after grabbing it, whether
+/// or not it was holding it.
+const FETCH: &str =
+    "leaves L { condition holding(item: u8)  action grab(item: u8)  action place(item: u8) }
+tree Fetch(item: u8) { sequence { fallback { holding(item) grab(item) } place(item) } }
+pub tree Main { Fetch(1) }
+";
+
+#[test]
+fn a_property_names_uses_as_their_tree_writes_them_and_as_they_run() {
+    let file = temp(
+        "fetch.bt",
+        &format!(
+            "{FETCH}assert Main {{\n    place(item) requires holding(item)\n    place(1) requires holding(1)\n    \
+             place requires holding(1)\n    grab(item) requires !holding(item)\n}}\n"
+        ),
+    );
+    let out = btc()
+        .args(["verify", "--format", "json"])
+        .arg(&file)
+        .assert()
+        .code(1);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let properties = report["properties"].as_array().unwrap();
+    let verdicts: Vec<(&str, bool)> = properties
+        .iter()
+        .map(|p| {
+            (
+                p["property"].as_str().unwrap(),
+                p["holds"].as_bool().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        verdicts,
+        [
+            ("place(item) requires holding(item)", false),
+            ("place(1) requires holding(1)", false),
+            ("place requires holding(1)", false),
+            ("grab(item) requires !holding(item)", true),
+        ]
+    );
+    // holding(1) F, grab(1) S, then place(1): the same run refutes all three.
+    for property in &properties[..3] {
+        assert_eq!(
+            property["counterexample"]["script"],
+            serde_json::json!({"holding(1)": ["F"], "grab(1)": ["S"], "place(1)": ["F"]}),
+            "{stdout}"
+        );
+    }
+}
+
+#[test]
+fn a_property_naming_a_use_that_exists_nowhere_is_an_error() {
+    let file = temp(
+        "nowhere.bt",
+        &format!(
+            "{FETCH}assert Main {{\n    place(2) requires holding(1)\n    place(1) requires holding(2)\n    \
+             place requires holding(item)\n    exclusive grab(3), place(item)\n}}\n"
+        ),
+    );
+    let out = btc().arg("check").arg(&file).assert().code(1);
+    let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
+    for message in [
+        "the tree `Main` never uses `place(2)`",
+        "the tree `Main` never uses `holding(2)`",
+        "`item` is a tree parameter, and `place` does not say which instance's",
+        "the tree `Main` never uses `grab(3)`",
+    ] {
+        assert!(stderr.contains(message), "{message}:\n{stderr}");
+    }
+    assert_eq!(stderr.matches("E0162").count(), 3, "{stderr}");
+    assert_eq!(stderr.matches("E0165").count(), 1, "{stderr}");
+}
+
+#[test]
+fn a_tree_with_errors_does_not_make_its_asserts_report_missing_uses() {
+    for (source, code) in [
+        (
+            "leaves L { condition ok action a }\n\
+             pub tree M { sequence { ok fallbak { a } } }\n\
+             assert M { a requires ok }\n",
+            "E0102",
+        ),
+        (
+            "leaves L { clock now condition ok action a }\n\
+             pub tree M { sequence { ok timeout(2) a } }\n\
+             assert M { a requires ok }\n",
+            "E0141",
+        ),
+        (
+            "leaves L { condition ok action a }\n\
+             tree S { fallbak { a } }\n\
+             pub tree M { sequence { ok S } }\n\
+             assert M { a requires ok }\n",
+            "E0102",
+        ),
+    ] {
+        let file = temp("broken.bt", source);
+        let out = btc().arg("check").arg(&file).assert().code(1);
+        let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
+        assert!(stderr.contains(code), "{stderr}");
+        assert!(!stderr.contains("E0162"), "{source}\n{stderr}");
+    }
+}

@@ -270,13 +270,21 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
         .filter(|assert| assert.tree == tree)
         .flat_map(|assert| &assert.properties)
     {
-        let counterexample = match &property.kind {
-            PropertyKind::Requires { leaf, conditions } => {
-                requires(&exploration, leaf, conditions)?
+        // A property that names tree parameters holds when it holds for every instance;
+        // the first instance refuted gives the counterexample.
+        let mut counterexample = None;
+        for kind in &property.instances {
+            counterexample = match kind {
+                PropertyKind::Requires { leaf, conditions } => {
+                    requires(&exploration, leaf, conditions)?
+                }
+                PropertyKind::Exclusive(uses) => exclusive(&exploration, uses),
+                PropertyKind::Converges => converges(&exploration)?,
+            };
+            if counterexample.is_some() {
+                break;
             }
-            PropertyKind::Exclusive(uses) => exclusive(&exploration, uses),
-            PropertyKind::Converges => converges(&exploration)?,
-        };
+        }
         verdicts.push(Verdict {
             property: property.text.clone(),
             span: property.span.clone(),
@@ -350,17 +358,21 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
     out
 }
 
-/// Whether use `use_` of the exploration is one that `leaf` names.
-fn names(exploration: &Exploration<'_>, leaf: &LeafRef, lit: Lit) -> bool {
-    let Lit::Leaf { use_, .. } = lit else {
-        return false;
-    };
-    let use_ = &exploration.flat.uses[use_];
-    use_.decl == leaf.decl
-        && leaf
-            .call
-            .as_ref()
-            .is_none_or(|call| canonical(call) == canonical(&use_.text))
+/// For each use of the exploration, whether `leaf` names it: every use of its leaf, or
+/// those whose call runs with the same text.
+fn named_uses(exploration: &Exploration<'_>, leaf: &LeafRef) -> Vec<bool> {
+    let call = leaf.call.as_deref().map(canonical);
+    exploration
+        .flat
+        .uses
+        .iter()
+        .map(|use_| {
+            use_.decl == leaf.decl
+                && call
+                    .as_ref()
+                    .is_none_or(|call| *call == canonical(&use_.text))
+        })
+        .collect()
 }
 
 /// The ticks along a shortest way from the initial state to `state`, each with the
@@ -378,32 +390,29 @@ fn way_to(exploration: &Exploration<'_>, state: usize) -> Vec<(usize, Vec<Lit>)>
 
 /// `requires`: which literals the tick has seen (bit `j` for literal `j`), and bit 31
 /// once the leaf was ticked before all of them.
-struct Requires<'e, 'p> {
-    exploration: &'e Exploration<'p>,
-    leaf: &'e LeafRef,
-    conditions: &'e [(bool, LeafRef)],
+struct Requires {
+    /// For each use, whether the property's leaf names it.
+    leaf: Vec<bool>,
+    /// For each literal, the status a use must return to show it, and for each use
+    /// whether the literal's condition names it.
+    conditions: Vec<(Status, Vec<bool>)>,
 }
 
 const VIOLATED: u32 = 1 << 31;
 
-impl Monitor for Requires<'_, '_> {
+impl Monitor for Requires {
     type State = u32;
 
     fn step(&self, mut state: u32, lit: Lit) -> Option<u32> {
         let all = (1u32 << self.conditions.len()) - 1;
-        let Lit::Leaf { status, .. } = lit else {
+        let Lit::Leaf { use_, status } = lit else {
             return Some(state);
         };
-        if names(self.exploration, self.leaf, lit) && state & all != all {
+        if self.leaf[use_] && state & all != all {
             state |= VIOLATED;
         }
-        for (j, (negated, condition)) in self.conditions.iter().enumerate() {
-            let wanted = if *negated {
-                Status::Failure
-            } else {
-                Status::Success
-            };
-            if status == wanted && names(self.exploration, condition, lit) {
+        for (j, (wanted, named)) in self.conditions.iter().enumerate() {
+            if status == *wanted && named[use_] {
                 state |= 1 << j;
             }
         }
@@ -423,9 +432,18 @@ fn requires(
         });
     }
     let monitor = Requires {
-        exploration,
-        leaf,
-        conditions,
+        leaf: named_uses(exploration, leaf),
+        conditions: conditions
+            .iter()
+            .map(|(negated, condition)| {
+                let wanted = if *negated {
+                    Status::Failure
+                } else {
+                    Status::Success
+                };
+                (wanted, named_uses(exploration, condition))
+            })
+            .collect(),
     };
     let mut walk = Walk::new(&monitor);
     for transition in &exploration.transitions {
@@ -444,6 +462,7 @@ fn requires(
 }
 
 fn exclusive(exploration: &Exploration<'_>, refs: &[LeafRef]) -> Option<Counterexample> {
+    let named: Vec<Vec<bool>> = refs.iter().map(|r| named_uses(exploration, r)).collect();
     for (index, state) in exploration.states.iter().enumerate() {
         let running: Vec<usize> = state
             .entries
@@ -453,18 +472,11 @@ fn exclusive(exploration: &Exploration<'_>, refs: &[LeafRef]) -> Option<Countere
                 _ => None,
             })
             .collect();
-        let clash = refs.iter().enumerate().any(|(i, a)| {
-            refs.iter().enumerate().skip(i + 1).any(|(_, b)| {
-                running.iter().any(|&u| {
-                    let lit = |use_| Lit::Leaf {
-                        use_,
-                        status: Status::Running,
-                    };
-                    names(exploration, a, lit(u))
-                        && running
-                            .iter()
-                            .any(|&v| v != u && names(exploration, b, lit(v)))
-                })
+        let clash = named.iter().enumerate().any(|(i, a)| {
+            named.iter().skip(i + 1).any(|b| {
+                running
+                    .iter()
+                    .any(|&u| a[u] && running.iter().any(|&v| v != u && b[v]))
             })
         });
         if clash {

@@ -19,6 +19,8 @@ enum Check {
     Requires(String, Vec<(bool, String)>),
     /// `exclusive` of these call texts.
     Exclusive(Vec<String>),
+    /// Every one of these: a property naming tree parameters, one check per instance.
+    All(Vec<Check>),
 }
 
 fn named(pattern: &str, text: &str) -> bool {
@@ -28,6 +30,9 @@ fn named(pattern: &str, text: &str) -> bool {
 impl Check {
     /// Whether this tick (what it ticked, in order) violates a `requires`.
     fn tick_violates(&self, ticked: &[(String, Status)]) -> bool {
+        if let Check::All(checks) = self {
+            return checks.iter().any(|check| check.tick_violates(ticked));
+        }
         let Check::Requires(leaf, conditions) = self else {
             return false;
         };
@@ -52,6 +57,9 @@ impl Check {
 
     /// Whether the Running actions after a tick violate an `exclusive`.
     fn running_violates(&self, running: &[String]) -> bool {
+        if let Check::All(checks) = self {
+            return checks.iter().any(|check| check.running_violates(running));
+        }
         let Check::Exclusive(uses) = self else {
             return false;
         };
@@ -71,6 +79,11 @@ impl Check {
                 format!("{leaf} requires {}", literals.join(", "))
             }
             Check::Exclusive(uses) => format!("exclusive {}", uses.join(", ")),
+            Check::All(checks) => checks
+                .iter()
+                .map(Check::text)
+                .collect::<Vec<_>>()
+                .join(" and "),
         }
     }
 }
@@ -120,23 +133,20 @@ fn assert_replays(program: &Program, tree: &str, counterexample: &Counterexample
     let ticks = counterexample.ticks.len();
     let records = run_script(program, tree, &script, Ticks::Exactly(ticks)).expect("it runs");
     let last = records.last().expect("one tick at least");
-    let shown = match check {
-        Check::Requires(..) => check.tick_violates(&last.ticked),
-        Check::Exclusive(..) => {
-            // The same script again, watching each use.
-            let index = program
-                .trees
-                .iter()
-                .position(|t| t.name.name == tree)
-                .expect("the tree exists");
-            let mut leaves = ScriptedLeaves::new(program, index, &script).expect("a valid script");
-            let mut interpreter = Interpreter::new(program, index);
-            let mut running = RunningUses::new(program);
-            for _ in 0..ticks {
-                interpreter.tick_with(&mut leaves, &mut running);
-            }
-            check.running_violates(&running.texts())
+    let shown = check.tick_violates(&last.ticked) || {
+        // The same script again, watching each use.
+        let index = program
+            .trees
+            .iter()
+            .position(|t| t.name.name == tree)
+            .expect("the tree exists");
+        let mut leaves = ScriptedLeaves::new(program, index, &script).expect("a valid script");
+        let mut interpreter = Interpreter::new(program, index);
+        let mut running = RunningUses::new(program);
+        for _ in 0..ticks {
+            interpreter.tick_with(&mut leaves, &mut running);
         }
+        check.running_violates(&running.texts())
     };
     assert!(
         shown,
@@ -260,10 +270,11 @@ fn a_tree_that_loops_does_not_converge() {
 #[test]
 fn a_counterexample_through_an_expired_timeout_gives_the_clock() {
     // `b` is ticked only once the timeout has expired: force_success makes `a` end in
-    // Success, so the fallback goes on to `b` only on the timeout's Failure.
+    // Success, so the fallback goes on to `b` only on the timeout's Failure (and to `c`
+    // only after that, so `c` is never seen before `b`).
     let program = program(
         "leaves L { clock now condition c action a action b }
-         tree T { fallback { timeout(2s) force_success a  b } }
+         tree T { fallback { timeout(2s) force_success a  b  c } }
          assert T { b requires c }",
     );
     let report = verify(&program, 0, Limits::default()).unwrap();
@@ -272,7 +283,7 @@ fn a_counterexample_through_an_expired_timeout_gives_the_clock() {
     // Tick 1 starts `a` (Running) and the deadline; tick 2, two seconds on, expires it.
     assert_eq!(
         counterexample.script_json(),
-        r#"{"a": ["R"], "b": ["S"], "now": ["0ms", "2s"]}"#
+        r#"{"a": ["R"], "b": ["S"], "c": ["F"], "now": ["0ms", "2s"]}"#
     );
     let check = Check::Requires("b".into(), vec![(false, "c".into())]);
     assert_replays(&program, "T", counterexample, &check);
@@ -285,7 +296,7 @@ fn deadlines_in_an_order_no_clock_gives_are_said_so() {
     // path, no clock has.
     let program = program(
         "leaves L { clock now condition c action a }
-         tree T { timeout(1s) delay(2s) a }
+         tree T { fallback { c timeout(1s) delay(2s) a } }
          assert T { a requires c }",
     );
     let report = verify(&program, 0, Limits::default()).unwrap();
@@ -314,7 +325,7 @@ fn a_parallel_star_does_each_action_once() {
     // runs, so `a` cannot be Running beside `b` after `a` finished; with `parallel` it can.
     let holds = program(
         "leaves L { condition c action a action b }
-         tree T { parallel*(2) { a b } }
+         tree T { sequence { parallel*(2) { a b } c } }
          assert T { a requires !c }",
     );
     let report = verify(&holds, 0, Limits::default()).unwrap();
@@ -583,4 +594,135 @@ fn verdicts_agree_with_the_interpreter_over_every_path() {
         refuted > 30 && held > 30 && timed > 10,
         "refuted {refuted}, held {held}, {timed} of the refuted with a clock"
     );
+}
+
+/// A random node of at most depth 2 below `depth` over `words`, without timing nodes.
+fn random_words_node(rng: &mut Rng, depth: usize, words: &[&str], out: &mut String) {
+    if depth >= 2 || rng.below(3) == 0 {
+        out.push_str(words[rng.below(words.len())]);
+        return;
+    }
+    match rng.below(6) {
+        0..=2 => {
+            let keyword = ["sequence", "fallback", "sequence*", "fallback*"][rng.below(4)];
+            out.push_str(keyword);
+            out.push_str(" {");
+            for _ in 0..1 + rng.below(3) {
+                out.push(' ');
+                random_words_node(rng, depth + 1, words, out);
+            }
+            out.push_str(" }");
+        }
+        3 => {
+            let children = 1 + rng.below(2);
+            let star = if rng.below(2) == 0 { "" } else { "*" };
+            out.push_str(&format!("parallel{star}({}) {{", 1 + rng.below(children)));
+            for _ in 0..children {
+                out.push(' ');
+                random_words_node(rng, depth + 1, words, out);
+            }
+            out.push_str(" }");
+        }
+        4 => {
+            out.push_str(["invert ", "force_success ", "retry(2) "][rng.below(3)]);
+            random_words_node(rng, depth + 1, words, out);
+        }
+        _ => {
+            out.push_str("repeat(2) ");
+            random_words_node(rng, depth + 1, words, out);
+        }
+    }
+}
+
+#[test]
+fn properties_naming_tree_parameters_agree_with_the_interpreter_over_every_path() {
+    // `S(x)` and `R(y)` (which uses `S(y)`) are used with different arguments, and the
+    // tree uses some leaves with arguments of its own. `a(x) requires c(x)` is, for each
+    // value `v` that some instance of `S` gives `x`, `a(v) requires c(v)`: the brute force
+    // checks each of those on every path of up to three ticks.
+    let mut rng = Rng(0x0009_A8A1_1E7E_0018);
+    let (mut refuted, mut held) = (0, 0);
+    for case in 0..800 {
+        let mut s = String::new();
+        random_words_node(
+            &mut rng,
+            0,
+            &["c(x)", "a(x)", "b(x)", "d", "c(1)", "a(x)", "c(x)"],
+            &mut s,
+        );
+        let mut r = String::new();
+        random_words_node(&mut rng, 1, &["d", "b(y)", "c(y)"], &mut r);
+        let r = format!("{} {{ {r} S(y) }}", ["sequence", "fallback"][rng.below(2)]);
+        let mut t = String::new();
+        random_words_node(
+            &mut rng,
+            0,
+            &["S(1)", "S(2)", "R(2)", "R(1)", "S(1)", "c(1)", "a(2)", "d"],
+            &mut t,
+        );
+        let values: Vec<u8> = [1, 2]
+            .into_iter()
+            .filter(|v| t.contains(&format!("S({v})")) || t.contains(&format!("R({v})")))
+            .collect();
+        let (Some(&first), true) = (values.first(), s.contains("a(x)")) else {
+            continue;
+        };
+        let each = |f: &dyn Fn(u8) -> Check| Check::All(values.iter().map(|&v| f(v)).collect());
+        let mut properties: Vec<(String, Check)> = Vec::new();
+        if s.contains("c(x)") {
+            let negated = rng.below(2) == 0;
+            let bang = if negated { "!" } else { "" };
+            properties.push((
+                format!("a(x) requires {bang}c(x)"),
+                each(&|v| Check::Requires(format!("a({v})"), vec![(negated, format!("c({v})"))])),
+            ));
+            // The same property for one instance, named as the runs name its uses.
+            properties.push((
+                format!("a({first}) requires {bang}c({first})"),
+                Check::Requires(
+                    format!("a({first})"),
+                    vec![(negated, format!("c({first})"))],
+                ),
+            ));
+        }
+        if s.contains("b(x)") {
+            properties.push((
+                "exclusive a(x), b(x)".to_owned(),
+                each(&|v| Check::Exclusive(vec![format!("a({v})"), format!("b({v})")])),
+            ));
+        }
+        if properties.is_empty() {
+            continue;
+        }
+        let asserts: Vec<&str> = properties.iter().map(|(text, _)| text.as_str()).collect();
+        let source = format!(
+            "leaves P {{ condition c(x: u8) condition d action a(x: u8) action b(x: u8) }}
+             tree T {{ {t} }}
+             tree S(x: u8) {{ {s} }}
+             tree R(y: u8) {{ {r} }}
+             assert T {{ {} }}",
+            asserts.join("\n")
+        );
+        let program = program(&source);
+        let report = verify(&program, 0, Limits::default()).unwrap();
+        let paths_per_tick = report.exploration.stats().paths.to_u128().unwrap();
+        for (verdict, (text, check)) in report.verdicts.iter().zip(&properties) {
+            assert_eq!(verdict.property, *text);
+            match &verdict.counterexample {
+                Some(counterexample) => {
+                    assert_replays(&program, "T", counterexample, check);
+                    refuted += 1;
+                }
+                None if paths_per_tick < 60 => {
+                    assert!(
+                        !brute_force_violates(&program, 3, check),
+                        "case {case}: `{text}` holds, but a run violates it:\n{source}"
+                    );
+                    held += 1;
+                }
+                None => {}
+            }
+        }
+    }
+    assert!(refuted > 30 && held > 30, "refuted {refuted}, held {held}");
 }

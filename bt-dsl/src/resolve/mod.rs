@@ -49,6 +49,9 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         properties::effects(file, &scope, diagnostics)
     };
     let mut program_trees = Vec::new();
+    // Which trees lost a node to an error: their asserts cannot tell a missing use from
+    // one left out with the node.
+    let mut broken = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
     for (def, (_, params)) in kept.iter().zip(&tree_params) {
         check_visibility(def.vis.as_ref(), diagnostics);
@@ -59,7 +62,9 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             tree_params: &tree_params,
             params,
         };
+        let errors = diagnostics.iter().filter(|d| d.is_error()).count();
         let root = root(def, &scope, diagnostics);
+        broken.push(diagnostics.iter().filter(|d| d.is_error()).count() > errors);
         program_trees.push(ir::Tree {
             vis: def.vis.clone(),
             name: def.name.clone(),
@@ -86,7 +91,7 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         tree_params: &tree_params,
         params: &[],
     };
-    let asserts = properties::asserts(file, &scope, &program, diagnostics);
+    let asserts = properties::asserts(file, &scope, &program, &broken, diagnostics);
     program.asserts = asserts;
     Resolved { program }
 }
