@@ -159,6 +159,9 @@ codes! {
     ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
     /// A leaf use that no path from any reachable state ticks (`btc verify`).
     UnreachableUse = "W0230", Warning, "leaf use never ticked";
+    /// An `assert` item whose tree takes more exploring than a build spends on it
+    /// (`bt!`, `bt_file!`): its properties are not proved.
+    ProofBudget = "W0231", Warning, "properties not proved";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.

@@ -84,8 +84,14 @@ fn earliest(ticks: usize, constraints: &[(usize, usize, i128)]) -> Option<Vec<Du
                 t[1..]
                     .iter()
                     .map(|&nanos| {
-                        let nanos = u128::try_from(nanos).unwrap_or(0);
-                        let secs = u64::try_from(nanos / 1_000_000_000).unwrap_or(u64::MAX);
+                        // Past `Duration::MAX` the clock stops there, where the deadlines
+                        // the interpreter sets (`now.saturating_add(d)`) stop too, so that
+                        // an expiry the path needs is still one the replay sees.
+                        let nanos = u128::try_from(nanos)
+                            .unwrap_or(0)
+                            .min(Duration::MAX.as_nanos());
+                        let secs =
+                            u64::try_from(nanos / 1_000_000_000).expect("at most Duration::MAX");
                         Duration::new(secs, (nanos % 1_000_000_000) as u32)
                     })
                     .collect(),

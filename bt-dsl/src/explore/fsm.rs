@@ -203,11 +203,23 @@ fn escape_dot_keep_newlines(text: &str) -> String {
         .join("\\n")
 }
 
-/// Mermaid reads `:` and `#` in labels as syntax; their HTML entities show them.
+/// Mermaid reads `:` and `#` in labels as syntax and `<`, `>`, `&` as HTML (a label
+/// such as `place(Vec<u8>)` or `a && b` would be cut or shown wrong); their entity codes
+/// show them.
 fn escape_mermaid(text: &str) -> String {
-    text.replace('#', "#35;")
-        .replace(':', "#58;")
-        .replace('"', "#quot;")
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '#' => out.push_str("#35;"),
+            ':' => out.push_str("#58;"),
+            '"' => out.push_str("#quot;"),
+            '&' => out.push_str("#amp;"),
+            '<' => out.push_str("#lt;"),
+            '>' => out.push_str("#gt;"),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// `text` as a JSON string literal.

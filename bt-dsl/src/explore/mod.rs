@@ -44,6 +44,16 @@ pub const MAX_STATES: usize = 100_000;
 /// before the exploration stops: wide `parallel` nodes multiply their children's.
 pub const MAX_OUTCOMES: usize = 100_000;
 
+/// How many steps an exploration may take: each outcome a transfer function builds (a
+/// combination of a `parallel`'s children's outcomes, a path of a sequence that goes on,
+/// a transition's part) is one, and so is each step of following a property along a
+/// guard. The states and the outcomes of one node can stay under their limits while
+/// their product does not (`parallel(1)` of eleven actions has 2^11 states and as many
+/// outcomes from each), and the memory of the guards grows with it; this bounds the
+/// product, so that an exploration past it stops in about a second and a few hundred
+/// megabytes (`tests/BENCHMARKS.md`).
+pub const MAX_WORK: u64 = 1_000_000;
+
 /// The bounds of an exploration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
@@ -51,6 +61,8 @@ pub struct Limits {
     pub states: usize,
     /// At most this many outcomes of one node from one state.
     pub outcomes: usize,
+    /// At most this many steps in all (see [`MAX_WORK`]).
+    pub work: u64,
 }
 
 impl Default for Limits {
@@ -58,6 +70,7 @@ impl Default for Limits {
         Limits {
             states: MAX_STATES,
             outcomes: MAX_OUTCOMES,
+            work: MAX_WORK,
         }
     }
 }
@@ -78,6 +91,13 @@ pub enum ExploreError {
         tree: String,
         /// The limit that was reached.
         limit: usize,
+    },
+    /// More steps than [`Limits::work`].
+    TooMuchWork {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: u64,
     },
     /// More condition uses than convergence enumerates worlds for, or more literals
     /// than `requires` follows.
@@ -109,6 +129,12 @@ impl fmt::Display for ExploreError {
                 "a node of tree `{tree}` has more than {} from one state: \
                  the exploration stopped there",
                 counted(*limit, "distinct outcome")
+            ),
+            ExploreError::TooMuchWork { tree, limit } => write!(
+                f,
+                "exploring tree `{tree}` takes more than {}: the exploration stopped there \
+                 (its states times the outcomes from each are too many)",
+                counted(*limit, "step")
             ),
             ExploreError::TooManyConditions { tree, limit } => write!(
                 f,
@@ -327,7 +353,7 @@ pub fn explore(
 ) -> Result<Exploration<'_>, ExploreError> {
     let flat = Flat::new(program, tree);
     let tree_name = program.trees[tree].name.name.clone();
-    let mut transfer = transfer::Transfer::new(&flat, limits.outcomes, &tree_name);
+    let mut transfer = transfer::Transfer::new(&flat, limits, &tree_name);
     let mut states: Vec<StateEntries> = vec![Vec::new()];
     let mut index: HashMap<StateEntries, usize> = HashMap::from([(Vec::new(), 0)]);
     let mut reached_by = vec![None];
@@ -335,7 +361,10 @@ pub fn explore(
     let mut at = 0;
     while at < states.len() {
         let outcomes = transfer.tick(flat.root, &states[at])?;
+        transfer.spend(outcomes.len())?;
         let mut targets: Vec<(Target, Vec<Guard>)> = Vec::new();
+        // A wide parallel has as many targets as outcomes: looked up, not searched.
+        let mut target_at: HashMap<Target, usize> = HashMap::new();
         for outcome in outcomes.iter() {
             let target = match outcome.status {
                 Status::Success => Target::Success,
@@ -359,9 +388,12 @@ pub fn explore(
                     }
                 },
             };
-            match targets.iter_mut().find(|(known, _)| *known == target) {
-                Some((_, guards)) => guards.push(outcome.guard.clone()),
-                None => targets.push((target, vec![outcome.guard.clone()])),
+            match target_at.get(&target) {
+                Some(&i) => targets[i].1.push(outcome.guard.clone()),
+                None => {
+                    target_at.insert(target, targets.len());
+                    targets.push((target, vec![outcome.guard.clone()]));
+                }
             }
         }
         for (target, guards) in targets {

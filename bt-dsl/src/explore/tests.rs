@@ -530,3 +530,93 @@ fn the_explorer_agrees_with_the_interpreter_over_every_path() {
     assert!(compared > 500, "only {compared} comparisons");
     assert!(timed > 60, "only {timed} trees with timing nodes");
 }
+
+#[test]
+fn mermaid_labels_escape_what_mermaid_reads_as_html() {
+    let program = program(
+        r#"leaves L { action say(text: &'static str) }
+           tree T { say("<b> & </b>") }"#,
+    );
+    let exploration = explore(&program, 0, Limits::default()).unwrap();
+    let mermaid = fsm::mermaid(&exploration);
+    // The state Running the action and every guard name it; none may hold raw markup.
+    assert!(
+        mermaid.contains("say(#quot;#lt;b#gt; #amp; #lt;/b#gt;#quot;)"),
+        "{mermaid}"
+    );
+    let labels: Vec<&str> = mermaid
+        .lines()
+        .filter_map(|line| line.split_once(" : ").map(|(_, label)| label))
+        .collect();
+    assert!(
+        labels
+            .iter()
+            .all(|label| !label.replace("<br/>", "").contains(['<', '>', '&'])),
+        "{mermaid}"
+    );
+}
+
+/// `parallel(threshold)` of `width` actions, or two `parallel(6)` of six in a
+/// `parallel(2)`, each with `assert T { exclusive a0, a1 }`.
+fn wide(root: &str) -> String {
+    let mut source = String::from("leaves L {");
+    for i in 0..12 {
+        source.push_str(&format!(" action a{i}"));
+    }
+    source.push_str(&format!(
+        " }} tree T {{ {root} }} assert T {{ exclusive a0, a1 }}"
+    ));
+    source
+}
+
+fn actions(range: std::ops::Range<usize>) -> String {
+    range.map(|i| format!("a{i}")).collect::<Vec<_>>().join(" ")
+}
+
+#[test]
+fn wide_parallels_stop_at_the_work_budget_in_bounded_memory() {
+    // Each has a few thousand states and as many outcomes from each: the product, and the
+    // guards it needs, exhausted gigabytes before the budget.
+    let trees = [
+        format!("parallel(1) {{ {} }}", actions(0..11)),
+        format!("parallel(10) {{ {} }}", actions(0..10)),
+        format!(
+            "parallel(2) {{ parallel(6) {{ {} }} parallel(6) {{ {} }} }}",
+            actions(0..6),
+            actions(6..12)
+        ),
+    ];
+    let limits = Limits {
+        work: 100_000,
+        ..Limits::default()
+    };
+    for root in &trees {
+        let program = program(&wide(root));
+        let error = verify::verify(&program, 0, limits).unwrap_err();
+        assert_eq!(
+            error,
+            ExploreError::TooMuchWork {
+                tree: "T".into(),
+                limit: 100_000
+            },
+            "{root}"
+        );
+        assert!(
+            error
+                .to_string()
+                .starts_with("exploring tree `T` takes more than 100000 steps"),
+            "{error}"
+        );
+        // In a build, that is a warning saying what was not proved, not an error.
+        let proofs = verify::prove_within(&program, limits);
+        assert_eq!(proofs.len(), 1, "{proofs:?}");
+        assert_eq!(proofs[0].code, crate::Code::ProofBudget);
+        assert!(!proofs[0].is_error());
+        assert!(
+            proofs[0]
+                .message
+                .contains("the properties of tree `T` are not proved"),
+            "{proofs:?}"
+        );
+    }
+}

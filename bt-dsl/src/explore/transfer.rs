@@ -33,6 +33,9 @@ pub struct Outcome {
 pub struct Transfer<'f, 'p> {
     flat: &'f Flat<'p>,
     max_outcomes: usize,
+    max_work: u64,
+    /// The steps taken so far, against `max_work`.
+    work: u64,
     tree: &'f str,
     ticked: Vec<bool>,
     /// For each node, its outcomes by its part of the state: a node's tick depends on
@@ -45,15 +48,31 @@ pub struct Transfer<'f, 'p> {
 const WAITING: u32 = 1;
 
 impl<'f, 'p> Transfer<'f, 'p> {
-    /// Transfer functions for `flat`, stopping past `max_outcomes` outcomes of one node.
-    pub fn new(flat: &'f Flat<'p>, max_outcomes: usize, tree: &'f str) -> Self {
+    /// Transfer functions for `flat`, stopping past `limits.outcomes` outcomes of one node
+    /// or `limits.work` steps in all.
+    pub fn new(flat: &'f Flat<'p>, limits: super::Limits, tree: &'f str) -> Self {
         Transfer {
             flat,
-            max_outcomes,
+            max_outcomes: limits.outcomes,
+            max_work: limits.work,
+            work: 0,
             tree,
             ticked: vec![false; flat.uses.len()],
             memo: vec![HashMap::new(); flat.nodes.len()],
         }
+    }
+
+    /// Counts `steps` more steps, or stops when that is past the budget: before the
+    /// outcomes are built, so that memory stays bounded too.
+    pub fn spend(&mut self, steps: usize) -> Result<(), ExploreError> {
+        self.work = self.work.saturating_add(steps as u64);
+        if self.work > self.max_work {
+            return Err(ExploreError::TooMuchWork {
+                tree: self.tree.to_owned(),
+                limit: self.max_work,
+            });
+        }
+        Ok(())
     }
 
     /// For each use, whether some tick computed so far reached it.
@@ -99,6 +118,7 @@ impl<'f, 'p> Transfer<'f, 'p> {
             FlatKind::Decorator(Decorator::Delay(wait)) => self.delay(id, wait, local)?,
             FlatKind::Decorator(kind) => self.decorator(id, kind, local)?,
         };
+        self.spend(outcomes.len())?;
         let merged = merge(outcomes);
         if merged.len() > self.max_outcomes {
             return Err(ExploreError::TooManyOutcomes {
@@ -181,6 +201,7 @@ impl<'f, 'p> Transfer<'f, 'p> {
                 Some(status) => Rc::new(vec![outcome(status, Vec::new(), Guard::truth())]),
                 None => self.tick(child, state)?,
             };
+            self.spend(combos.len().saturating_mul(outs.len()))?;
             let mut next: Vec<(Key, Vec<Guard>)> = Vec::new();
             let mut at: HashMap<Key, usize> = HashMap::new();
             for ((succeeded, failed, done, entries), guard) in &combos {

@@ -276,7 +276,7 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
         for kind in &property.instances {
             counterexample = match kind {
                 PropertyKind::Requires { leaf, conditions } => {
-                    requires(&exploration, leaf, conditions)?
+                    requires(&exploration, leaf, conditions, limits.work)?
                 }
                 PropertyKind::Exclusive(uses) => exclusive(&exploration, uses),
                 PropertyKind::Converges => converges(&exploration)?,
@@ -302,13 +302,18 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
 /// an error at the item, and a leaf use of an asserted tree that is never ticked a
 /// warning.
 pub fn prove(program: &Program) -> Vec<Diagnostic> {
+    prove_within(program, Limits::default())
+}
+
+/// [`prove`] within `limits`.
+pub fn prove_within(program: &Program, limits: Limits) -> Vec<Diagnostic> {
     let mut trees: Vec<usize> = program.asserts.iter().map(|a| a.tree).collect();
     trees.sort_unstable();
     trees.dedup();
     let mut out = Vec::new();
     for tree in trees {
         let name = &program.trees[tree].name.name;
-        match verify(program, tree, Limits::default()) {
+        match verify(program, tree, limits) {
             Ok(report) => {
                 out.extend(report.unreachable_warnings());
                 for verdict in &report.verdicts {
@@ -337,6 +342,25 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
                                  `btc verify FILE --tree {name}` explains it"
                             )
                         }),
+                    );
+                }
+            }
+            // A build must not fail, or take minutes, because a tree is large: past the
+            // budget of steps, its properties are said to be unproved, and `btc verify`
+            // (which has no such budget to keep to) is where to decide them.
+            Err(error @ ExploreError::TooMuchWork { .. }) => {
+                for assert in program.asserts.iter().filter(|a| a.tree == tree) {
+                    out.push(
+                        Diagnostic::new(
+                            Code::ProofBudget,
+                            format!("the properties of tree `{name}` are not proved: {error}"),
+                            assert.span.clone(),
+                            "not proved",
+                        )
+                        .with_help(
+                            "assert properties of its subtrees, or make its parallel nodes \
+                             narrower; `btc verify` says the same",
+                        ),
                     );
                 }
             }
@@ -424,6 +448,7 @@ fn requires(
     exploration: &Exploration<'_>,
     leaf: &LeafRef,
     conditions: &[(bool, LeafRef)],
+    max_work: u64,
 ) -> Result<Option<Counterexample>, ExploreError> {
     if conditions.len() > MAX_REQUIRED_LITERALS {
         return Err(ExploreError::TooManyConditions {
@@ -448,6 +473,12 @@ fn requires(
     let mut walk = Walk::new(&monitor);
     for transition in &exploration.transitions {
         let ends = walk.reach(&transition.guard, 0);
+        if walk.steps() > max_work {
+            return Err(ExploreError::TooMuchWork {
+                tree: exploration.tree_name().to_owned(),
+                limit: max_work,
+            });
+        }
         if let Some(&bad) = ends.iter().find(|&&end| end & VIOLATED != 0) {
             let mut ticks = way_to(exploration, transition.from);
             ticks.push((

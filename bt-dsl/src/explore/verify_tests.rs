@@ -726,3 +726,20 @@ fn properties_naming_tree_parameters_agree_with_the_interpreter_over_every_path(
     }
     assert!(refuted > 30 && held > 30, "refuted {refuted}, held {held}");
 }
+
+#[test]
+fn a_counterexample_whose_deadline_is_past_duration_max_replays() {
+    // The delay passes at 1.5 s, where the timeout starts `a`; it expires only at
+    // 1.5 s + u64::MAX s, past `Duration::MAX`, where the interpreter's deadline stops.
+    let program = program(
+        "leaves L { clock now condition c action a action b }
+         tree T { fallback { delay(1500ms) timeout(18446744073709551615s) force_success a  b  c } }
+         assert T { b requires c }",
+    );
+    let report = verify(&program, 0, Limits::default()).unwrap();
+    let counterexample = report.verdicts[0].counterexample.as_ref().expect("refuted");
+    let (_, times) = counterexample.clock.as_ref().expect("a clock");
+    assert_eq!(times.last(), Some(&Duration::MAX), "{times:?}");
+    let check = Check::Requires("b".into(), vec![(false, "c".into())]);
+    assert_replays(&program, "T", counterexample, &check);
+}

@@ -28,6 +28,8 @@ type Memo<S> = HashMap<(*const (), S), Rc<Vec<S>>>;
 pub struct Walk<'m, M: Monitor> {
     monitor: &'m M,
     memo: Memo<M::State>,
+    /// The (guard, state) pairs computed: the memo's size, for the caller's budget.
+    steps: u64,
 }
 
 impl<'m, M: Monitor> Walk<'m, M> {
@@ -36,7 +38,14 @@ impl<'m, M: Monitor> Walk<'m, M> {
         Walk {
             monitor,
             memo: HashMap::new(),
+            steps: 0,
         }
+    }
+
+    /// How many (guard part, state) pairs the walk has computed so far: what its time
+    /// and memory grow with.
+    pub fn steps(&self) -> u64 {
+        self.steps
     }
 
     /// The states after some path of `guard`, from `from`, sorted.
@@ -60,6 +69,7 @@ impl<'m, M: Monitor> Walk<'m, M> {
         out.sort_unstable();
         out.dedup();
         let out = Rc::new(out);
+        self.steps += 1;
         self.memo.insert(key, out.clone());
         out
     }
