@@ -106,6 +106,9 @@ codes! {
     NotALeaf = "E0161", Error, "not a leaf";
     /// A property names a leaf use that its tree never has.
     UseNotInTree = "E0162", Error, "the tree has no such use";
+    /// A literal of `requires`, or a use of `exclusive`, names a tree parameter that the
+    /// property's leaf does not bind to an instance.
+    UnboundParam = "E0165", Error, "a parameter the property does not bind";
     /// `converges` in a source whose actions declare no effects.
     NoEffects = "E0163", Error, "converges without effects";
     /// `ensures` on a condition: conditions change nothing.
@@ -161,6 +164,9 @@ codes! {
     ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
     /// A leaf use that no path from any reachable state ticks (`btc verify`).
     UnreachableUse = "W0230", Warning, "leaf use never ticked";
+    /// An `assert` item whose tree takes more exploring than a build spends on it
+    /// (`bt!`, `bt_file!`): its properties are not proved.
+    ProofBudget = "W0231", Warning, "properties not proved";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.
