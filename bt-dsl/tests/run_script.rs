@@ -145,3 +145,26 @@ fn scripts_give_the_clock_and_records_name_the_starts() {
         [ScriptErrorKind::BadClock, ScriptErrorKind::BadClock]
     );
 }
+
+/// A clock time longer than a `Duration` is the script's E0141, at its position, for a
+/// step and in a list, not a panic and not a wrapped-around time.
+#[test]
+fn a_clock_time_too_long_for_a_duration_is_an_error() {
+    let too_long = "340282366920938463463374607431.999999999s";
+    for json in [
+        format!("{{\"approach\": \"R\",\n \"now\": \"{too_long}\"}}"),
+        format!("{{\"approach\": \"R\",\n \"now\": [\"0s\", \"{too_long}\"]}}"),
+    ] {
+        let errors = Script::parse(&json).expect_err("the time does not fit");
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert_eq!(errors[0].kind, ScriptErrorKind::TooLong);
+        let shown = errors[0].to_string();
+        assert!(shown.starts_with("2:"), "{shown}");
+        assert!(
+            shown.contains(&format!(
+                "`{too_long}` is too long for a `Duration` (E0141)"
+            )),
+            "{shown}"
+        );
+    }
+}

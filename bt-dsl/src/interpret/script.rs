@@ -115,6 +115,8 @@ pub enum ScriptErrorKind {
     MissingClock,
     /// Times for a key that is not the clock, or statuses for the clock.
     BadClock,
+    /// A time longer than a `Duration` holds: the script's E0141.
+    TooLong,
 }
 
 /// One error in a script, with the line and column in the JSON text where it has one.
@@ -212,10 +214,28 @@ impl Script {
                     at,
                 ));
             }
+            let mut too_long = false;
             let times: Option<Vec<Duration>> = statuses
                 .iter()
-                .map(|text| crate::resolve::duration::parse_text(text).ok())
+                .map(|text| match crate::resolve::duration::parse_text(text) {
+                    Ok(time) => Some(time),
+                    Err(crate::resolve::duration::DurationError::TooLarge) => {
+                        too_long = true;
+                        errors.push(ScriptError::new(
+                            ScriptErrorKind::TooLong,
+                            format!(
+                                "`{text}` is too long for a `Duration` (E0141): at most 18446744073709551615s"
+                            ),
+                            position(json, &lines, text),
+                        ));
+                        Some(Duration::ZERO)
+                    }
+                    Err(_) => None,
+                })
                 .collect();
+            if too_long {
+                continue;
+            }
             if let Some(times) = times.filter(|times| !times.is_empty()) {
                 seen.insert(canonical.clone(), entries.len());
                 entries.push(Entry {

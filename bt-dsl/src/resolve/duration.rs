@@ -83,7 +83,11 @@ pub fn parse_text(text: &str) -> Result<Duration, DurationError> {
             continue;
         }
         scale /= 10;
-        nanos += digit * scale;
+        // The whole part can fit in a `u128` with no room left for the fraction
+        // (`340282366920938463463374607431.999999999s`).
+        nanos = nanos
+            .checked_add(digit * scale)
+            .ok_or(DurationError::TooLarge)?;
     }
     let secs = u64::try_from(nanos / 1_000_000_000).map_err(|_| DurationError::TooLarge)?;
     Ok(Duration::new(secs, (nanos % 1_000_000_000) as u32))
@@ -152,6 +156,19 @@ mod tests {
         );
         assert_eq!(
             parse(&lit("6000000000000000h")),
+            Err(DurationError::TooLarge)
+        );
+        // The whole part fits a u128 of nanoseconds, the fraction does not.
+        assert_eq!(
+            parse(&lit("340282366920938463463374607431.999999999s")),
+            Err(DurationError::TooLarge)
+        );
+        assert_eq!(
+            parse(&lit("340282366920938463463374607431s")),
+            Err(DurationError::TooLarge)
+        );
+        assert_eq!(
+            parse_text("340282366920938463463374607431.999999999s"),
             Err(DurationError::TooLarge)
         );
     }
