@@ -184,13 +184,41 @@ pub fn page(program: &Program, tree: usize, source: &str, file: &str, records: &
     // Inside <script>, `</script>` or `<!--` in a string would end the block: `<` is
     // written as its JSON escape, which is the same string.
     let data = data.to_string().replace('<', "\\u003c");
-    TEMPLATE
-        .replace(
-            "{{TITLE}}",
-            &crate::xml::escape(&format!("{name} — {file}")),
-        )
-        .replace("{{SVG}}", &svg)
-        .replace("{{DATA}}", &data)
+    let title = crate::xml::escape(&format!("{name} — {file}"));
+    fill(
+        TEMPLATE,
+        &[("TITLE", &title), ("SVG", &svg), ("DATA", &data)],
+    )
+}
+
+/// `template` with each `{{NAME}}` of `slots` replaced by its text, in one pass over the
+/// template: a slot's text is never searched for slots, so a leaf argument or a file
+/// name that reads `{{DATA}}` stays as written instead of pulling in another slot.
+fn fill(template: &str, slots: &[(&str, &str)]) -> String {
+    let mut out =
+        String::with_capacity(template.len() + slots.iter().map(|s| s.1.len()).sum::<usize>());
+    let mut rest = template;
+    while let Some(open) = rest.find("{{") {
+        out.push_str(&rest[..open]);
+        let after = &rest[open + 2..];
+        let filled = after.find("}}").and_then(|close| {
+            let name = &after[..close];
+            let (_, text) = slots.iter().find(|(slot, _)| *slot == name)?;
+            Some((*text, close + 2))
+        });
+        match filled {
+            Some((text, used)) => {
+                out.push_str(text);
+                rest = &after[used..];
+            }
+            None => {
+                out.push_str("{{");
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 #[cfg(test)]
@@ -249,6 +277,25 @@ tree Sub { approach }";
             mismatch(&program, 0, &[]).unwrap(),
             "the trace has no records"
         );
+    }
+
+    /// The slots are filled in one pass: text that reads like a slot, in a leaf's
+    /// argument or in the file name, is kept as written and pulls in nothing.
+    #[test]
+    fn slot_names_in_the_inputs_are_text() {
+        let source = "leaves L { action say(text: &str) }
+tree T { sequence { say(\"{{DATA}}\") say(\"{{SVG}}\") say(\"{{TITLE}}\") } }";
+        let program = program(source);
+        let records =
+            read_trace(r#"{"tick":1,"status":"S","ticked":["say(\"{{DATA}}\")"]}"#).unwrap();
+        let page = page(&program, 0, source, "{{SVG}}.bt", &records);
+        assert_eq!(page.matches("<svg xmlns").count(), 1, "one drawing");
+        assert_eq!(page.matches("id=\"bt-data\"").count(), 1, "one data block");
+        let title = &page[page.find("<title>").unwrap()..page.find("</title>").unwrap()];
+        assert_eq!(title, "<title>T — {{SVG}}.bt");
+        // Each use's argument once in the data (nodes) and in the drawing, no more.
+        assert!(page.len() < TEMPLATE.len() + 20_000, "{} bytes", page.len());
+        assert_eq!(fill("a{{X}}b{{Y}}{{", &[("X", "{{Y}}")]), "a{{Y}}b{{Y}}{{");
     }
 
     #[test]
