@@ -35,9 +35,12 @@ impl std::fmt::Display for TraceError {
 impl std::error::Error for TraceError {}
 
 /// The records of a JSON-lines trace (`btc run --json`, `JsonLinesTrace`), one per
-/// non-blank line. Each must be an object with a numeric `tick`; the other fields are
-/// kept as they are, so records of older and newer writers are all readable.
+/// non-blank line, after a byte order mark if there is one. Each must be an object
+/// with a numeric `tick`; the fields the page reads must have the types the writers
+/// give them (see [`field_errors`]), and other fields are kept as they are, so records
+/// of older and newer writers are all readable.
 pub fn read_trace(text: &str) -> Result<Vec<Value>, Vec<TraceError>> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut records = Vec::new();
     let mut errors = Vec::new();
     for (index, line) in text.lines().enumerate() {
@@ -50,7 +53,13 @@ pub fn read_trace(text: &str) -> Result<Vec<Value>, Vec<TraceError>> {
             message,
         };
         match serde_json::from_str::<Value>(line) {
-            Ok(record) if record.get("tick").is_some_and(Value::is_u64) => records.push(record),
+            Ok(record) if record.get("tick").is_some_and(Value::is_u64) => {
+                let wrong = field_errors(&record);
+                if wrong.is_empty() {
+                    records.push(record);
+                }
+                errors.extend(wrong.into_iter().map(error));
+            }
             Ok(_) => errors.push(error(
                 "not a trace record: an object with a \"tick\" number".to_owned(),
             )),
@@ -61,6 +70,85 @@ pub fn read_trace(text: &str) -> Result<Vec<Value>, Vec<TraceError>> {
         Ok(records)
     } else {
         Err(errors)
+    }
+}
+
+/// What is wrong with the fields of `record` that the page reads, each in a sentence:
+/// `status` is one of `S`, `F`, `R`; `ticked`, `halted` and `started` are lists of
+/// strings; `statuses` is a list of `S`, `F`, `R`, one per ticked leaf when both are
+/// there; `nodes` is a string of `S`, `F`, `R`, `H` and `-`; `time` is a string or a
+/// number. A field that is not there is fine: older writers leave some out.
+fn field_errors(record: &Value) -> Vec<String> {
+    const STATUS: &str = "one of \"S\", \"F\", \"R\"";
+    let is_status = |value: &Value| matches!(value.as_str(), Some("S" | "F" | "R"));
+    let mut wrong = Vec::new();
+    if let Some(status) = record.get("status")
+        && !is_status(status)
+    {
+        wrong.push(format!("\"status\" is {status}, not {STATUS}"));
+    }
+    for field in ["ticked", "halted", "started"] {
+        match record.get(field) {
+            Some(Value::Array(items)) if items.iter().all(Value::is_string) => {}
+            Some(value) => wrong.push(format!(
+                "\"{field}\" is {}, not a list of leaf names (strings)",
+                shown(value)
+            )),
+            None => {}
+        }
+    }
+    match record.get("statuses") {
+        Some(Value::Array(items)) => {
+            if let Some(item) = items.iter().find(|item| !is_status(item)) {
+                wrong.push(format!("\"statuses\" holds {}, not {STATUS}", shown(item)));
+            }
+            if let Some(Value::Array(ticked)) = record.get("ticked")
+                && ticked.len() != items.len()
+            {
+                wrong.push(format!(
+                    "\"statuses\" has {} letters for {} ticked leaves",
+                    items.len(),
+                    ticked.len()
+                ));
+            }
+        }
+        Some(value) => wrong.push(format!(
+            "\"statuses\" is {}, not a list of {STATUS}",
+            shown(value)
+        )),
+        None => {}
+    }
+    match record.get("nodes") {
+        Some(Value::String(nodes)) => {
+            if let Some(letter) = nodes.chars().find(|c| !"SFRH-".contains(*c)) {
+                wrong.push(format!(
+                    "\"nodes\" holds `{letter}`, not one of S, F, R, H, -"
+                ));
+            }
+        }
+        Some(value) => wrong.push(format!(
+            "\"nodes\" is {}, not a string of S, F, R, H, -",
+            shown(value)
+        )),
+        None => {}
+    }
+    if let Some(time) = record.get("time")
+        && !(time.is_string() || time.is_number())
+    {
+        wrong.push(format!(
+            "\"time\" is {}, not a string or a number",
+            shown(time)
+        ));
+    }
+    wrong
+}
+
+/// A JSON value as an error message quotes it: in full when short, else its start.
+fn shown(value: &Value) -> String {
+    let text = value.to_string();
+    match text.char_indices().nth(40) {
+        Some((end, _)) => format!("{}…", &text[..end]),
+        None => text,
     }
 }
 
@@ -250,6 +338,49 @@ tree Sub { approach }";
             errors[1].to_string(),
             "line 3: not a trace record: an object with a \"tick\" number"
         );
+    }
+
+    /// Fields of the wrong type are errors when the trace is read, each at its line,
+    /// instead of records the page cannot show; a byte order mark is not a field.
+    #[test]
+    fn fields_of_the_wrong_type_are_errors() {
+        let messages = |text: &str| -> Vec<String> {
+            read_trace(text)
+                .unwrap_err()
+                .iter()
+                .map(ToString::to_string)
+                .collect()
+        };
+        assert_eq!(
+            messages(r#"{"tick":1,"ticked":"x"}"#),
+            ["line 1: \"ticked\" is \"x\", not a list of leaf names (strings)"]
+        );
+        assert_eq!(
+            messages("{\"tick\":1}\n{\"tick\":2,\"ticked\":[\"a\"],\"statuses\":[\"SF\"]}"),
+            ["line 2: \"statuses\" holds \"SF\", not one of \"S\", \"F\", \"R\""]
+        );
+        assert_eq!(
+            messages(r#"{"tick":1,"status":"constructor"}"#),
+            ["line 1: \"status\" is \"constructor\", not one of \"S\", \"F\", \"R\""]
+        );
+        assert_eq!(
+            messages(r#"{"tick":1,"status":"S","nodes":"S?","halted":[1],"time":{}}"#),
+            [
+                "line 1: \"halted\" is [1], not a list of leaf names (strings)",
+                "line 1: \"nodes\" holds `?`, not one of S, F, R, H, -",
+                "line 1: \"time\" is {}, not a string or a number",
+            ]
+        );
+        assert_eq!(
+            messages(r#"{"tick":1,"ticked":["a","b"],"statuses":["S"],"nodes":7}"#),
+            [
+                "line 1: \"statuses\" has 1 letters for 2 ticked leaves",
+                "line 1: \"nodes\" is 7, not a string of S, F, R, H, -",
+            ]
+        );
+        let records =
+            read_trace("\u{feff}{\"tick\":1,\"status\":\"R\",\"time\":\"2s\"}\n").unwrap();
+        assert_eq!(records.len(), 1);
     }
 
     #[test]
