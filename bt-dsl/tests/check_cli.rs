@@ -310,3 +310,42 @@ fn emit_survives_the_deepest_tree_allowed() {
         .unwrap();
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
 }
+
+/// A diagnostic on a line of more than 65,535 columns is reported with a window of the
+/// line around it, for `btc check` of a source and `btc import` of a one-line XML file,
+/// not a panic (exit 101) with nothing written.
+#[test]
+fn a_diagnostic_on_a_very_long_line_is_reported() {
+    let source = format!(
+        "leaves L {{ action a }}\ntree T {{ sequence {{ {} b }} }}\n",
+        "a ".repeat(40_000)
+    );
+    let path = temp_file("long_line.bt", &source);
+    let output = btc()
+        .args(["check", "--color", "never"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let err = stderr(&output);
+    assert!(err.contains("long_line.bt:2:80022]"), "{err}");
+    assert!(err.contains("a a  b } }"), "{err}");
+    assert!(err.lines().all(|row| row.len() < 1000), "windowed");
+
+    let xml = format!(
+        "<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Sequence>{}<Go speed=\"2\"/></Sequence></BehaviorTree></root>",
+        "<Action ID=\"Go\"/>".repeat(4_000)
+    );
+    let path = temp_file("one_line.xml", &xml);
+    let output = btc()
+        .args(["import", "--color", "never"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let err = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{err}");
+    let column = xml.find("speed").unwrap() + 1;
+    assert!(err.contains(&format!("one_line.xml:1:{column}]")), "{err}");
+    assert!(err.contains("unknown port"), "{err}");
+    assert!(err.lines().all(|row| row.len() < 1000), "windowed");
+}

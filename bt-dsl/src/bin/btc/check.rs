@@ -4,7 +4,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use bt_dsl::Severity;
-use bt_dsl::report;
 
 use crate::input::{self, Sink};
 
@@ -77,16 +76,15 @@ pub fn main(args: CheckArgs) -> ExitCode {
         // A Rust file's `bt_file!` files that could not be read; its other calls count.
         totals.unreadable += unreadable;
         totals.files += 1;
+        let mut reporters = input::Reporters::default();
         for (diagnostic, source) in loaded.iter().flat_map(|loaded| &loaded.reports) {
             match diagnostic.severity() {
                 Severity::Error => totals.errors += 1,
                 Severity::Warning => totals.warnings += 1,
             }
             match args.format {
-                Format::Human => err.text(&input::human(diagnostic, source, style)),
-                Format::Json => {
-                    out.line(&report::render_json(diagnostic, &source.name, &source.text))
-                }
+                Format::Human => err.text(&reporters.human(diagnostic, source, style)),
+                Format::Json => out.line(&reporters.of(source).render_json(diagnostic)),
             }
         }
     }

@@ -326,8 +326,9 @@ pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Com
         });
         return Err(Failure::Ambiguous);
     }
+    let mut reporters = Reporters::default();
     for (diagnostic, source) in &candidates[0].reports {
-        err.text(&human(diagnostic, source, style));
+        err.text(&reporters.human(diagnostic, source, style));
     }
     let Loaded {
         source,
@@ -371,19 +372,46 @@ pub fn finish(output: Result<String, impl std::fmt::Display>) -> ExitCode {
 /// Prints `diagnostics` of `source` on stderr in `style`, as [`compile`] does.
 pub fn print_diagnostics(diagnostics: &[Diagnostic], source: &Source, style: Style) {
     let mut err = Sink::stderr();
+    let reporter = report::Reporter::new(&source.name, &source.text);
     for diagnostic in diagnostics {
-        err.text(&human(diagnostic, source, style));
+        err.text(&ended(reporter.render(diagnostic, style)));
     }
 }
 
-/// One graphical report, ending in a blank line so that reports stand apart.
-pub fn human(diagnostic: &Diagnostic, source: &Source, style: Style) -> String {
-    let mut text = report::render(diagnostic, &source.name, &source.text, style);
+/// A graphical report ending in a blank line, so that reports stand apart.
+fn ended(mut text: String) -> String {
     while text.ends_with('\n') {
         text.pop();
     }
     text.push_str("\n\n");
     text
+}
+
+/// The reporter of the source of the diagnostics being printed, made again only when
+/// the source changes: indexing a source per diagnostic made a long list of them
+/// quadratic in the source's size.
+#[derive(Default)]
+pub struct Reporters<'a> {
+    last: Option<(&'a Source, report::Reporter<'a>)>,
+}
+
+impl<'a> Reporters<'a> {
+    /// The reporter of `source`.
+    pub fn of(&mut self, source: &'a Source) -> &report::Reporter<'a> {
+        if !self
+            .last
+            .as_ref()
+            .is_some_and(|(last, _)| std::ptr::eq(*last, source))
+        {
+            self.last = Some((source, report::Reporter::new(&source.name, &source.text)));
+        }
+        &self.last.as_ref().expect("just set").1
+    }
+
+    /// One graphical report of a diagnostic of `source`, ending in a blank line.
+    pub fn human(&mut self, diagnostic: &Diagnostic, source: &'a Source, style: Style) -> String {
+        ended(self.of(source).render(diagnostic, style))
+    }
 }
 
 /// The `--color` option of every command that prints diagnostics.
