@@ -349,3 +349,96 @@ fn the_console_check_sees_errors() {
     assert_eq!(opened.console.len(), 1, "{:?}", opened.console);
     assert!(opened.console[0].contains("notDefined"));
 }
+
+/// The mobile manipulator's mission, whose leaves all live in subtrees: every node of
+/// every instance is drawn under its use, with its status in the tick, and a use folds
+/// its instance away.
+#[test]
+fn subtrees_are_drawn_expanded_with_their_statuses_and_fold() {
+    let dir = out_dir();
+    let script = dir.join("mission.json");
+    std::fs::write(
+        &script,
+        r#"{"battery_ok": ["S", "S", "F"], "holding_object": "F", "at": "F", "path_blocked": "F",
+            "navigate_to": ["R", "S", "S"], "scan_shelf": "S", "pick": "S", "drop_object": "S",
+            "say": "S", "dock": "S", "charge": "S", "now": "1s"}"#,
+    )
+    .unwrap();
+    let tree = root().join("examples/trees/mobile_manipulator.bt");
+    let page = dir.join("mission.html");
+    let output = Command::new(env!("CARGO_BIN_EXE_btc"))
+        .arg("run")
+        .arg(&tree)
+        .arg("--script")
+        .arg(&script)
+        .args(["--ticks", "6", "--html"])
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    // Drawn ids, depth first: 3 is the use of FetchTask, 8 its use of GoTo(Place::ShelfA),
+    // 17 that instance's navigate_to, 24 the use of GoTo(Place::ShelfB), 31 its
+    // path_blocked; 63 the use of Recharge, 79 its repeat(3), 80 the charge under it.
+    let status = |dom: &str, id: usize| {
+        let tag = node(dom, id);
+        let at = tag.find("data-status=\"").unwrap() + "data-status=\"".len();
+        tag[at..at + tag[at..].find('"').unwrap()].to_owned()
+    };
+    let opened = open(&url(&page, "tick=1"), "mission1", None);
+    no_errors(&opened);
+    let dom = &opened.dom;
+    assert_eq!(
+        dom.matches("class=\"bt-node ").count(),
+        81,
+        "every node drawn"
+    );
+    assert!(node(dom, 3).contains("bt-use"));
+    assert_eq!(status(dom, 3), "running");
+    assert_eq!(status(dom, 8), "running");
+    assert_eq!(status(dom, 17), "running");
+    assert!(node(dom, 17).contains("data-started=\"true\""));
+    // The other drive was not ticked, though its leaves have the same names.
+    assert_eq!(status(dom, 24), "not-ticked");
+    assert_eq!(status(dom, 31), "not-ticked");
+    assert_eq!(status(dom, 63), "not-ticked");
+
+    // The battery is low in tick 2: the first charge; tick 3 is the second charge, and
+    // the repeat goes on; tick 4 is the third, and it is done.
+    let opened = open(&url(&page, "tick=3"), "mission3", None);
+    no_errors(&opened);
+    assert_eq!(status(&opened.dom, 63), "running");
+    assert_eq!(status(&opened.dom, 80), "success");
+    assert_eq!(status(&opened.dom, 79), "running");
+    assert_eq!(status(&opened.dom, 17), "not-ticked");
+    let opened = open(&url(&page, "tick=4"), "mission4", None);
+    no_errors(&opened);
+    assert_eq!(status(&opened.dom, 79), "success");
+    assert_eq!(status(&opened.dom, 63), "success");
+
+    // Folding the first drive hides its nodes and edges, and only those.
+    let opened = open(&url(&page, "tick=1&fold=8"), "mission-fold", None);
+    no_errors(&opened);
+    let dom = &opened.dom;
+    assert!(
+        node(dom, 8).contains("data-folded=\"true\""),
+        "{}",
+        node(dom, 8)
+    );
+    assert!(!node(dom, 8).contains("bt-hidden"));
+    for id in [9, 17, 20] {
+        assert!(node(dom, id).contains("bt-hidden"), "{}", node(dom, id));
+        assert!(tag(dom, &format!("data-to=\"{id}\"")).contains("bt-hidden"));
+    }
+    for id in [3, 21, 24, 31] {
+        assert!(!node(dom, id).contains("bt-hidden"), "{}", node(dom, id));
+    }
+    // Folding it again shows it again.
+    let opened = open(&url(&page, "fold=8,8"), "mission-unfold", None);
+    no_errors(&opened);
+    assert!(!opened.dom.contains(" bt-hidden"), "no element hidden");
+    assert!(node(&opened.dom, 8).contains("data-folded=\"false\""));
+}

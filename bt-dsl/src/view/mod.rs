@@ -8,11 +8,14 @@
 //! they were read. Whether the trace belongs to the tree is decided here, by
 //! [`mismatch`], and the page shows the answer.
 
+use std::fmt::Write as _;
+
 use serde_json::{Value, json};
 
 use crate::codegen::LineIndex;
 use crate::interpret::leaf_uses;
 use crate::ir::{Decorator, Node, Program};
+use crate::xml::escape;
 
 /// The page, with `{{TITLE}}`, `{{SVG}}` and `{{DATA}}` to fill in.
 pub const TEMPLATE: &str = include_str!("viewer.html");
@@ -152,38 +155,127 @@ fn shown(value: &Value) -> String {
     }
 }
 
-/// The nodes of tree number `tree`, by id (depth-first pre-order, a subtree use being
-/// one node): what the page shows for each.
-fn nodes(program: &Program, tree: usize, source: &str) -> Vec<Value> {
-    fn walk(
-        program: &Program,
-        node: &Node,
-        parent: Option<usize>,
-        lines: &LineIndex<'_>,
-        out: &mut Vec<Value>,
-    ) {
-        let id = out.len();
-        let (kind, args): (&str, Vec<String>) = match node {
-            Node::Sequence { memory: false, .. } => ("sequence", vec![]),
-            Node::Sequence { memory: true, .. } => ("sequence*", vec![]),
-            Node::Fallback { memory: false, .. } => ("fallback", vec![]),
-            Node::Fallback { memory: true, .. } => ("fallback*", vec![]),
-            Node::Parallel { threshold, .. } => ("parallel", vec![threshold.to_string()]),
-            Node::Decorator { kind, .. } => match kind {
-                Decorator::Retry(n) | Decorator::Repeat(n) => ("decorator", vec![n.to_string()]),
-                _ => ("decorator", vec![]),
-            },
-            Node::Leaf { decl, args, .. } => (
-                match program.leaf(*decl).kind {
-                    crate::ast::LeafKind::Action => "action",
-                    crate::ast::LeafKind::Condition => "condition",
-                },
-                args.iter().map(|arg| arg.text.clone()).collect(),
-            ),
-            Node::Subtree { .. } => ("subtree", vec![]),
+/// At most this many nodes are drawn: subtree uses past it are drawn as one box, not
+/// expanded, because a tree using a tree twice that uses a tree twice, and so on, has a
+/// number of nodes exponential in its depth.
+pub const MAX_DRAWN: usize = 20_000;
+
+/// One node as the page draws it: every node of the tree and, under each subtree use,
+/// the nodes of the instance it uses, depth-first pre-order.
+struct Drawn {
+    record: Value,
+    label: String,
+    shape: Shape,
+    parent: Option<usize>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Shape {
+    Control,
+    Decorator,
+    Action,
+    Condition,
+    Subtree,
+}
+
+/// The nodes of tree number `tree` and of the instances its subtree uses tick, expanded,
+/// by drawn id (depth-first pre-order): what the page shows for each. A node of the tree
+/// itself has `local`, its id in the tree's `TreeInfo` table and in a trace's `nodes`
+/// field; a node inside an instance has `instance`, the drawn id of the subtree use it
+/// is under (the innermost).
+fn drawn(program: &Program, tree: usize, source: &str, limit: usize) -> (Vec<Drawn>, bool) {
+    struct Walk<'p, 's> {
+        program: &'p Program,
+        lines: LineIndex<'s>,
+        out: Vec<Drawn>,
+        /// The trees being expanded, so that a cycle in a hand-built program ends.
+        open: Vec<usize>,
+        /// Ids in the root tree, counted while walking it (not inside instances).
+        local: usize,
+        limit: usize,
+        cut: bool,
+    }
+    fn walk(w: &mut Walk<'_, '_>, node: &Node, parent: Option<usize>, instance: Option<usize>) {
+        let program = w.program;
+        let id = w.out.len();
+        let local = instance.is_none().then(|| {
+            w.local += 1;
+            w.local - 1
+        });
+        let star = |memory: bool| if memory { "*" } else { "" };
+        let (kind, args, label, shape, decorator): (&str, Vec<String>, String, Shape, &str) =
+            match node {
+                Node::Sequence { memory, .. } => (
+                    if *memory { "sequence*" } else { "sequence" },
+                    vec![],
+                    format!("→{}", star(*memory)),
+                    Shape::Control,
+                    "",
+                ),
+                Node::Fallback { memory, .. } => (
+                    if *memory { "fallback*" } else { "fallback" },
+                    vec![],
+                    format!("?{}", star(*memory)),
+                    Shape::Control,
+                    "",
+                ),
+                Node::Parallel {
+                    memory, threshold, ..
+                } => (
+                    "parallel",
+                    vec![threshold.to_string()],
+                    format!("⇉{} {threshold}", star(*memory)),
+                    Shape::Control,
+                    "",
+                ),
+                Node::Decorator { kind, .. } => (
+                    "decorator",
+                    match kind {
+                        Decorator::Retry(n) | Decorator::Repeat(n) => vec![n.to_string()],
+                        _ => vec![],
+                    },
+                    kind.text(),
+                    Shape::Decorator,
+                    match kind {
+                        Decorator::Invert => "invert",
+                        Decorator::ForceSuccess => "force_success",
+                        Decorator::ForceFailure => "force_failure",
+                        Decorator::Retry(_) => "retry",
+                        Decorator::Repeat(_) => "repeat",
+                        Decorator::Timeout(_) => "timeout",
+                        Decorator::Delay(_) => "delay",
+                    },
+                ),
+                Node::Leaf { decl, args, .. } => {
+                    let condition = program.leaf(*decl).kind == crate::ast::LeafKind::Condition;
+                    (
+                        if condition { "condition" } else { "action" },
+                        args.iter().map(|arg| arg.text.clone()).collect(),
+                        crate::interpret::node_label(program, node),
+                        if condition {
+                            Shape::Condition
+                        } else {
+                            Shape::Action
+                        },
+                        "",
+                    )
+                }
+                Node::Subtree { .. } => (
+                    "subtree",
+                    vec![],
+                    crate::interpret::node_label(program, node),
+                    Shape::Subtree,
+                    "",
+                ),
+            };
+        let (line, column) = w.lines.line_col(node.span().start);
+        let used = match node {
+            Node::Subtree { tree, .. } => Some(*tree),
+            _ => None,
         };
-        let (line, column) = lines.line_col(node.span().start);
-        out.push(json!({
+        let expand = used.filter(|used| !w.open.contains(used) && w.out.len() < w.limit);
+        w.cut |= used.is_some() && expand.is_none() && w.out.len() >= w.limit;
+        let mut record = json!({
             "id": id,
             "parent": parent,
             "kind": kind,
@@ -191,19 +283,194 @@ fn nodes(program: &Program, tree: usize, source: &str) -> Vec<Value> {
             "args": args,
             "line": line,
             "column": column,
-        }));
+            "local": local,
+            "instance": instance,
+        });
+        if !decorator.is_empty() {
+            record["decorator"] = json!(decorator);
+        }
+        if let Some(used) = used {
+            record["tree"] = json!(program.trees[used].name.name);
+            record["expanded"] = json!(expand.is_some());
+        }
+        w.out.push(Drawn {
+            record,
+            label,
+            shape,
+            parent,
+        });
         for child in node.children() {
-            walk(program, child, Some(id), lines, out);
+            walk(w, child, Some(id), instance);
+        }
+        if let Some(used) = expand {
+            w.open.push(used);
+            walk(w, &program.trees[used].root, Some(id), Some(id));
+            w.open.pop();
         }
     }
-    let mut out = Vec::new();
-    walk(
+    let mut w = Walk {
         program,
-        &program.trees[tree].root,
-        None,
-        &LineIndex::new(source),
-        &mut out,
+        lines: LineIndex::new(source),
+        out: Vec::new(),
+        open: vec![tree],
+        local: 0,
+        limit,
+        cut: false,
+    };
+    walk(&mut w, &program.trees[tree].root, None, None);
+    (w.out, w.cut)
+}
+
+/// The width a label takes at `font_size`, estimated as `btc graph --format svg` does:
+/// an average Helvetica glyph is about 0.6 em wide.
+fn text_width(text: &str, font_size: f64) -> f64 {
+    text.chars().count() as f64 * font_size * 0.6
+}
+
+fn num(value: f64) -> String {
+    let rounded = (value * 10.0).round() / 10.0;
+    if rounded == rounded.trunc() {
+        format!("{}", rounded as i64)
+    } else {
+        format!("{rounded:.1}")
+    }
+}
+
+/// The drawing of `nodes`, in the shapes and classes of `btc graph --format svg`: every
+/// node a `<g class="bt-node bt-KIND" data-node="ID">`, every edge a `<path
+/// class="bt-edge" data-to="ID">`, ids being drawn ids; a subtree use that is expanded
+/// is a `bt-use` the page can fold.
+fn drawing(name: &str, nodes: &[Drawn]) -> String {
+    use crate::graph::layout::{Item, layout};
+    const MARGIN: f64 = 8.0;
+    let mut items: Vec<Item> = nodes
+        .iter()
+        .map(|node| {
+            let text = text_width(&node.label, 12.0);
+            let size = match node.shape {
+                Shape::Control => (36.0_f64.max(text_width(&node.label, 16.0) + 12.0), 36.0),
+                Shape::Decorator => (text + 40.0, 40.0),
+                Shape::Action => (text + 20.0, 30.0),
+                Shape::Condition => (text + 30.0, 32.0),
+                Shape::Subtree => (text + 36.0, 30.0),
+            };
+            Item {
+                size,
+                children: Vec::new(),
+            }
+        })
+        .collect();
+    for (id, node) in nodes.iter().enumerate() {
+        if let Some(parent) = node.parent {
+            items[parent].children.push(id);
+        }
+    }
+    let placed = layout(&items, 0);
+    let (width, height) = (placed.width + 2.0 * MARGIN, placed.height + 2.0 * MARGIN);
+    let mut out = String::with_capacity(nodes.len() * 400);
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" class="bt-graph" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="Helvetica, Arial, sans-serif" font-size="12">"#,
+        w = num(width),
+        h = num(height),
     );
+    let _ = writeln!(out, "<title>{}</title>", escape(name));
+    for (id, node) in nodes.iter().enumerate() {
+        if let Some(parent) = node.parent {
+            let (a, b) = (placed.boxes[parent], placed.boxes[id]);
+            let _ = writeln!(
+                out,
+                r##"<path class="bt-edge" data-to="{id}" d="M{} {}L{} {}" stroke="#444" fill="none"/>"##,
+                num(MARGIN + a.x),
+                num(MARGIN + a.y + a.height),
+                num(MARGIN + b.x),
+                num(MARGIN + b.y),
+            );
+        }
+    }
+    for (id, node) in nodes.iter().enumerate() {
+        let b = placed.boxes[id];
+        let (cx, top, w, h) = (MARGIN + b.x, MARGIN + b.y, b.width, b.height);
+        let (left, cy) = (cx - w / 2.0, top + h / 2.0);
+        let kind = match node.shape {
+            Shape::Control => "control",
+            Shape::Decorator => "decorator",
+            Shape::Action => "action",
+            Shape::Condition => "condition",
+            Shape::Subtree => "subtree",
+        };
+        let expanded = node.record["expanded"] == json!(true);
+        let label = escape(&node.label);
+        let _ = write!(
+            out,
+            r#"<g class="bt-node bt-{kind}{}" data-node="{id}"><title>{label}</title>"#,
+            if expanded { " bt-use" } else { "" }
+        );
+        let paint = r##"fill="#fff" stroke="#222" stroke-width="1.2""##;
+        let _ = match node.shape {
+            Shape::Control | Shape::Action => write!(
+                out,
+                r#"<rect class="bt-shape" x="{}" y="{}" width="{}" height="{}" {paint}/>"#,
+                num(left),
+                num(top),
+                num(w),
+                num(h)
+            ),
+            Shape::Subtree => write!(
+                out,
+                r#"<rect class="bt-shape" x="{}" y="{}" width="{}" height="{}" rx="8" stroke-dasharray="5 3" {paint}/>"#,
+                num(left),
+                num(top),
+                num(w),
+                num(h)
+            ),
+            Shape::Condition => write!(
+                out,
+                r#"<ellipse class="bt-shape" cx="{}" cy="{}" rx="{}" ry="{}" {paint}/>"#,
+                num(cx),
+                num(cy),
+                num(w / 2.0),
+                num(h / 2.0)
+            ),
+            Shape::Decorator => write!(
+                out,
+                r#"<polygon class="bt-shape" points="{},{} {},{} {},{} {},{}" {paint}/>"#,
+                num(cx),
+                num(top),
+                num(left + w),
+                num(cy),
+                num(cx),
+                num(top + h),
+                num(left),
+                num(cy)
+            ),
+        };
+        let font = if node.shape == Shape::Control {
+            r#" font-size="16" font-weight="bold""#
+        } else {
+            ""
+        };
+        // An expanded use carries its fold marker, which the page turns.
+        let (text_x, fold) = if expanded {
+            (
+                cx + 6.0,
+                format!(
+                    r#"<text class="bt-fold" x="{}" y="{}" dominant-baseline="central">▾</text>"#,
+                    num(left + 6.0),
+                    num(cy)
+                ),
+            )
+        } else {
+            (cx, String::new())
+        };
+        let _ = writeln!(
+            out,
+            r#"{fold}<text x="{}" y="{}" text-anchor="middle" dominant-baseline="central"{font}>{label}</text></g>"#,
+            num(text_x),
+            num(cy)
+        );
+    }
+    out.push_str("</svg>\n");
     out
 }
 
@@ -215,7 +482,8 @@ pub fn mismatch(program: &Program, tree: usize, records: &[Value]) -> Option<Str
     if records.is_empty() {
         return Some("the trace has no records".to_owned());
     }
-    let uses: Vec<String> = leaf_uses(program, tree)
+    // A set: looking each ticked name up in the list made a 5,000-leaf trace quadratic.
+    let uses: std::collections::HashSet<String> = leaf_uses(program, tree)
         .into_iter()
         .map(|(_, text)| text)
         .collect();
@@ -226,7 +494,7 @@ pub fn mismatch(program: &Program, tree: usize, records: &[Value]) -> Option<Str
             let names = record.get(field).and_then(Value::as_array);
             for leaf in names.into_iter().flatten() {
                 let leaf = leaf.as_str().unwrap_or("?");
-                if !uses.iter().any(|used| used == leaf) {
+                if !uses.contains(leaf) {
                     return Some(format!(
                         "this trace is not of tree `{name}`: in tick {tick}, `{leaf}` is {field}, and `{name}` has no such leaf"
                     ));
@@ -234,7 +502,7 @@ pub fn mismatch(program: &Program, tree: usize, records: &[Value]) -> Option<Str
             }
         }
         if let Some(nodes) = record.get("nodes").and_then(Value::as_str)
-            && nodes.chars().count() != count
+            && nodes.len() != count
         {
             return Some(format!(
                 "this trace is not of tree `{name}`: tick {tick} has the statuses of {} nodes, and `{name}` has {count}",
@@ -255,8 +523,22 @@ fn nodes_count(node: &Node) -> usize {
 /// # Panics
 /// When `tree` is not an index into `program.trees`.
 pub fn page(program: &Program, tree: usize, source: &str, file: &str, records: &[Value]) -> String {
+    page_drawing(program, tree, source, file, records, MAX_DRAWN)
+}
+
+/// The page, drawing at most about `limit` nodes.
+fn page_drawing(
+    program: &Program,
+    tree: usize,
+    source: &str,
+    file: &str,
+    records: &[Value],
+    limit: usize,
+) -> String {
     let name = &program.trees[tree].name.name;
-    let svg = crate::graph::svg(program, Some(name)).expect("the tree exists");
+    let (drawn, cut) = drawn(program, tree, source, limit);
+    let svg = drawing(name, &drawn);
+    let nodes: Vec<Value> = drawn.into_iter().map(|node| node.record).collect();
     let leaves: Vec<String> = leaf_uses(program, tree)
         .into_iter()
         .map(|(_, text)| text)
@@ -264,7 +546,8 @@ pub fn page(program: &Program, tree: usize, source: &str, file: &str, records: &
     let data = json!({
         "tree": name,
         "file": file,
-        "nodes": nodes(program, tree, source),
+        "nodes": nodes,
+        "cut": cut.then_some(limit),
         "leaves": leaves,
         "records": records,
         "mismatch": mismatch(program, tree, records),
@@ -272,7 +555,7 @@ pub fn page(program: &Program, tree: usize, source: &str, file: &str, records: &
     // Inside <script>, `</script>` or `<!--` in a string would end the block: `<` is
     // written as its JSON escape, which is the same string.
     let data = data.to_string().replace('<', "\\u003c");
-    let title = crate::xml::escape(&format!("{name} — {file}"));
+    let title = escape(&format!("{name} — {file}"));
     fill(
         TEMPLATE,
         &[("TITLE", &title), ("SVG", &svg), ("DATA", &data)],
@@ -410,6 +693,65 @@ tree Sub { approach }";
         );
     }
 
+    /// The instance a subtree use ticks is drawn under the use, which can fold it; its
+    /// nodes say which use they are under, the tree's own nodes their trace ids.
+    #[test]
+    fn subtrees_are_drawn_expanded_under_their_uses() {
+        let program = program(PAPER);
+        let records = read_trace(r#"{"tick":1,"status":"R","nodes":"RRFR--"}"#).unwrap();
+        let page = page(&program, 0, PAPER, "paper.bt", &records);
+        let start = page.find("id=\"bt-data\">").unwrap() + "id=\"bt-data\">".len();
+        let data: Value =
+            serde_json::from_str(&page[start..start + page[start..].find("</script>").unwrap()])
+                .unwrap();
+        let nodes = data["nodes"].as_array().unwrap();
+        let row = |n: &Value| {
+            (
+                n["name"].as_str().unwrap().to_owned(),
+                n["parent"].clone(),
+                n["local"].clone(),
+                n["instance"].clone(),
+            )
+        };
+        let rows: Vec<_> = nodes.iter().map(row).collect();
+        assert_eq!(
+            rows[5..],
+            [
+                ("Sub".to_owned(), json!(0), json!(5), Value::Null),
+                ("approach".to_owned(), json!(5), Value::Null, json!(5)),
+            ]
+        );
+        assert_eq!(nodes[5]["expanded"], true);
+        assert_eq!(nodes[5]["tree"], "Sub");
+        assert_eq!(page.matches("<g class=\"bt-node ").count(), 7);
+        assert!(page.contains("<g class=\"bt-node bt-subtree bt-use\" data-node=\"5\">"));
+        assert!(page.contains("<path class=\"bt-edge\" data-to=\"6\""));
+        assert_eq!(data["cut"], Value::Null);
+    }
+
+    /// A tree whose expansion doubles at each level is drawn up to the limit (here 100
+    /// nodes, [`MAX_DRAWN`] in `btc view`), the uses past it as single boxes, and the
+    /// page says so.
+    #[test]
+    fn an_exponential_expansion_is_cut() {
+        let mut source = String::from("leaves L { action a }\n");
+        for level in 0..16 {
+            source.push_str(&format!(
+                "tree T{level} {{ sequence {{ T{0} T{0} }} }}\n",
+                level + 1
+            ));
+        }
+        source.push_str("tree T16 { a }\n");
+        let program = program(&source);
+        let (drawn, cut) = drawn(&program, 0, &source, 100);
+        assert!(cut);
+        assert!(drawn.len() <= 100 + 32, "{}", drawn.len());
+        assert!(drawn.iter().any(|n| n.record["expanded"] == false));
+        let records = read_trace(r#"{"tick":1,"status":"R"}"#).unwrap();
+        let page = page_drawing(&program, 0, &source, "deep.bt", &records, 100);
+        assert!(page.contains("\"cut\":100"));
+    }
+
     /// The slots are filled in one pass: text that reads like a slot, in a leaf's
     /// argument or in the file name, is kept as written and pulls in nothing.
     #[test]
@@ -450,7 +792,8 @@ tree T { sequence { say(\"{{DATA}}\") say(\"{{SVG}}\") say(\"{{TITLE}}\") } }";
         let json = &json[json.find('>').unwrap() + 1..json.find("</script>").unwrap()];
         let data: Value = serde_json::from_str(json).unwrap();
         assert_eq!(data["tree"], "T");
-        assert_eq!(data["nodes"].as_array().unwrap().len(), 6);
+        // The five nodes of T, the use of Sub, and Sub's node under it.
+        assert_eq!(data["nodes"].as_array().unwrap().len(), 7);
         assert_eq!(data["nodes"][4]["name"], "pick(0.5)");
         assert_eq!(data["nodes"][4]["args"], json!(["0.5"]));
         assert_eq!(data["nodes"][4]["parent"], 0);
