@@ -1,11 +1,13 @@
 //! The trace viewer: one self-contained HTML page (`btc view`, `btc run --html`) that
-//! shows a tree, drawn by [`graph::svg`](crate::graph::svg), and steps through a
-//! JSON-lines trace of it, colouring every node by what it did in each tick.
+//! shows a tree with every subtree instance drawn under its use (laid out by
+//! [`graph::layout`](crate::graph::layout), in the shapes of `btc graph --format svg`),
+//! and steps through a JSON-lines trace of it, colouring every node by what it did in
+//! each tick.
 //!
 //! The page is [`TEMPLATE`] (HTML, CSS and JS, no network) with three things put in:
-//! the SVG, and one `<script type="application/json">` block holding the tree's nodes
-//! (by id, with kind, name, arguments and source position) and the trace's records as
-//! they were read. Whether the trace belongs to the tree is decided here, by
+//! the title, the SVG, and one `<script type="application/json">` block holding the
+//! drawn nodes (by drawn id, with kind, name, arguments, source position, trace id or
+//! the use they are under) and the trace's records as they were read. Whether the trace belongs to the tree is decided here, by
 //! [`mismatch`], and the page shows the answer.
 
 use std::fmt::Write as _;
