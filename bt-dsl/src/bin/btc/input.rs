@@ -89,8 +89,9 @@ pub struct Loaded {
     /// What compiling it gave.
     pub compilation: Compilation,
     /// Its diagnostics in source order, each with the file it is about and offsets into
-    /// that file.
-    pub reports: Vec<(Diagnostic, Source)>,
+    /// that file. The diagnostics of one file share its text: a copy per diagnostic
+    /// made 20,000 warnings on a 400 KB file copy 8 GB.
+    pub reports: Vec<(Diagnostic, std::rc::Rc<Source>)>,
 }
 
 /// A source read and compiled without errors.
@@ -254,17 +255,22 @@ pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
     for unit in units {
         let (compilation, sources) =
             bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem);
+        let mut texts: std::collections::HashMap<usize, std::rc::Rc<Source>> =
+            std::collections::HashMap::new();
         let reports = compilation
             .diagnostics
             .iter()
             .map(|diagnostic| {
                 let (file, local) = sources.localize(diagnostic);
-                let text = match file {
-                    0 => unit.shown.clone(),
-                    _ => sources.file_text(file).to_owned(),
-                };
-                let name = sources.files[file].name.clone();
-                (local, Source { name, text })
+                let source = texts.entry(file).or_insert_with(|| {
+                    let text = match file {
+                        0 => unit.shown.clone(),
+                        _ => sources.file_text(file).to_owned(),
+                    };
+                    let name = sources.files[file].name.clone();
+                    std::rc::Rc::new(Source { name, text })
+                });
+                (local, std::rc::Rc::clone(source))
             })
             .collect();
         // The text the program's spans are offsets into, with the file shown first.
