@@ -116,8 +116,9 @@ pub struct Loaded {
     /// What compiling it gave.
     pub compilation: Compilation,
     /// Its diagnostics in source order, each with the file it is about and offsets into
-    /// that file.
-    pub reports: Vec<(Diagnostic, Source)>,
+    /// that file. The diagnostics of one file share its text: a copy per diagnostic
+    /// made 20,000 warnings on a 400 KB file copy 8 GB.
+    pub reports: Vec<(Diagnostic, std::rc::Rc<Source>)>,
 }
 
 /// A source read and compiled without errors.
@@ -308,10 +309,19 @@ pub fn load_with(path: &Path, tree: Option<&str>) -> Result<(Vec<Loaded>, usize)
                 bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem)
             }
         };
+        // One shared copy of each file's text, however many diagnostics point into it.
+        let mut texts: std::collections::HashMap<usize, std::rc::Rc<Source>> =
+            std::collections::HashMap::new();
         let reports = compilation
             .diagnostics
             .iter()
-            .map(|diagnostic| localize(diagnostic, &sources, &unit.shown))
+            .map(|diagnostic| {
+                let (file, local) = sources.localize(diagnostic);
+                let source = texts
+                    .entry(file)
+                    .or_insert_with(|| std::rc::Rc::new(file_source(&sources, file, &unit.shown)));
+                (local, std::rc::Rc::clone(source))
+            })
             .collect();
         // The text the program's spans are offsets into, with the file shown first.
         let text = format!("{}{}", unit.shown, &sources.text[unit.text.len()..]);
@@ -328,16 +338,14 @@ pub fn load_with(path: &Path, tree: Option<&str>) -> Result<(Vec<Loaded>, usize)
     Ok((loaded, unreadable))
 }
 
-/// `diagnostic`, with offsets into the whole text of `sources`, as one about the file it
-/// points into: offsets into that file, with its name and text (`shown` for the root).
-fn localize(diagnostic: &Diagnostic, sources: &Sources, shown: &str) -> (Diagnostic, Source) {
-    let (file, local) = sources.localize(diagnostic);
+/// File `file` of `sources` as reports show it: its name and text (`shown` for the root).
+fn file_source(sources: &Sources, file: usize, shown: &str) -> Source {
     let text = match file {
         0 => shown.to_owned(),
         _ => sources.file_text(file).to_owned(),
     };
     let name = sources.files[file].name.clone();
-    (local, Source { name, text })
+    Source { name, text }
 }
 
 impl Compiled {
@@ -346,10 +354,21 @@ impl Compiled {
     /// into, as [`compile`] prints those of compiling it.
     pub fn print_diagnostics(&self, diagnostics: &[Diagnostic], style: Style) {
         let shown = &self.source.text[..self.sources.files[0].range.end];
+        let mut texts = std::collections::HashMap::new();
+        let localized: Vec<(Diagnostic, usize)> = diagnostics
+            .iter()
+            .map(|diagnostic| {
+                let (file, local) = self.sources.localize(diagnostic);
+                texts
+                    .entry(file)
+                    .or_insert_with(|| file_source(&self.sources, file, shown));
+                (local, file)
+            })
+            .collect();
         let mut err = Sink::stderr();
-        for diagnostic in diagnostics {
-            let (local, source) = localize(diagnostic, &self.sources, shown);
-            err.text(&human(&local, &source, style));
+        let mut reporters = Reporters::default();
+        for (local, file) in &localized {
+            err.text(&reporters.human(local, &texts[file], style));
         }
     }
 }
@@ -406,8 +425,9 @@ pub fn compile_tree(path: &Path, style: Style, tree: Option<&str>) -> Result<Com
         });
         return Err(Failure::Ambiguous);
     }
+    let mut reporters = Reporters::default();
     for (diagnostic, source) in &candidates[0].reports {
-        err.text(&human(diagnostic, source, style));
+        err.text(&reporters.human(diagnostic, source, style));
     }
     let Loaded {
         source,
@@ -452,19 +472,46 @@ pub fn finish(output: Result<String, impl std::fmt::Display>) -> ExitCode {
 /// of a compiled program, whose source may have imports, [`Compiled::print_diagnostics`].
 pub fn print_diagnostics(diagnostics: &[Diagnostic], source: &Source, style: Style) {
     let mut err = Sink::stderr();
+    let reporter = report::Reporter::new(&source.name, &source.text);
     for diagnostic in diagnostics {
-        err.text(&human(diagnostic, source, style));
+        err.text(&ended(reporter.render(diagnostic, style)));
     }
 }
 
-/// One graphical report, ending in a blank line so that reports stand apart.
-pub fn human(diagnostic: &Diagnostic, source: &Source, style: Style) -> String {
-    let mut text = report::render(diagnostic, &source.name, &source.text, style);
+/// A graphical report ending in a blank line, so that reports stand apart.
+fn ended(mut text: String) -> String {
     while text.ends_with('\n') {
         text.pop();
     }
     text.push_str("\n\n");
     text
+}
+
+/// The reporter of the source of the diagnostics being printed, made again only when
+/// the source changes: indexing a source per diagnostic made a long list of them
+/// quadratic in the source's size.
+#[derive(Default)]
+pub struct Reporters<'a> {
+    last: Option<(&'a Source, report::Reporter<'a>)>,
+}
+
+impl<'a> Reporters<'a> {
+    /// The reporter of `source`.
+    pub fn of(&mut self, source: &'a Source) -> &report::Reporter<'a> {
+        if !self
+            .last
+            .as_ref()
+            .is_some_and(|(last, _)| std::ptr::eq(*last, source))
+        {
+            self.last = Some((source, report::Reporter::new(&source.name, &source.text)));
+        }
+        &self.last.as_ref().expect("just set").1
+    }
+
+    /// One graphical report of a diagnostic of `source`, ending in a blank line.
+    pub fn human(&mut self, diagnostic: &Diagnostic, source: &'a Source, style: Style) -> String {
+        ended(self.of(source).render(diagnostic, style))
+    }
 }
 
 /// The `--color` option of every command that prints diagnostics.
