@@ -17,6 +17,7 @@
 //! never hangs or exhausts memory.
 
 mod clock;
+mod converge;
 mod count;
 mod flatten;
 mod guard;
