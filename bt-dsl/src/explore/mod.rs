@@ -52,6 +52,8 @@ pub struct Limits {
     pub states: usize,
     /// At most this many outcomes of one node from one state.
     pub outcomes: usize,
+    /// `converges` looks at most at this many (tree state, partial world) pairs.
+    pub pairs: usize,
 }
 
 impl Default for Limits {
@@ -59,6 +61,7 @@ impl Default for Limits {
         Limits {
             states: MAX_STATES,
             outcomes: MAX_OUTCOMES,
+            pairs: verify::MAX_WORLD_PAIRS,
         }
     }
 }

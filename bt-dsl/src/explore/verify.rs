@@ -273,7 +273,7 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
                 requires(&exploration, leaf, conditions)?
             }
             PropertyKind::Exclusive(uses) => exclusive(&exploration, uses),
-            PropertyKind::Converges => converges(&exploration)?,
+            PropertyKind::Converges => converges(&exploration, limits.pairs)?,
         };
         verdicts.push(Verdict {
             property: property.text.clone(),
