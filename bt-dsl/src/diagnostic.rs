@@ -156,6 +156,9 @@ codes! {
     ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
     /// A leaf use that no path from any reachable state ticks (`btc verify`).
     UnreachableUse = "W0230", Warning, "leaf use never ticked";
+    /// A property that the proofs of a build leave undecided: its check went past its
+    /// budget (`bt!`, `bt_file!`).
+    NotProved = "W0235", Warning, "property not proved";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.

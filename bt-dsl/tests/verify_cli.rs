@@ -123,21 +123,87 @@ fn unreachable_uses_are_warned_and_listed() {
     assert_eq!(report["results"], serde_json::json!(["Failure", "Running"]));
 }
 
-#[test]
-fn the_exploration_limit_and_usage_errors_exit_2() {
+/// `sequence { c0 ... c(n-1) act }` with `act ensures c0`, asserted to converge and
+/// `act` asserted exclusive with itself in another item.
+fn wide(n: usize) -> String {
     let mut source = String::from("leaves L {");
-    for i in 0..17 {
+    for i in 0..n {
         source.push_str(&format!(" condition c{i}"));
     }
     source.push_str(" action act ensures c0 } tree T { sequence {");
-    for i in 0..17 {
+    for i in 0..n {
         source.push_str(&format!(" c{i}"));
     }
-    source.push_str(" act } } assert T { converges }");
-    let file = temp("limit.bt", &source);
+    source.push_str(" act } } assert T { converges } assert T { exclusive act, act }");
+    source
+}
+
+#[test]
+fn convergence_past_its_limit_is_undecided_and_exits_2_while_the_other_items_are_decided() {
+    // 17 conditions are decided (the old enumeration stopped at 16): refuted, since
+    // nothing makes c1 true.
+    let file = temp("seventeen.bt", &wide(17));
+    let out = btc().arg("verify").arg(&file).assert().code(1);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(stdout.contains("REFUTED  converges"), "{stdout}");
+
+    let file = temp("limit.bt", &wide(129));
+    let out = btc().arg("verify").arg(&file).assert().code(2);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(
+        stdout.contains("UNDECIDED converges\n           tree `T` has more than 128 conditions"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("holds    exclusive act, act"), "{stdout}");
+    let out = btc()
+        .args(["verify", "--format", "json"])
+        .arg(&file)
+        .assert()
+        .code(2);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let report: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(report["properties"][0]["holds"], serde_json::Value::Null);
+    assert!(
+        report["properties"][0]["undecided"]
+            .as_str()
+            .unwrap()
+            .contains("more than 128 conditions"),
+        "{stdout}"
+    );
+    assert_eq!(report["properties"][1]["holds"], serde_json::json!(true));
+}
+
+#[test]
+fn the_warehouse_mission_converges() {
+    let mission = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("benches/fixtures/warehouse/mission.bt");
+    let out = btc().arg("verify").arg(&mission).assert().code(0);
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(stdout.contains("holds    converges"), "{stdout}");
+    assert!(
+        stdout.contains("holds    exclusive navigate, charge"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn the_exploration_limit_and_usage_errors_exit_2() {
+    // `requires` follows at most 31 literals: the tree's properties are not decided.
+    let mut source = String::from("leaves L {");
+    for i in 0..32 {
+        source.push_str(&format!(" condition c{i}"));
+    }
+    let literals: Vec<String> = (0..32).map(|i| format!("c{i}")).collect();
+    source.push_str(&format!(
+        " action act }} tree T {{ sequence {{ {} act }} }} assert T {{ act requires ",
+        literals.join(" ")
+    ));
+    source.push_str(&literals.join(", "));
+    source.push_str(" }");
+    let file = temp("requires.bt", &source);
     let out = btc().arg("verify").arg(&file).assert().code(2);
     let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
-    assert!(stderr.contains("more than 16 conditions"), "{stderr}");
+    assert!(stderr.contains("more than 31 conditions"), "{stderr}");
     btc()
         .args(["verify", "--tree", "Nope"])
         .arg(&file)

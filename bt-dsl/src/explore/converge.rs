@@ -15,6 +15,7 @@
 //! pairs: a pair converges when no tick from it fails and every pair it goes to
 //! converges; a cycle of pairs never does.
 
+use std::cell::Cell;
 use std::collections::{HashMap, VecDeque};
 
 use super::verify::Counterexample;
@@ -35,6 +36,19 @@ pub const MAX_WORLD_CONDITIONS: usize = 128;
 /// Convergence looks at (tree state, partial world) pairs: by default
 /// ([`super::Limits::pairs`]) at most this many.
 pub const MAX_WORLD_PAIRS: usize = 1 << 20;
+
+/// The proofs of a build look at no more than this many pairs ([`super::Limits::proofs`]):
+/// a proc macro runs unoptimised in a debug build, and a build must not wait minutes.
+pub const PROOF_WORLD_PAIRS: usize = 1 << 16;
+
+/// Convergence follows, on average, at most this many literals of the guards per pair it
+/// may look at: a tick that reads many conditions can end in exponentially many partial
+/// worlds, and following them is what takes the time.
+pub const STEPS_PER_PAIR: usize = 16;
+
+/// The walks' memos are dropped after this many literals followed: they only save time,
+/// and kept for every pair they would take more memory than the pairs themselves.
+const MEMO_STEPS: usize = 1 << 20;
 
 /// What a run knows of the world: the conditions it has read or written (`known`) and
 /// their values (`value`, a subset of `known`). The others keep the values the world
@@ -77,10 +91,13 @@ struct Model {
     effects: Vec<Vec<(u32, bool)>>,
     /// Whether each flat node is a `timeout`.
     timeout: Vec<bool>,
+    /// The literals followed so far, and how many may be.
+    steps: Cell<usize>,
+    max_steps: Cell<usize>,
 }
 
 impl Model {
-    fn new(exploration: &Exploration<'_>) -> Result<Model, ExploreError> {
+    fn new(exploration: &Exploration<'_>, max_steps: usize) -> Result<Model, ExploreError> {
         let flat = &exploration.flat;
         let program = exploration.program;
         let mut vars: Vec<String> = Vec::new();
@@ -152,6 +169,8 @@ impl Model {
             bit,
             effects,
             timeout,
+            steps: Cell::new(0),
+            max_steps: Cell::new(max_steps),
         })
     }
 
@@ -178,6 +197,13 @@ impl Monitor for Partial<'_> {
     type State = Cube;
 
     fn step(&self, cube: Cube, lit: Lit) -> Option<Cube> {
+        // Past the budget every path stops, so the walk ends at once; the caller sees
+        // it and gives up.
+        let steps = self.model.steps.get();
+        if steps >= self.model.max_steps.get() {
+            return None;
+        }
+        self.model.steps.set(steps + 1);
         let (use_, status) = match lit {
             Lit::Leaf { use_, status } => (use_, status),
             Lit::Time { node, passed } => {
@@ -231,7 +257,13 @@ pub(super) fn converges(
     exploration: &Exploration<'_>,
     pairs: usize,
 ) -> Result<Option<Counterexample>, ExploreError> {
-    let model = Model::new(exploration)?;
+    let model = Model::new(exploration, pairs.saturating_mul(STEPS_PER_PAIR))?;
+    let over_budget = || {
+        (model.steps.get() >= model.max_steps.get()).then(|| ExploreError::TooManySteps {
+            tree: exploration.tree_name().to_owned(),
+            limit: model.max_steps.get(),
+        })
+    };
     let flat = &exploration.flat;
     let monitors: Vec<Partial<'_>> = exploration
         .states
@@ -274,7 +306,11 @@ pub(super) fn converges(
             if seen[to] {
                 continue;
             }
-            if let Some(&end) = walks[state].reach(&transition.guard, Cube::FREE).first() {
+            let ends = walks[state].reach(&transition.guard, Cube::FREE);
+            if let Some(error) = over_budget() {
+                return Err(error);
+            }
+            if let Some(&end) = ends.first() {
                 seen[to] = true;
                 reached[to] = Some(Step {
                     state,
@@ -301,13 +337,21 @@ pub(super) fn converges(
     let starts = pairs_at.len();
     let mut next: Vec<Vec<(Next, Step)>> = Vec::new();
     let mut failing: Option<(usize, Step)> = None;
+    let mut memo_from = model.steps.get();
     while next.len() < pairs_at.len() {
+        if model.steps.get() - memo_from > MEMO_STEPS {
+            walks = monitors.iter().map(Walk::new).collect();
+            memo_from = model.steps.get();
+        }
         let here = next.len();
         let (state, cube) = pairs_at[here];
         let mut ticks = Vec::new();
         for &t in &by_state[state] {
             let transition = &exploration.transitions[t];
             let ends = walks[state].reach(&transition.guard, cube);
+            if let Some(error) = over_budget() {
+                return Err(error);
+            }
             for &end in ends.iter() {
                 let step = Step {
                     state,
@@ -362,6 +406,10 @@ pub(super) fn converges(
             bad
         }
     };
+
+    // Decided: the paths of the counterexample are found in walks done within the
+    // budget, but looking for them may follow more.
+    model.max_steps.set(usize::MAX);
 
     // The counterexample: a way to the chain's tree state with the world disturbed
     // before each tick, then the chain's undisturbed ticks.

@@ -56,6 +56,17 @@ pub struct Limits {
     pub pairs: usize,
 }
 
+impl Limits {
+    /// The bounds of the proofs of a build (`bt!`, `bt_file!`): the default ones with
+    /// [`verify::PROOF_WORLD_PAIRS`] for `converges`.
+    pub fn proofs() -> Limits {
+        Limits {
+            pairs: verify::PROOF_WORLD_PAIRS,
+            ..Limits::default()
+        }
+    }
+}
+
 impl Default for Limits {
     fn default() -> Self {
         Limits {
@@ -91,6 +102,14 @@ pub enum ExploreError {
         /// The limit that was reached.
         limit: usize,
     },
+    /// More literals of the guards than convergence follows for its pairs
+    /// ([`verify::STEPS_PER_PAIR`] per pair of [`Limits::pairs`]).
+    TooManySteps {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: usize,
+    },
     /// More (tree state, world) pairs than convergence looks at.
     TooManyPairs {
         /// The tree explored.
@@ -118,6 +137,12 @@ impl fmt::Display for ExploreError {
                 f,
                 "tree `{tree}` has more than {} to follow: the property is not decided",
                 counted(*limit, "condition")
+            ),
+            ExploreError::TooManySteps { tree, limit } => write!(
+                f,
+                "convergence of tree `{tree}` follows more than {} of its guards: \
+                 it is not decided",
+                counted(*limit, "literal")
             ),
             ExploreError::TooManyPairs { tree, limit } => write!(
                 f,

@@ -6,7 +6,9 @@ use std::collections::HashMap;
 use std::time::Duration;
 
 use super::converge::converges;
-pub use super::converge::{MAX_WORLD_CONDITIONS, MAX_WORLD_PAIRS};
+pub use super::converge::{
+    MAX_WORLD_CONDITIONS, MAX_WORLD_PAIRS, PROOF_WORLD_PAIRS, STEPS_PER_PAIR,
+};
 use super::fsm::json_string;
 use super::walk::{Monitor, Walk};
 use super::{Exploration, ExploreError, FlatKind, Limits, Lit, explore};
@@ -34,14 +36,18 @@ pub struct Verdict {
     pub property: String,
     /// The property as written.
     pub span: Span,
-    /// The counterexample when the property is refuted; `None` when it holds.
+    /// The counterexample when the property is refuted; `None` when it holds or is
+    /// undecided.
     pub counterexample: Option<Counterexample>,
+    /// Why the property is neither proved nor refuted: its check went past its limits
+    /// (for `converges`, [`Limits::pairs`]). The other properties are still decided.
+    pub undecided: Option<ExploreError>,
 }
 
 impl Verdict {
-    /// Whether the property holds.
+    /// Whether the property holds: proved, not refuted and not undecided.
     pub fn holds(&self) -> bool {
-        self.counterexample.is_none()
+        self.counterexample.is_none() && self.undecided.is_none()
     }
 }
 
@@ -224,6 +230,13 @@ impl Report<'_> {
             .verdicts
             .iter()
             .map(|verdict| {
+                if let Some(error) = &verdict.undecided {
+                    return format!(
+                        "{{\"property\": {}, \"holds\": null, \"counterexample\": null, \"undecided\": {}}}",
+                        json_string(&verdict.property),
+                        json_string(&error.to_string())
+                    );
+                }
                 format!(
                     "{{\"property\": {}, \"holds\": {}, \"counterexample\": {}}}",
                     json_string(&verdict.property),
@@ -268,17 +281,25 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
         .filter(|assert| assert.tree == tree)
         .flat_map(|assert| &assert.properties)
     {
+        // A check past its limits leaves its own property undecided, not the others.
+        let mut undecided = None;
         let counterexample = match &property.kind {
             PropertyKind::Requires { leaf, conditions } => {
                 requires(&exploration, leaf, conditions)?
             }
             PropertyKind::Exclusive(uses) => exclusive(&exploration, uses),
-            PropertyKind::Converges => converges(&exploration, limits.pairs)?,
+            PropertyKind::Converges => {
+                converges(&exploration, limits.pairs).unwrap_or_else(|error| {
+                    undecided = Some(error);
+                    None
+                })
+            }
         };
         verdicts.push(Verdict {
             property: property.text.clone(),
             span: property.span.clone(),
             counterexample,
+            undecided,
         });
     }
     Ok(Report {
@@ -287,10 +308,11 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
     })
 }
 
-/// The proofs of a build: every `assert` item of `program` decided; a refuted property
-/// is an error at the property with its counterexample, an exploration past its limits
-/// an error at the item, and a leaf use of an asserted tree that is never ticked a
-/// warning.
+/// The proofs of a build: every `assert` item of `program` decided within
+/// [`Limits::proofs`]; a refuted property is an error at the property with its
+/// counterexample, a property whose check goes past its budget a warning at the
+/// property (`W0235`), an exploration past its limits an error at each item of the
+/// tree, and a leaf use of an asserted tree that is never ticked a warning.
 pub fn prove(program: &Program) -> Vec<Diagnostic> {
     let mut trees: Vec<usize> = program.asserts.iter().map(|a| a.tree).collect();
     trees.sort_unstable();
@@ -298,10 +320,14 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     for tree in trees {
         let name = &program.trees[tree].name.name;
-        match verify(program, tree, Limits::default()) {
+        match verify(program, tree, Limits::proofs()) {
             Ok(report) => {
                 out.extend(report.unreachable_warnings());
                 for verdict in &report.verdicts {
+                    if let Some(error) = &verdict.undecided {
+                        out.push(not_proved(name, verdict, error));
+                        continue;
+                    }
                     let Some(counterexample) = &verdict.counterexample else {
                         continue;
                     };
@@ -346,6 +372,27 @@ pub fn prove(program: &Program) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// The warning for a property of a build that its budget left undecided: the build goes
+/// on (a proof that would take minutes is not worth a failed build), and says what was
+/// not proved and where to have it decided.
+fn not_proved(tree: &str, verdict: &Verdict, error: &ExploreError) -> Diagnostic {
+    Diagnostic::new(
+        Code::NotProved,
+        format!(
+            "`{}` is not proved for tree `{tree}`: {error}",
+            verdict.property
+        ),
+        verdict.span.clone(),
+        "not proved in this build",
+    )
+    .with_help(format!(
+        "a build looks at no more than {} for `converges`; \
+         `btc verify FILE --tree {tree}` looks at up to {}",
+        super::counted(PROOF_WORLD_PAIRS, "(state, world) pair"),
+        MAX_WORLD_PAIRS
+    ))
 }
 
 /// Whether use `use_` of the exploration is one that `leaf` names.

@@ -1,7 +1,9 @@
 //! `btc verify`: proves or refutes the `assert` items of a source (LANGUAGE.md §6).
 //!
 //! Exit codes: 0 when every property holds, 1 when one is refuted (or the source has
-//! errors), 2 for usage, a file that cannot be read, or an exploration past its limits.
+//! errors), 2 for usage, a file that cannot be read, or an exploration past its limits
+//! (a property whose own check goes past its limits is reported as undecided, the
+//! others are still decided, and the exit is 2 unless one is refuted).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -66,6 +68,7 @@ pub fn main(args: VerifyArgs) -> ExitCode {
     };
     let mut out = input::Sink::stdout();
     let mut refuted = false;
+    let mut undecided = false;
     for tree in trees {
         let report = match verify::verify(&program, tree, Limits::default()) {
             Ok(report) => report,
@@ -75,13 +78,20 @@ pub fn main(args: VerifyArgs) -> ExitCode {
             }
         };
         input::print_diagnostics(&report.unreachable_warnings(), &source, style);
-        refuted |= !report.all_hold();
+        refuted |= report.verdicts.iter().any(|v| v.counterexample.is_some());
+        undecided |= report.verdicts.iter().any(|v| v.undecided.is_some());
         match args.format {
             VerifyFormat::Json => out.line(&report.to_json()),
             VerifyFormat::Text => out.text(&text(&report, &source.name)),
         }
     }
-    out.close(if refuted { input::FOUND } else { input::OK })
+    out.close(if refuted {
+        input::FOUND
+    } else if undecided {
+        input::TROUBLE
+    } else {
+        input::OK
+    })
 }
 
 /// The report as lines: the tree's counts, then one line per property, and for a
@@ -103,6 +113,13 @@ fn text(report: &Report<'_>, file: &str) -> String {
         out.push_str(&format!("  never ticked: {text}\n"));
     }
     for verdict in &report.verdicts {
+        if let Some(error) = &verdict.undecided {
+            out.push_str(&format!(
+                "  UNDECIDED {}\n           {error}\n",
+                verdict.property
+            ));
+            continue;
+        }
         let Some(counterexample) = &verdict.counterexample else {
             out.push_str(&format!("  holds    {}\n", verdict.property));
             continue;

@@ -158,3 +158,33 @@ fn the_pair_budget_stops_the_check_not_the_exploration() {
     );
     assert!(converges(&exploration, MAX_WORLD_PAIRS).unwrap().is_none());
 }
+
+#[test]
+fn a_build_warns_at_the_converges_it_cannot_prove_and_proves_the_other_items() {
+    // 129 conditions: past what convergence follows. Before, the whole tree failed with
+    // E0171 at every `assert` item, the one without `converges` too.
+    let mut source = String::from("leaves L {");
+    for i in 0..129 {
+        source.push_str(&format!(" condition c{i}"));
+    }
+    source.push_str(" action act ensures c0 } tree T { sequence {");
+    for i in 0..129 {
+        source.push_str(&format!(" fallback {{ c{i} act }}"));
+    }
+    source.push_str(" } }\nassert T { converges }\nassert T { exclusive act, act }");
+    let program = program(&source);
+    let diagnostics = super::super::verify::prove(&program);
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
+    let warning = &diagnostics[0];
+    assert_eq!(warning.code.as_str(), "W0235");
+    assert!(!warning.is_error());
+    let at = source.find("converges }").unwrap();
+    assert_eq!(warning.span(), at..at + "converges".len(), "{warning:?}");
+    assert!(
+        warning
+            .message
+            .contains("`converges` is not proved for tree `T`")
+            && warning.message.contains("more than 128 conditions"),
+        "{warning:?}"
+    );
+}
