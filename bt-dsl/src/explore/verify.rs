@@ -387,12 +387,17 @@ fn not_proved(tree: &str, verdict: &Verdict, error: &ExploreError) -> Diagnostic
         verdict.span.clone(),
         "not proved in this build",
     )
-    .with_help(format!(
-        "a build looks at no more than {} for `converges`; \
-         `btc verify FILE --tree {tree}` looks at up to {}",
-        super::counted(PROOF_WORLD_PAIRS, "(state, world) pair"),
-        MAX_WORLD_PAIRS
-    ))
+    .with_help(match error {
+        ExploreError::TooManyConditions { .. } => {
+            "split the tree, or assert `converges` of its subtrees".to_owned()
+        }
+        _ => format!(
+            "a build looks at no more than {} for `converges`; \
+             `btc verify FILE --tree {tree}` looks at up to {}",
+            super::counted(PROOF_WORLD_PAIRS, "(state, world) pair"),
+            MAX_WORLD_PAIRS
+        ),
+    })
 }
 
 /// Whether use `use_` of the exploration is one that `leaf` names.
