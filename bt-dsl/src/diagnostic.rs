@@ -167,6 +167,9 @@ codes! {
     /// An `assert` item whose tree takes more exploring than a build spends on it
     /// (`bt!`, `bt_file!`): its properties are not proved.
     ProofBudget = "W0231", Warning, "properties not proved";
+    /// A property that the proofs of a build leave undecided: its check went past its
+    /// budget (`bt!`, `bt_file!`).
+    NotProved = "W0235", Warning, "property not proved";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.

@@ -17,6 +17,7 @@
 //! never hangs or exhausts memory.
 
 mod clock;
+mod converge;
 mod count;
 mod flatten;
 mod guard;
@@ -63,6 +64,19 @@ pub struct Limits {
     pub outcomes: usize,
     /// At most this many steps in all (see [`MAX_WORK`]).
     pub work: u64,
+    /// `converges` looks at most at this many (tree state, partial world) pairs.
+    pub pairs: usize,
+}
+
+impl Limits {
+    /// The bounds of the proofs of a build (`bt!`, `bt_file!`): the default ones with
+    /// [`verify::PROOF_WORLD_PAIRS`] for `converges`.
+    pub fn proofs() -> Limits {
+        Limits {
+            pairs: verify::PROOF_WORLD_PAIRS,
+            ..Limits::default()
+        }
+    }
 }
 
 impl Default for Limits {
@@ -71,6 +85,7 @@ impl Default for Limits {
             states: MAX_STATES,
             outcomes: MAX_OUTCOMES,
             work: MAX_WORK,
+            pairs: verify::MAX_WORLD_PAIRS,
         }
     }
 }
@@ -102,6 +117,14 @@ pub enum ExploreError {
     /// More condition uses than convergence enumerates worlds for, or more literals
     /// than `requires` follows.
     TooManyConditions {
+        /// The tree explored.
+        tree: String,
+        /// The limit that was reached.
+        limit: usize,
+    },
+    /// More literals of the guards than convergence follows for its pairs
+    /// ([`verify::STEPS_PER_PAIR`] per pair of [`Limits::pairs`]).
+    TooManySteps {
         /// The tree explored.
         tree: String,
         /// The limit that was reached.
@@ -140,6 +163,12 @@ impl fmt::Display for ExploreError {
                 f,
                 "tree `{tree}` has more than {} to follow: the property is not decided",
                 counted(*limit, "condition")
+            ),
+            ExploreError::TooManySteps { tree, limit } => write!(
+                f,
+                "convergence of tree `{tree}` follows more than {} of its guards: \
+                 it is not decided",
+                counted(*limit, "literal")
             ),
             ExploreError::TooManyPairs { tree, limit } => write!(
                 f,
