@@ -32,6 +32,17 @@ fn strip_node(node: &mut Node) {
     }
 }
 
+fn strip_property(kind: &mut PropertyKind) {
+    match kind {
+        PropertyKind::Requires { leaf, conditions } => {
+            zero(&mut leaf.span);
+            conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
+        }
+        PropertyKind::Exclusive(uses) => uses.iter_mut().for_each(|u| zero(&mut u.span)),
+        PropertyKind::Converges => {}
+    }
+}
+
 fn strip(mut program: Program) -> Program {
     if let Some(leaves) = &mut program.leaves {
         leaves.vis.iter_mut().for_each(|vis| zero(&mut vis.span));
@@ -50,14 +61,8 @@ fn strip(mut program: Program) -> Program {
         zero(&mut assert.span);
         for property in &mut assert.properties {
             zero(&mut property.span);
-            match &mut property.kind {
-                PropertyKind::Requires { leaf, conditions } => {
-                    zero(&mut leaf.span);
-                    conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
-                }
-                PropertyKind::Exclusive(uses) => uses.iter_mut().for_each(|u| zero(&mut u.span)),
-                PropertyKind::Converges => {}
-            }
+            strip_property(&mut property.kind);
+            property.instances.iter_mut().for_each(strip_property);
         }
     }
     for tree in &mut program.trees {
@@ -323,7 +328,7 @@ const TYPES: &[(&[&str], &[&[&str]])] = &[
     (&["[", "u8", ";", "4", "]"], &[&["ZEROS"]]),
     (
         &[
-            "std", "::", "option", "::", "Option", "<", "&", "'a", "str", ">",
+            "std", "::", "option", "::", "Option", "<", "&", "'static", "str", ">",
         ],
         &[&["NONE"]],
     ),
