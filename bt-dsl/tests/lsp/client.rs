@@ -136,6 +136,14 @@ impl Client {
         }
     }
 
+    /// The messages read so far and not yet waited for, oldest first, taken out.
+    pub fn take_unread(&mut self) -> Vec<Value> {
+        while let Ok(message) = self.messages.try_recv() {
+            self.pending.push_back(message);
+        }
+        self.pending.drain(..).collect()
+    }
+
     /// Closes stdin and waits for the process to end.
     pub fn finish(mut self) -> ExitStatus {
         drop(self.stdin.take());

@@ -728,3 +728,288 @@ fn diagnostics_latency_on_a_megabyte() {
         );
     }
 }
+
+/// The frame of one body, with its `Content-Length`.
+fn framed(body: &[u8]) -> Vec<u8> {
+    let mut frame = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
+    frame.extend_from_slice(body);
+    frame
+}
+
+/// Sends `input`, then a hover on a file never opened with the id `probe`, and returns
+/// what the server answered before the probe. The server reads one message at a time,
+/// so an answer to `input` comes before the probe's; the probe's own answer, which
+/// `probe_code` must be, shows the server alive and still reading its input in step.
+fn answers_to(client: &mut Client, input: &[u8], probe: i64, probe_code: i64) -> Vec<Value> {
+    client.send_raw(input);
+    let body = json!({"jsonrpc": "2.0", "id": probe, "method": "textDocument/hover",
+        "params": at("file:///never/opened.bt", 0, 0)});
+    client.send_body(&body.to_string());
+    let answer = client.response(&json!(probe));
+    assert_eq!(answer["error"]["code"], probe_code, "{answer}");
+    client
+        .take_unread()
+        .into_iter()
+        .filter(|m| m.get("method").is_none())
+        .collect()
+}
+
+/// Asserts the one answer `input` gets: an error with `code` and `id`, or nothing.
+fn assert_answer(
+    client: &mut Client,
+    what: &str,
+    input: &[u8],
+    expected: Option<(i64, Value)>,
+    probe: i64,
+    probe_code: i64,
+) {
+    let answers = answers_to(client, input, probe, probe_code);
+    match expected {
+        Some((code, id)) => {
+            assert_eq!(answers.len(), 1, "{what}: {answers:#?}");
+            assert_eq!(answers[0]["error"]["code"], code, "{what}: {}", answers[0]);
+            assert_eq!(answers[0]["id"], id, "{what}: {}", answers[0]);
+            assert!(
+                answers[0]["error"]["message"]
+                    .as_str()
+                    .is_some_and(|m| !m.is_empty()),
+                "{what}: an error says what is wrong: {}",
+                answers[0]
+            );
+        }
+        None => assert!(answers.is_empty(), "{what}: answered {answers:#?}"),
+    }
+}
+
+#[test]
+fn every_kind_of_malformed_message_gets_its_answer_and_the_server_lives_on() {
+    const NOT_OPEN: i64 = -32803;
+    let mut probe = 1000;
+    let mut next = || {
+        probe += 1;
+        probe
+    };
+
+    // Before initialize: requests are refused with -32002, notifications dropped, and
+    // broken input is still a parse error.
+    let mut client = Client::start();
+    let before: [(&str, Vec<u8>, Option<(i64, Value)>); 4] = [
+        (
+            "a notification before initialize",
+            framed(br#"{"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": {"uri": "file:///early.bt", "languageId": "bt", "version": 1, "text": "tree {"}}}"#),
+            None,
+        ),
+        (
+            "shutdown before initialize",
+            framed(br#"{"jsonrpc": "2.0", "id": 1, "method": "shutdown"}"#),
+            Some((-32002, json!(1))),
+        ),
+        (
+            "an unknown method before initialize",
+            framed(br#"{"jsonrpc": "2.0", "id": "x", "method": "no/such/method"}"#),
+            Some((-32002, json!("x"))),
+        ),
+        (
+            "broken JSON before initialize",
+            framed(b"{\"jsonrpc\""),
+            Some((-32700, Value::Null)),
+        ),
+    ];
+    for (what, input, expected) in before {
+        assert_answer(&mut client, what, &input, expected, next(), -32002);
+    }
+    let init = client.request("initialize", json!({"capabilities": {}}));
+    assert!(init.get("result").is_some(), "{init}");
+    client.notify("initialized", json!({}));
+    // The early didOpen was dropped: the file is not open.
+    let early = client.request("textDocument/hover", at("file:///early.bt", 0, 0));
+    assert_eq!(early["error"]["code"], NOT_OPEN, "{early}");
+
+    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    let running: Vec<(&str, Vec<u8>, Option<(i64, Value)>)> = vec![
+        // Framing.
+        (
+            "a body that is not UTF-8",
+            framed(b"\xff\xfe\x00\x01"),
+            Some((-32700, Value::Null)),
+        ),
+        ("a zero length", framed(b""), Some((-32700, Value::Null))),
+        (
+            "a length that is not a number",
+            b"Content-Length: abc\r\n\r\n".to_vec(),
+            Some((-32700, Value::Null)),
+        ),
+        (
+            "a negative length",
+            b"Content-Length: -5\r\n\r\n".to_vec(),
+            Some((-32700, Value::Null)),
+        ),
+        (
+            "a length past u64",
+            b"Content-Length: 99999999999999999999\r\n\r\n".to_vec(),
+            Some((-32700, Value::Null)),
+        ),
+        (
+            "a header without a colon",
+            b"Content-Length 5\r\n\r\n".to_vec(),
+            Some((-32700, Value::Null)),
+        ),
+        // JSON that does not parse.
+        (
+            "trailing characters",
+            framed(br#"{"jsonrpc": "2.0", "id": 40, "method": "shutdown"} xx"#),
+            Some((-32700, Value::Null)),
+        ),
+        (
+            "nesting past serde_json's limit",
+            framed(deep.as_bytes()),
+            Some((-32700, Value::Null)),
+        ),
+        (
+            "an id past f64",
+            framed(br#"{"jsonrpc": "2.0", "id": 1e400, "method": "shutdown"}"#),
+            Some((-32700, Value::Null)),
+        ),
+        // JSON that is not a message.
+        ("a string", framed(br#""hello""#), Some((-32600, Value::Null))),
+        ("a number", framed(b"42"), Some((-32600, Value::Null))),
+        ("null", framed(b"null"), Some((-32600, Value::Null))),
+        ("an empty object", framed(b"{}"), Some((-32600, Value::Null))),
+        // LSP has no batches: a batch is refused whole and nothing in it runs (the
+        // shutdown and the exit here would end the session).
+        ("an empty batch", framed(b"[]"), Some((-32600, Value::Null))),
+        (
+            "a batch holding shutdown",
+            framed(br#"[{"jsonrpc": "2.0", "id": 41, "method": "shutdown"}]"#),
+            Some((-32600, Value::Null)),
+        ),
+        (
+            "a batch holding exit",
+            framed(br#"[{"jsonrpc": "2.0", "method": "exit"}]"#),
+            Some((-32600, Value::Null)),
+        ),
+        (
+            "a method that is not a string",
+            framed(br#"{"jsonrpc": "2.0", "id": 42, "method": 5}"#),
+            Some((-32600, json!(42))),
+        ),
+        // Unknown methods.
+        (
+            "an unknown $/ request",
+            framed(br#"{"jsonrpc": "2.0", "id": 43, "method": "$/no/such/request"}"#),
+            Some((-32601, json!(43))),
+        ),
+        (
+            "a $/cancelRequest of an id never sent",
+            framed(br#"{"jsonrpc": "2.0", "method": "$/cancelRequest", "params": {"id": 999}}"#),
+            None,
+        ),
+        // Parameters of the wrong shape: answered for a request, dropped for a
+        // notification (which has nobody to answer).
+        (
+            "hover with a number for params",
+            framed(br#"{"jsonrpc": "2.0", "id": 44, "method": "textDocument/hover", "params": 5}"#),
+            Some((-32602, json!(44))),
+        ),
+        (
+            "hover without params",
+            framed(br#"{"jsonrpc": "2.0", "id": 45, "method": "textDocument/hover"}"#),
+            Some((-32602, json!(45))),
+        ),
+        (
+            "hover with an array for params",
+            framed(br#"{"jsonrpc": "2.0", "id": 46, "method": "textDocument/hover", "params": [1, 2]}"#),
+            Some((-32602, json!(46))),
+        ),
+        (
+            "hover at a line that is a string",
+            framed(br#"{"jsonrpc": "2.0", "id": 47, "method": "textDocument/hover", "params": {"textDocument": {"uri": "file:///a.bt"}, "position": {"line": "x", "character": 0}}}"#),
+            Some((-32602, json!(47))),
+        ),
+        (
+            "hover at a negative line",
+            framed(br#"{"jsonrpc": "2.0", "id": 48, "method": "textDocument/hover", "params": {"textDocument": {"uri": "file:///a.bt"}, "position": {"line": -1, "character": 0}}}"#),
+            Some((-32602, json!(48))),
+        ),
+        (
+            "hover in a document whose uri is a number",
+            framed(br#"{"jsonrpc": "2.0", "id": 49, "method": "textDocument/hover", "params": {"textDocument": {"uri": 5}, "position": {"line": 0, "character": 0}}}"#),
+            Some((-32602, json!(49))),
+        ),
+        (
+            "didOpen without a document",
+            framed(br#"{"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"x": 1}}"#),
+            None,
+        ),
+        (
+            "didChange with a number for params",
+            framed(br#"{"jsonrpc": "2.0", "method": "textDocument/didChange", "params": 5}"#),
+            None,
+        ),
+        // Responses the server never asked for are dropped.
+        (
+            "a result for no request",
+            framed(br#"{"jsonrpc": "2.0", "id": 99, "result": null}"#),
+            None,
+        ),
+        (
+            "an error for no request",
+            framed(br#"{"jsonrpc": "2.0", "id": 98, "error": {"code": 1, "message": "x"}}"#),
+            None,
+        ),
+    ];
+    for (what, input, expected) in running {
+        assert_answer(&mut client, what, &input, expected, next(), NOT_OPEN);
+    }
+
+    // After shutdown only exit is expected: requests are invalid, notifications are
+    // dropped, broken input is still a parse error.
+    assert_eq!(client.call("shutdown", Value::Null), Value::Null);
+    let after: [(&str, Vec<u8>, Option<(i64, Value)>); 4] = [
+        (
+            "a second shutdown",
+            framed(br#"{"jsonrpc": "2.0", "id": 60, "method": "shutdown"}"#),
+            Some((-32600, json!(60))),
+        ),
+        (
+            "initialize after shutdown",
+            framed(br#"{"jsonrpc": "2.0", "id": 61, "method": "initialize", "params": {"capabilities": {}}}"#),
+            Some((-32600, json!(61))),
+        ),
+        (
+            "a notification after shutdown",
+            framed(br#"{"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": {"uri": "file:///late.bt", "languageId": "bt", "version": 1, "text": "tree {"}}}"#),
+            None,
+        ),
+        (
+            "broken JSON after shutdown",
+            framed(b"{"),
+            Some((-32700, Value::Null)),
+        ),
+    ];
+    for (what, input, expected) in after {
+        assert_answer(&mut client, what, &input, expected, next(), -32600);
+    }
+    client.notify("exit", Value::Null);
+    assert_eq!(client.finish().code(), Some(0));
+}
+
+#[test]
+fn input_cut_short_at_end_of_input_ends_the_server_with_exit_1() {
+    // A length larger than the body, a header without its blank line, and bytes
+    // without any header, each followed by the end of input: nothing more can come,
+    // so the server ends as at an end of input without exit, neither waiting for the
+    // rest nor answering the piece.
+    for (what, tail) in [
+        (
+            "a length larger than the body",
+            &b"Content-Length: 100\r\n\r\n{\"jsonrpc\": "[..],
+        ),
+        ("a header without its blank line", b"Content-Length: 10\r\n"),
+        ("bytes without a header", b"garbage"),
+    ] {
+        let mut client = Client::initialized();
+        client.send_raw(tail);
+        assert_eq!(client.finish().code(), Some(1), "{what}");
+    }
+}
