@@ -917,3 +917,86 @@ fn annotations_that_are_not_what_export_writes_are_errors_at_the_attribute() {
         imported.text
     );
 }
+
+/// Documents that declare a DTD, each a way to make an XML reader read files, reach the
+/// network or expand entities without bound.
+const DTD_DOCUMENTS: [(&str, &str); 8] = [
+    (
+        "bare_doctype",
+        "<!DOCTYPE root>\n<root BTCPP_format=\"4\"/>\n",
+    ),
+    (
+        "after_declaration",
+        "<?xml version=\"1.0\"?>\n<!DOCTYPE root>\n<root BTCPP_format=\"4\"/>\n",
+    ),
+    (
+        "internal_entity",
+        "<!DOCTYPE root [<!ENTITY a \"b\">]>\n<root BTCPP_format=\"4\"><BehaviorTree ID=\"&a;\"><A/></BehaviorTree></root>\n",
+    ),
+    (
+        "external_entity",
+        "<!DOCTYPE root [<!ENTITY xxe SYSTEM \"file:///etc/passwd\">]>\n<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Say text=\"&xxe;\"/></BehaviorTree></root>\n",
+    ),
+    (
+        "external_dtd",
+        "<!DOCTYPE root SYSTEM \"http://127.0.0.1:1/evil.dtd\">\n<root BTCPP_format=\"4\"/>\n",
+    ),
+    (
+        "public_dtd",
+        "<!DOCTYPE root PUBLIC \"-//X//Y//EN\" \"http://127.0.0.1:1/evil.dtd\">\n<root BTCPP_format=\"4\"/>\n",
+    ),
+    (
+        "parameter_entity",
+        "<!DOCTYPE root [<!ENTITY % p SYSTEM \"http://127.0.0.1:1/p.dtd\"> %p;]>\n<root BTCPP_format=\"4\"/>\n",
+    ),
+    (
+        "billion_laughs",
+        "<!DOCTYPE lolz [\n<!ENTITY lol \"lol\">\n<!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">\n<!ENTITY lol3 \"&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;\">\n<!ENTITY lol4 \"&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;\">\n<!ENTITY lol5 \"&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;\">\n<!ENTITY lol6 \"&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;\">\n<!ENTITY lol7 \"&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;\">\n<!ENTITY lol8 \"&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;\">\n<!ENTITY lol9 \"&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;\">\n]>\n<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Say text=\"&lol9;\"/></BehaviorTree></root>\n",
+    ),
+];
+
+#[test]
+fn a_dtd_is_one_malformed_xml_error_at_the_doctype_and_nothing_imported() {
+    for (name, source) in DTD_DOCUMENTS {
+        let imported = xml::import(source, "Leaves");
+        let codes: Vec<_> = imported.diagnostics.iter().map(|d| d.code).collect();
+        assert_eq!(codes, [bt_dsl::Code::XmlSyntax], "{name}");
+        let d = &imported.diagnostics[0];
+        let doctype = source.find("<!DOCTYPE").unwrap();
+        assert_eq!(
+            report::line_col(source, d.span().start),
+            report::line_col(source, doctype),
+            "{name}: {}",
+            d.message
+        );
+        assert!(d.message.contains("DTD"), "{name}: {}", d.message);
+        assert_eq!(imported.text, "", "{name}");
+    }
+}
+
+#[test]
+fn btc_import_refuses_a_dtd_with_e0301_and_writes_nothing_to_stdout() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("xml_dtd");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, source) in DTD_DOCUMENTS {
+        let path = dir.join(format!("{name}.xml"));
+        std::fs::write(&path, source).unwrap();
+        let output = assert_cmd::Command::cargo_bin("btc")
+            .unwrap()
+            .env("NO_COLOR", "1")
+            .arg("import")
+            .arg(&path)
+            .timeout(std::time::Duration::from_secs(20))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{name}: {stderr}");
+        assert!(output.stdout.is_empty(), "{name}: {:?}", output.stdout);
+        assert!(stderr.contains("E0301"), "{name}: {stderr}");
+        assert!(
+            stderr.contains(&format!("{name}.xml:")),
+            "{name}: the file at fault is named: {stderr}"
+        );
+        assert!(!stderr.contains("root:x:0:0"), "{name}: {stderr}");
+    }
+}

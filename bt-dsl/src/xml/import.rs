@@ -329,7 +329,12 @@ fn too_deep(xml: &str) -> Option<Limit> {
 
 fn syntax_error(xml: &str, error: &roxmltree::Error) -> Diagnostic {
     let pos = error.pos();
-    let offset = offset_of(xml, pos.row as usize, pos.col as usize);
+    // roxmltree places a refused DTD at the start of the document, which after an XML
+    // declaration is not where the DTD is: the label goes on the `<!DOCTYPE` itself.
+    let doctype = matches!(error, roxmltree::Error::DtdDetected)
+        .then(|| xml.find("<!DOCTYPE"))
+        .flatten();
+    let offset = doctype.unwrap_or_else(|| offset_of(xml, pos.row as usize, pos.col as usize));
     let end = xml[offset..]
         .chars()
         .next()
