@@ -475,3 +475,214 @@ fn subtrees_are_drawn_expanded_with_their_statuses_and_fold() {
     assert!(!opened.dom.contains(" bt-hidden"), "no element hidden");
     assert!(node(&opened.dom, 8).contains("data-folded=\"false\""));
 }
+
+/// What each payload runs if the page ever runs it: a title and an element with an id
+/// that the page's own text never holds (the text only has them split in two).
+const RUN: &str = "document.title='own'+'ed';document.body.append(Object.assign(document.createElement('p'),{id:'pw'+'ned'}))";
+
+/// Hostile text for every place text from the user reaches the page, with `@` where
+/// [`RUN`] goes. None has `"` or `\`, so that each is a string argument as written.
+const PAYLOADS: [&str; 22] = [
+    "</script><script>@</script>",
+    "</SCRIPT ><script>@</script>",
+    "<script>@</script>",
+    "<img src=x onerror=@>",
+    "'><img src=x onerror=@>",
+    "<svg onload=@>",
+    "--><script>@</script>",
+    "<!--",
+    "<!--<script>",
+    "]]>",
+    "\u{2028}\u{2029}",
+    "${@}",
+    "`;@;`",
+    "{{DATA}}",
+    "{{SVG}}{{TITLE}}",
+    "</title><script>@</script>",
+    "<iframe srcdoc='<script>@</script>'>",
+    "<a href=javascript:@>a</a>",
+    "javascript:@",
+    "<style>body{display:none}</style>",
+    "&lt;b&gt;&amp;",
+    "<b id=bt-bold>bold</b>",
+];
+
+fn payloads() -> Vec<String> {
+    PAYLOADS.iter().map(|p| p.replace('@', RUN)).collect()
+}
+
+/// `text` as Chromium's DOM dump writes a text node.
+fn as_dumped(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('\u{a0}', "&nbsp;")
+}
+
+/// No payload ran: the page's title is its own, no element a payload adds is there, the
+/// console and the page's error box are empty.
+fn nothing_ran(opened: &Opened, what: &str) {
+    let dom = &opened.dom;
+    let title = &dom[dom.find("<title>").unwrap()..dom.find("</title>").unwrap()];
+    assert!(!title.contains("owned"), "{what}: {title}");
+    assert!(!dom.contains("id=\"pwned\""), "{what}: a payload ran");
+    assert!(
+        !dom.contains("id=\"bt-bold\""),
+        "{what}: a payload made markup"
+    );
+    assert!(!dom.contains("<iframe"), "{what}: a payload made markup");
+    assert!(!dom.contains("<img"), "{what}: a payload made markup");
+    no_errors(opened);
+}
+
+#[test]
+fn hostile_text_everywhere_is_shown_as_text_and_never_run() {
+    let payloads = payloads();
+    let dir = out_dir().join("hostile");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // Every payload as a doc comment and as a string argument, all of them joined in the
+    // first argument so that one hover shows them together.
+    let all = payloads.concat();
+    let mut source = String::new();
+    for payload in &payloads {
+        source.push_str(&format!(
+            "/// {}\n",
+            payload.replace(['\u{2028}', '\u{2029}'], " ")
+        ));
+    }
+    source.push_str("leaves L {\n");
+    for payload in &payloads {
+        source.push_str(&format!(
+            "    /// {}\n",
+            payload.replace(['\u{2028}', '\u{2029}'], " ")
+        ));
+    }
+    source.push_str("    action say(text: &str)\n}\n\n");
+    for payload in &payloads {
+        source.push_str(&format!(
+            "/// {}\n",
+            payload.replace(['\u{2028}', '\u{2029}'], " ")
+        ));
+    }
+    source.push_str(&format!(
+        "tree T {{\n    sequence {{\n        say(\"{all}\")\n"
+    ));
+    for payload in &payloads {
+        source.push_str(&format!("        say(\"{payload}\")\n"));
+    }
+    source.push_str("    }\n}\n");
+    // A file name holds no `/`: the payloads that can be one.
+    let file = format!(
+        "<img src=x onerror={RUN}>{{{{DATA}}}}<!--{}.bt",
+        "]]>\u{2028}${x}"
+    );
+    let tree = dir.join(&file);
+    std::fs::write(&tree, &source).unwrap();
+    // Statuses by node (`nodes`), so that the trace need not spell the labels; `time`
+    // and fields the page does not know carry the payloads too.
+    let nodes = "S".repeat(payloads.len() + 2);
+    let mut trace = String::new();
+    for (tick, payload) in payloads.iter().enumerate() {
+        trace.push_str(
+            &serde_json::json!({
+                "tick": tick + 1,
+                "status": "S",
+                "nodes": nodes,
+                "time": payload,
+                "extra": payload,
+                payload.as_str(): [payload],
+            })
+            .to_string(),
+        );
+        trace.push('\n');
+    }
+    let joined_time = serde_json::json!({"tick": payloads.len() + 1, "status": "S",
+        "nodes": nodes, "time": all, "note": {"html": all}});
+    trace.push_str(&joined_time.to_string());
+    trace.push('\n');
+    let trace_path = dir.join("trace.jsonl");
+    std::fs::write(&trace_path, &trace).unwrap();
+    let page = dir.join("page.html");
+    view(&tree, &trace_path, &page);
+    // A trace whose leaves are the payloads: the page says it is of another tree, and
+    // quotes them.
+    let other_path = dir.join("other.jsonl");
+    std::fs::write(
+        &other_path,
+        serde_json::json!({"tick": 1, "status": "S", "ticked": [all]}).to_string() + "\n",
+    )
+    .unwrap();
+    let other = dir.join("other.html");
+    view(&tree, &other_path, &other);
+    if !chromium_here() {
+        return;
+    }
+
+    // The marks can be seen: a page that does run the payload shows both.
+    let ran = dir.join("ran.html");
+    std::fs::write(
+        &ran,
+        format!("<html><head><title>t</title></head><body><script>{RUN}</script></body></html>"),
+    )
+    .unwrap();
+    let opened = open(&url(&ran, ""), "hostile-ran", None);
+    assert!(
+        opened.dom.contains("<title>owned</title>"),
+        "{}",
+        opened.dom
+    );
+    assert!(opened.dom.contains("id=\"pwned\""), "{}", opened.dom);
+
+    let last = payloads.len() + 1;
+    let opened = open(
+        &url(&page, &format!("tick={last}&hover=1")),
+        "hostile",
+        None,
+    );
+    nothing_ran(&opened, "the joined payloads");
+    let dom = &opened.dom;
+    assert_eq!(text(dom, "id=\"bt-tick\""), last.to_string());
+    assert_eq!(text(dom, "id=\"bt-time\""), as_dumped(&all), "time");
+    let tooltip = &dom[dom.find("id=\"bt-tooltip\"").unwrap()..];
+    assert!(
+        tooltip.contains(&as_dumped(&format!("arguments: \"{all}\""))),
+        "the argument is shown as written: {tooltip}"
+    );
+    assert!(
+        tooltip.contains(&as_dumped(&file)),
+        "the file name is shown as written: {tooltip}"
+    );
+    assert!(
+        text(dom, "<small").ends_with(&format!("/{}", as_dumped(&file))),
+        "the file name under the title"
+    );
+    assert!(
+        node(dom, 1).contains("data-status=\"success\""),
+        "{}",
+        node(dom, 1)
+    );
+
+    // Each payload alone in `time`, at its tick.
+    for (tick, payload) in payloads.iter().enumerate().step_by(5) {
+        let opened = open(
+            &url(&page, &format!("tick={}", tick + 1)),
+            "hostile-tick",
+            None,
+        );
+        nothing_ran(&opened, payload);
+        assert_eq!(
+            text(&opened.dom, "id=\"bt-time\""),
+            as_dumped(payload),
+            "time"
+        );
+    }
+
+    let opened = open(&url(&other, "tick=1"), "hostile-other", None);
+    nothing_ran(&opened, "a trace of another tree");
+    let message = text(&opened.dom, "id=\"bt-message\"");
+    assert!(
+        message.starts_with("this trace is not of tree `T`"),
+        "{message}"
+    );
+}
