@@ -815,4 +815,90 @@ tree T { sequence { say(\"{{DATA}}\") say(\"{{SVG}}\") say(\"{{TITLE}}\") } }";
         );
         assert_eq!(data["leaves"], json!(["close", "approach", "pick(0.5)"]));
     }
+
+    /// Hostile texts (those of `tests/view_browser.rs`) in every input the page holds:
+    /// string arguments, doc comments, the file name, a trace's `time`, its unknown
+    /// fields and names. The page keeps exactly the template's `<script>` blocks, each
+    /// closed where the template closes it, and its data reads back as given.
+    #[test]
+    fn hostile_text_does_not_break_out_of_the_script_blocks() {
+        const PAYLOADS: [&str; 14] = [
+            "</script><script>document.title='owned'</script>",
+            "</SCRIPT ><script>x</script>",
+            "<script>x</script>",
+            "<img src=x onerror=x>",
+            "--><script>x</script>",
+            "<!--",
+            "<!--<script>",
+            "]]>",
+            "\u{2028}\u{2029}",
+            "${x}",
+            "{{DATA}}",
+            "{{SVG}}{{TITLE}}",
+            "</title><script>x</script>",
+            "<style>body{display:none}</style>",
+        ];
+        let mut source = String::from("leaves L {\n");
+        for payload in PAYLOADS {
+            source.push_str(&format!(
+                "    /// {}\n",
+                payload.replace(['\u{2028}', '\u{2029}'], " ")
+            ));
+        }
+        source.push_str("    action say(text: &str)\n}\ntree T { sequence {\n");
+        for payload in PAYLOADS {
+            source.push_str(&format!("    say(\"{payload}\")\n"));
+        }
+        source.push_str("} }\n");
+        let program = program(&source);
+        let file = PAYLOADS.concat();
+        let records: Vec<Value> = PAYLOADS
+            .iter()
+            .enumerate()
+            .map(|(tick, payload)| {
+                json!({"tick": tick + 1, "status": "S", "time": payload,
+                    "ticked": [payload], "extra": {"html": payload}, *payload: 1})
+            })
+            .collect();
+        let page = page(&program, 0, &source, &file, &records);
+
+        let lower = page.to_ascii_lowercase();
+        let template = TEMPLATE.to_ascii_lowercase();
+        // `-->` alone is text, in a script as in the SVG: only these open or close.
+        for marker in ["<script", "</script", "<!--"] {
+            assert_eq!(
+                lower.matches(marker).count(),
+                template.matches(marker).count(),
+                "`{marker}` in the page"
+            );
+        }
+        // Each block runs from its opening tag to the template's closing one.
+        let mut blocks = 0;
+        let mut rest = lower.as_str();
+        while let Some(open) = rest.find("<script") {
+            let body = &rest[open + 1..];
+            let close = body.find("</script").expect("every block is closed");
+            assert!(
+                !body[..close].contains("<!--"),
+                "a comment opened in a script"
+            );
+            rest = &body[close..];
+            blocks += 1;
+        }
+        assert_eq!(blocks, template.matches("<script").count());
+
+        let start = page.find("id=\"bt-data\">").expect("the data block") + "id=\"bt-data\">".len();
+        let end = start + page[start..].find("</script>").unwrap();
+        let data: Value = serde_json::from_str(&page[start..end]).expect("the data is JSON");
+        assert_eq!(data["file"], file.as_str());
+        assert_eq!(data["records"], Value::Array(records));
+        let args: Vec<&str> = data["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|node| node["args"].get(0)?.as_str())
+            .collect();
+        let written: Vec<String> = PAYLOADS.iter().map(|p| format!("\"{p}\"")).collect();
+        assert_eq!(args, written);
+    }
 }
