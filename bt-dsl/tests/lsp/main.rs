@@ -729,6 +729,10 @@ fn diagnostics_latency_on_a_megabyte() {
     }
 }
 
+/// A malformed input: what it is, its bytes, and the error code and id of its answer,
+/// or `None` when it must get none.
+type Case = (&'static str, Vec<u8>, Option<(i64, Value)>);
+
 /// The frame of one body, with its `Content-Length`.
 fn framed(body: &[u8]) -> Vec<u8> {
     let mut frame = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
@@ -793,7 +797,7 @@ fn every_kind_of_malformed_message_gets_its_answer_and_the_server_lives_on() {
     // Before initialize: requests are refused with -32002, notifications dropped, and
     // broken input is still a parse error.
     let mut client = Client::start();
-    let before: [(&str, Vec<u8>, Option<(i64, Value)>); 4] = [
+    let before: [Case; 4] = [
         (
             "a notification before initialize",
             framed(br#"{"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": {"uri": "file:///early.bt", "languageId": "bt", "version": 1, "text": "tree {"}}}"#),
@@ -826,7 +830,7 @@ fn every_kind_of_malformed_message_gets_its_answer_and_the_server_lives_on() {
     assert_eq!(early["error"]["code"], NOT_OPEN, "{early}");
 
     let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
-    let running: Vec<(&str, Vec<u8>, Option<(i64, Value)>)> = vec![
+    let running: Vec<Case> = vec![
         // Framing.
         (
             "a body that is not UTF-8",
@@ -965,7 +969,7 @@ fn every_kind_of_malformed_message_gets_its_answer_and_the_server_lives_on() {
     // After shutdown only exit is expected: requests are invalid, notifications are
     // dropped, broken input is still a parse error.
     assert_eq!(client.call("shutdown", Value::Null), Value::Null);
-    let after: [(&str, Vec<u8>, Option<(i64, Value)>); 4] = [
+    let after: [Case; 4] = [
         (
             "a second shutdown",
             framed(br#"{"jsonrpc": "2.0", "id": 60, "method": "shutdown"}"#),
