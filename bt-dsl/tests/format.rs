@@ -50,13 +50,17 @@ fn strip(mut program: Program) -> Program {
         zero(&mut assert.span);
         for property in &mut assert.properties {
             zero(&mut property.span);
-            match &mut property.kind {
-                PropertyKind::Requires { leaf, conditions } => {
-                    zero(&mut leaf.span);
-                    conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
+            for kind in std::iter::once(&mut property.kind).chain(&mut property.instances) {
+                match kind {
+                    PropertyKind::Requires { leaf, conditions } => {
+                        zero(&mut leaf.span);
+                        conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
+                    }
+                    PropertyKind::Exclusive(uses) => {
+                        uses.iter_mut().for_each(|u| zero(&mut u.span))
+                    }
+                    PropertyKind::Converges => {}
                 }
-                PropertyKind::Exclusive(uses) => uses.iter_mut().for_each(|u| zero(&mut u.span)),
-                PropertyKind::Converges => {}
             }
         }
     }
@@ -147,6 +151,22 @@ fn every_fixture_that_parses() {
     let mut files = Vec::new();
     bt_files(&manifest().join("tests/format"), &mut files);
     let own = files.len();
+    // The formatter's own fixtures must compile, or `check` would compare two failed
+    // compilations (`None` with `None`) and prove nothing about the program.
+    for path in &files {
+        let source = std::fs::read_to_string(path).unwrap();
+        let errors: Vec<_> = bt_dsl::compile(&source)
+            .diagnostics
+            .into_iter()
+            .filter(bt_dsl::Diagnostic::is_error)
+            .map(|d| format!("{:?}: {}", d.code, d.message))
+            .collect();
+        assert!(
+            errors.is_empty(),
+            "{} does not compile: {errors:?}",
+            path.display()
+        );
+    }
     bt_files(&manifest().join("tests/fixtures"), &mut files);
     bt_files(&manifest().join("../examples/trees"), &mut files);
     assert!(own >= 3, "the formatter's own fixtures are missing");
@@ -323,7 +343,7 @@ const TYPES: &[(&[&str], &[&[&str]])] = &[
     (&["[", "u8", ";", "4", "]"], &[&["ZEROS"]]),
     (
         &[
-            "std", "::", "option", "::", "Option", "<", "&", "'a", "str", ">",
+            "std", "::", "option", "::", "Option", "<", "&", "'static", "str", ">",
         ],
         &[&["NONE"]],
     ),
