@@ -55,6 +55,13 @@ pub const MAX_OUTCOMES: usize = 100_000;
 /// megabytes (`tests/BENCHMARKS.md`).
 pub const MAX_WORK: u64 = 1_000_000;
 
+/// How many steps the proofs of a build take at most ([`Limits::proofs`]): a tenth of
+/// [`MAX_WORK`]. A million steps cost about 10 s of CPU in a debug build (26 s on a
+/// loaded machine), and `bt!` runs its proofs in the compiler, which is built as the
+/// project is: past this budget a build warns W0231 in one or two seconds, and
+/// `btc verify` (built in release, with [`MAX_WORK`]) is where to decide the rest.
+pub const PROOF_WORK: u64 = 100_000;
+
 /// The bounds of an exploration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
@@ -70,9 +77,11 @@ pub struct Limits {
 
 impl Limits {
     /// The bounds of the proofs of a build (`bt!`, `bt_file!`): the default ones with
-    /// [`verify::PROOF_WORLD_PAIRS`] for `converges`.
+    /// [`PROOF_WORK`] steps and [`verify::PROOF_WORLD_PAIRS`] for `converges`, so that
+    /// no tree holds a build for more than a few seconds.
     pub fn proofs() -> Limits {
         Limits {
+            work: PROOF_WORK,
             pairs: verify::PROOF_WORLD_PAIRS,
             ..Limits::default()
         }

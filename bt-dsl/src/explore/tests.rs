@@ -620,3 +620,34 @@ fn wide_parallels_stop_at_the_work_budget_in_bounded_memory() {
         );
     }
 }
+
+#[test]
+fn a_build_proves_within_a_tenth_of_the_work_of_btc_verify() {
+    assert_eq!(Limits::proofs().work, PROOF_WORK);
+    assert!(PROOF_WORK < MAX_WORK);
+    // 2^7 states and as many outcomes from each: within btc verify's budget, past a
+    // build's, where it is a warning that names both budgets, not a refutation.
+    let program = program(&wide(&format!("parallel(1) {{ {} }}", actions(0..7))));
+    let report = verify::verify(&program, 0, Limits::default()).expect("within MAX_WORK");
+    // `btc verify` decides it: both can be Running after the first tick.
+    assert!(report.verdicts[0].undecided.is_none());
+    assert!(report.verdicts[0].counterexample.is_some());
+    let proofs = verify::prove(&program);
+    let budget: Vec<_> = proofs
+        .iter()
+        .filter(|d| d.code == crate::Code::ProofBudget)
+        .collect();
+    assert_eq!(budget.len(), 1, "{proofs:?}");
+    assert!(!budget[0].is_error());
+    assert!(
+        budget[0]
+            .message
+            .contains(&format!("more than {PROOF_WORK} steps")),
+        "{proofs:?}"
+    );
+    let help = budget[0].help.as_deref().unwrap_or_default();
+    assert!(
+        help.contains("`btc verify FILE --tree T` takes up to 1000000") && help.contains("W0235"),
+        "{help}"
+    );
+}

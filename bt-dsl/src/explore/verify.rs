@@ -386,10 +386,14 @@ pub fn prove_within(program: &Program, limits: Limits) -> Vec<Diagnostic> {
                             assert.span.clone(),
                             "not proved",
                         )
-                        .with_help(
-                            "assert properties of its subtrees, or make its parallel nodes \
-                             narrower; `btc verify` says the same",
-                        ),
+                        .with_help(format!(
+                            "a build takes no more than {} to explore a tree; \
+                             `btc verify FILE --tree {name}` takes up to {}; or assert \
+                             properties of its subtrees, or make its parallel nodes narrower \
+                             (W0235 is the same for one `converges`)",
+                            super::counted(limits.work, "step"),
+                            super::MAX_WORK
+                        )),
                     );
                 }
             }
@@ -447,7 +451,8 @@ fn not_proved(tree: &str, verdict: &Verdict, error: &ExploreError) -> Diagnostic
         }
         _ => format!(
             "a build looks at no more than {} for `converges`; \
-             `btc verify FILE --tree {tree}` looks at up to {}",
+             `btc verify FILE --tree {tree}` looks at up to {} \
+             (W0231 is the same for the exploration of a whole tree)",
             super::counted(PROOF_WORLD_PAIRS, "(state, world) pair"),
             MAX_WORLD_PAIRS
         ),
