@@ -624,7 +624,7 @@ fn wide_parallels_stop_at_the_work_budget_in_bounded_memory() {
 #[test]
 fn a_build_proves_within_a_tenth_of_the_work_of_btc_verify() {
     assert_eq!(Limits::proofs().work, PROOF_WORK);
-    assert!(PROOF_WORK < MAX_WORK);
+    const { assert!(PROOF_WORK < MAX_WORK) };
     // 2^7 states and as many outcomes from each: within btc verify's budget, past a
     // build's, where it is a warning that names both budgets, not a refutation.
     let program = program(&wide(&format!("parallel(1) {{ {} }}", actions(0..7))));
