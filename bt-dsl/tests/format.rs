@@ -32,17 +32,6 @@ fn strip_node(node: &mut Node) {
     }
 }
 
-fn strip_property(kind: &mut PropertyKind) {
-    match kind {
-        PropertyKind::Requires { leaf, conditions } => {
-            zero(&mut leaf.span);
-            conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
-        }
-        PropertyKind::Exclusive(uses) => uses.iter_mut().for_each(|u| zero(&mut u.span)),
-        PropertyKind::Converges => {}
-    }
-}
-
 fn strip(mut program: Program) -> Program {
     if let Some(leaves) = &mut program.leaves {
         leaves.vis.iter_mut().for_each(|vis| zero(&mut vis.span));
@@ -61,8 +50,18 @@ fn strip(mut program: Program) -> Program {
         zero(&mut assert.span);
         for property in &mut assert.properties {
             zero(&mut property.span);
-            strip_property(&mut property.kind);
-            property.instances.iter_mut().for_each(strip_property);
+            for kind in std::iter::once(&mut property.kind).chain(&mut property.instances) {
+                match kind {
+                    PropertyKind::Requires { leaf, conditions } => {
+                        zero(&mut leaf.span);
+                        conditions.iter_mut().for_each(|(_, c)| zero(&mut c.span));
+                    }
+                    PropertyKind::Exclusive(uses) => {
+                        uses.iter_mut().for_each(|u| zero(&mut u.span))
+                    }
+                    PropertyKind::Converges => {}
+                }
+            }
         }
     }
     for tree in &mut program.trees {
@@ -152,6 +151,22 @@ fn every_fixture_that_parses() {
     let mut files = Vec::new();
     bt_files(&manifest().join("tests/format"), &mut files);
     let own = files.len();
+    // The formatter's own fixtures must compile, or `check` would compare two failed
+    // compilations (`None` with `None`) and prove nothing about the program.
+    for path in &files {
+        let source = std::fs::read_to_string(path).unwrap();
+        let errors: Vec<_> = bt_dsl::compile(&source)
+            .diagnostics
+            .into_iter()
+            .filter(bt_dsl::Diagnostic::is_error)
+            .map(|d| format!("{:?}: {}", d.code, d.message))
+            .collect();
+        assert!(
+            errors.is_empty(),
+            "{} does not compile: {errors:?}",
+            path.display()
+        );
+    }
     bt_files(&manifest().join("tests/fixtures"), &mut files);
     bt_files(&manifest().join("../examples/trees"), &mut files);
     assert!(own >= 3, "the formatter's own fixtures are missing");
