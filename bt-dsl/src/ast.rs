@@ -97,6 +97,9 @@ pub struct LeafDecl {
     pub params: Vec<Param>,
     /// The type after `state`, for an action whose every use keeps a value of it.
     pub state: Option<TypeText>,
+    /// A mode written before the state's type (`state out Nav`): an error, kept so
+    /// that it is reported by name and printed back as written.
+    pub state_mode: Option<ModeSpec>,
     /// The conditions an action's success makes true or false (`ensures at(p)`).
     pub ensures: Vec<Literal>,
     /// The whole declaration.
@@ -112,11 +115,54 @@ pub struct ClockDecl {
     pub span: Span,
 }
 
-/// `name: Type`
+/// How a parameter passes data (LANGUAGE.md §7): read, written, or both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// `in`: the leaf or tree reads the value (`&T`).
+    In,
+    /// `out`: the leaf or tree writes the value (`&mut T`).
+    Out,
+    /// `inout`: the leaf or tree reads and writes the value (`&mut T`).
+    InOut,
+}
+
+impl Mode {
+    /// The keyword.
+    pub const fn keyword(self) -> &'static str {
+        match self {
+            Mode::In => "in",
+            Mode::Out => "out",
+            Mode::InOut => "inout",
+        }
+    }
+
+    /// Whether a binding of this mode reads the value.
+    pub const fn reads(self) -> bool {
+        matches!(self, Mode::In | Mode::InOut)
+    }
+
+    /// Whether a binding of this mode writes the value.
+    pub const fn writes(self) -> bool {
+        matches!(self, Mode::Out | Mode::InOut)
+    }
+}
+
+/// A mode as written, with the span of its keyword.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModeSpec {
+    /// Which mode.
+    pub mode: Mode,
+    /// Where the keyword is written.
+    pub span: Span,
+}
+
+/// `name: Type` or `name: mode Type`
 #[derive(Debug, Clone, PartialEq)]
 pub struct Param {
     /// The parameter's name.
     pub name: Ident,
+    /// The mode before the type, if any: `in`, `out` or `inout` make it a port.
+    pub mode: Option<ModeSpec>,
     /// The Rust type, as text.
     pub ty: TypeText,
     /// The whole parameter.
@@ -143,11 +189,30 @@ pub struct TreeDef {
     pub name: Ident,
     /// The parameters in parentheses after the name (`tree GoTo(place: Place)`), if any.
     pub params: Vec<Param>,
+    /// The `var` declarations of the body, in source order.
+    pub vars: Vec<VarDecl>,
     /// The nodes of the body: exactly one when the tree is well formed.
     pub body: Vec<Node>,
     /// The braces of the body and what they hold.
     pub body_span: Span,
     /// The whole definition.
+    pub span: Span,
+}
+
+/// `var name: Type [= value]`: a variable of each instance of a tree (LANGUAGE.md §7).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VarDecl {
+    /// The span of the `var` keyword.
+    pub keyword: Span,
+    /// The variable's name.
+    pub name: Ident,
+    /// A mode written before the type (`var x: out T`): an error, kept to report it.
+    pub mode: Option<ModeSpec>,
+    /// The Rust type, as text.
+    pub ty: TypeText,
+    /// The initial value, a literal or a path, if given.
+    pub value: Option<Arg>,
+    /// The whole declaration.
     pub span: Span,
 }
 
@@ -262,6 +327,9 @@ pub struct Use {
 pub struct Args {
     /// The arguments, in order.
     pub items: Vec<Arg>,
+    /// Modes written before arguments (`compute_path(out path)`), by the index of the
+    /// argument: an error, since the mode belongs to the parameter; kept to report it.
+    pub modes: Vec<(usize, ModeSpec)>,
     /// The parentheses and what they hold.
     pub span: Span,
 }

@@ -114,6 +114,22 @@ codes! {
     PropertyRefuted = "E0170", Error, "property refuted";
     /// A tree whose states exceed the exploration's limits (`bt!`, `bt_file!`).
     ExplorationLimit = "E0171", Error, "exploration limit reached";
+    /// `in`, `out` or `inout` written before something that is not a parameter.
+    MisplacedMode = "E0180", Error, "mode on something that is not a parameter";
+    /// An `out` or `inout` argument that is a constant or a port that is only read.
+    OutArgument = "E0181", Error, "argument cannot be written";
+    /// One variable passed twice to one use, which writes it through one of them.
+    AliasedBinding = "E0182", Error, "variable passed twice to a use that writes it";
+    /// A lower-case name in an argument that is no variable, port or parameter.
+    UnknownVariable = "E0183", Error, "unknown variable";
+    /// A variable or port passed to a parameter without a mode, which takes a constant.
+    VariableAsConstant = "E0184", Error, "variable passed as a constant";
+    /// A `var` declaration after the tree's root node.
+    VariableAfterRoot = "E0185", Error, "variable declared after the root node";
+    /// Two variables, or a variable and a parameter, of one tree with one name.
+    DuplicateVariable = "E0186", Error, "duplicate variable";
+    /// A variable's initial value that is not a constant.
+    VariableValue = "E0187", Error, "variable value is not a constant";
     /// A lower-case name in the arguments of a tree with parameters that names none of them.
     UnknownParam = "E0150", Error, "unknown tree parameter";
     /// An `import` whose file cannot be read.
@@ -156,6 +172,10 @@ codes! {
     ExportLoop = "W0205", Warning, "retry/repeat mean something else in BehaviorTree.CPP";
     /// A leaf use that no path from any reachable state ticks (`btc verify`).
     UnreachableUse = "W0230", Warning, "leaf use never ticked";
+    /// A variable that no use reads, in a tree that is not `pub`.
+    VariableNeverRead = "W0250", Warning, "variable never read";
+    /// A variable that no use writes.
+    VariableNeverWritten = "W0251", Warning, "variable never written";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.

@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use crate::ast::{Arg, Ident, LeafKind, Span, TypeText, Visibility};
+use crate::ast::{Arg, Ident, LeafKind, Mode, Span, TypeText, Visibility};
 
 /// A program that passed every check.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,6 +124,9 @@ pub struct LeafDecl {
     pub name: Ident,
     /// The parameters: names and Rust types.
     pub params: Vec<(Ident, TypeText)>,
+    /// The mode of each parameter, by index (`None`: a constant); may be shorter than
+    /// `params`, the rest being constants.
+    pub modes: Vec<Option<Mode>>,
     /// For an action declared with `state Type`: the type of the value each use keeps,
     /// set to `Type::default()` at every start of the use.
     pub state: Option<TypeText>,
@@ -212,10 +215,18 @@ pub struct Tree {
     pub vis: Option<Visibility>,
     /// The struct's name.
     pub name: Ident,
-    /// The parameters: names and Rust types. A tree with parameters is a template: it
-    /// has no struct of its own, and each distinct argument list it is used with is an
-    /// instance, a tree of its own with the arguments in place of the parameters.
+    /// The parameters: names and Rust types. A tree with constant parameters is a
+    /// template: it has no struct of its own, and each distinct list of constant
+    /// arguments it is used with is an instance, a tree of its own with the arguments in
+    /// place of the parameters. Ports (parameters with a mode) stay parameters of the
+    /// instance: they are bound at each use, to the caller's variables.
     pub params: Vec<(Ident, TypeText)>,
+    /// The mode of each parameter, by index (`None`: a constant); may be shorter than
+    /// `params`, the rest being constants.
+    pub modes: Vec<Option<Mode>>,
+    /// The variables (`var name: T [= value]`), in source order; [`Binding::Var`]
+    /// indexes into this.
+    pub vars: Vec<Var>,
     /// The root node.
     pub root: Node,
     /// The whole definition.
@@ -237,10 +248,58 @@ impl Tree {
             .position(|(name, _)| name.name == arg.text)
     }
 
-    /// Whether this tree has parameters, so that only its instances are generated and run.
+    /// Whether this tree has constant parameters, so that only its instances are
+    /// generated and run. An instance keeps its ports (and, for the reader's sake, the
+    /// constant parameters it was made with), and is never a template.
     pub fn is_template(&self) -> bool {
-        !self.params.is_empty()
+        self.instance_of.is_none() && (0..self.params.len()).any(|i| self.mode(i).is_none())
     }
+
+    /// The mode of parameter `index`: `None` for a constant.
+    pub fn mode(&self, index: usize) -> Option<Mode> {
+        self.modes.get(index).copied().flatten()
+    }
+
+    /// The indices of the ports: the parameters with a mode, in order.
+    pub fn ports(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.params.len()).filter(|&i| self.mode(i).is_some())
+    }
+
+    /// Whether the tree has variables or ports: then its struct has `pub vars`.
+    pub fn has_data(&self) -> bool {
+        !self.vars.is_empty() || self.ports().next().is_some()
+    }
+}
+
+impl LeafDecl {
+    /// The mode of parameter `index`: `None` for a constant.
+    pub fn mode(&self, index: usize) -> Option<Mode> {
+        self.modes.get(index).copied().flatten()
+    }
+}
+
+/// A variable of a tree: a typed field of each of its instances (LANGUAGE.md §7).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Var {
+    /// The name.
+    pub name: Ident,
+    /// The Rust type.
+    pub ty: TypeText,
+    /// The initial value, a literal or a path; `None`: `T::default()`, never observed.
+    pub value: Option<Arg>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// What one argument of a use is bound to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Binding {
+    /// A constant: a literal or a path, passed by value (or by reference to an `in`).
+    Const,
+    /// Variable number `n` of the tree the use is in ([`Tree::vars`]).
+    Var(usize),
+    /// Parameter number `n` of the tree the use is in, a port ([`Tree::params`]).
+    Port(usize),
 }
 
 /// A checked node. Every variant carries the span of the node as written.
@@ -292,6 +351,9 @@ pub enum Node {
         decl: usize,
         /// The arguments, one per parameter.
         args: Vec<Arg>,
+        /// What each argument is bound to, one per parameter; empty when every argument
+        /// is a constant.
+        binds: Vec<Binding>,
         /// The node as written.
         span: Span,
     },
@@ -302,6 +364,9 @@ pub enum Node {
         tree: usize,
         /// The arguments, one per parameter of the tree used (none for most trees).
         args: Vec<Arg>,
+        /// What each argument is bound to, one per parameter; empty when every argument
+        /// is a constant.
+        binds: Vec<Binding>,
         /// The node as written.
         span: Span,
     },
@@ -362,6 +427,17 @@ impl Node {
             | Node::Decorator { span, .. }
             | Node::Leaf { span, .. }
             | Node::Subtree { span, .. } => span,
+        }
+    }
+
+    /// What argument `index` of a leaf or subtree use is bound to: a constant unless
+    /// the resolver bound it to a variable or a port.
+    pub fn binding(&self, index: usize) -> Binding {
+        match self {
+            Node::Leaf { binds, .. } | Node::Subtree { binds, .. } => {
+                binds.get(index).copied().unwrap_or(Binding::Const)
+            }
+            _ => Binding::Const,
         }
     }
 

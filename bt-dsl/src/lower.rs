@@ -60,7 +60,15 @@ impl Instances {
 
     /// The instance of `template` for `args`, made on first use.
     fn instance(&mut self, template: usize, args: &[Arg]) -> usize {
-        let key = (template, args.iter().map(|arg| arg.text.clone()).collect());
+        // Only the constants make instances differ: ports are bound at each use.
+        let constants = args
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| self.trees[template].mode(i).is_none());
+        let key = (
+            template,
+            constants.map(|(_, arg)| arg.text.clone()).collect(),
+        );
         if let Some(&made) = self.made.get(&key) {
             return made;
         }
@@ -68,6 +76,16 @@ impl Instances {
         let mut root = source.root.clone();
         substitute(source, args, &mut root);
         let (name, span) = (source.name.clone(), source.span.clone());
+        // The ports stay parameters, bound at each use; the constants are in place.
+        let mut vars = source.vars.clone();
+        for var in &mut vars {
+            if let Some(value) = &mut var.value {
+                if let Some(param) = source.param(value).filter(|&p| source.mode(p).is_none()) {
+                    *value = args[param].clone();
+                }
+            }
+        }
+        let (params, modes) = (source.params.clone(), source.modes.clone());
         // Templates used inside the template, now with arguments of their own; no tree
         // uses itself, so this never comes back to `key`.
         self.uses(&mut root);
@@ -75,7 +93,9 @@ impl Instances {
         self.trees.push(Tree {
             vis: None,
             name,
-            params: Vec::new(),
+            params,
+            modes,
+            vars,
             root,
             span,
             instance_of: Some(template),
@@ -90,7 +110,8 @@ fn substitute(template: &Tree, values: &[Arg], node: &mut Node) {
     match node {
         Node::Leaf { args, .. } | Node::Subtree { args, .. } => {
             for arg in args.iter_mut() {
-                if let Some(param) = template.param(arg) {
+                // A port is not substituted: the use binds it to the caller's variable.
+                if let Some(param) = template.param(arg).filter(|&p| template.mode(p).is_none()) {
                     *arg = values[param].clone();
                 }
             }

@@ -44,6 +44,7 @@ fn strip(mut program: Program) -> Program {
                 zero(&mut ty.span);
             }
             decl.ensures.iter_mut().for_each(|e| zero(&mut e.span));
+            decl.state.iter_mut().for_each(|ty| zero(&mut ty.span));
         }
     }
     for assert in &mut program.asserts {
@@ -67,6 +68,12 @@ fn strip(mut program: Program) -> Program {
         for (name, ty) in &mut tree.params {
             zero(&mut name.span);
             zero(&mut ty.span);
+        }
+        for var in &mut tree.vars {
+            zero(&mut var.span);
+            zero(&mut var.name.span);
+            zero(&mut var.ty.span);
+            var.value.iter_mut().for_each(|v| zero(&mut v.span));
         }
         strip_node(&mut tree.root);
     }
@@ -264,6 +271,51 @@ fn layout_details() {
     for (source, expected) in cases {
         assert_eq!(check(source), expected, "{source}");
     }
+}
+
+/// Modes, variables and their values are printed as written: a formatter that dropped
+/// one would change the program, which `check` compares.
+#[test]
+fn modes_and_variables_are_kept() {
+    let source = "leaves Nav{action compute_path(goal:in Pose,path:out Path)action smooth(p:inout Path)state Nav action follow(path : in Path , speed:f32)}\n\
+        tree GoTo(goal:in Pose){var path:Path var tries : u32=0 // count\n\
+        sequence{compute_path(goal,path)smooth(path)follow(path,0.5)}}\n\
+        pub tree Fetch{var target:Pose=Pose::ORIGIN GoTo(target)}";
+    let expected = "leaves Nav {
+    action compute_path(goal: in Pose, path: out Path)
+    action smooth(p: inout Path) state Nav
+    action follow(path: in Path, speed: f32)
+}
+
+tree GoTo(goal: in Pose) {
+    var path: Path
+    var tries: u32 = 0 // count
+    sequence {
+        compute_path(goal, path)
+        smooth(path)
+        follow(path, 0.5)
+    }
+}
+
+pub tree Fetch {
+    var target: Pose = Pose::ORIGIN
+    GoTo(target)
+}
+";
+    assert_eq!(check(source), expected);
+    // Misplaced modes and a late `var` are errors, but the source still formats, as
+    // written, so that fixing it in an editor loses nothing.
+    let wrong =
+        "leaves L{action a(x:out T)action b state out S}tree T{var v: in T a(out v) var w:T}";
+    assert_eq!(
+        check(wrong),
+        "leaves L {\n    action a(x: out T)\n    action b state out S\n}\n\ntree T {\n    var v: in T\n    a(out v)\n    var w: T\n}\n"
+    );
+    // A type called `out` is still a type.
+    assert_eq!(
+        check("leaves L{action a(x:out)}"),
+        "leaves L {\n    action a(x: out)\n}\n"
+    );
 }
 
 #[test]

@@ -7,6 +7,7 @@ mod params;
 mod reachability;
 mod size;
 mod style;
+mod vars;
 
 use crate::ast::File;
 use crate::diagnostic::Diagnostic;
@@ -30,6 +31,7 @@ pub fn check(file: &File, resolved: &Resolved, diagnostics: &mut Vec<Diagnostic>
     style::check(program, complete, diagnostics);
     if complete {
         params::check(program, diagnostics);
+        vars::check(program, diagnostics);
     }
 }
 

@@ -558,7 +558,9 @@ impl Generator<'_> {
         let (vl, vo) = &self.locals;
         let slot = &self.layout.nodes[id];
         let body = match slot.node {
-            Node::Leaf { decl, args, span } => {
+            Node::Leaf {
+                decl, args, span, ..
+            } => {
                 let decl_info = self.program.leaf(*decl);
                 let method = checked_ident(&decl_info.name.name, self.spans.span(span));
                 let args = self.args(id, args.len());
@@ -1118,7 +1120,9 @@ impl Generator<'_> {
             .filter_map(|(node, slot)| {
                 let element = int(slot.element?);
                 let body = match slot.node {
-                    Node::Leaf { decl, args, span } => {
+                    Node::Leaf {
+                decl, args, span, ..
+            } => {
                         let decl = self.program.leaf(*decl);
                         if decl.kind == LeafKind::Condition {
                             return None;

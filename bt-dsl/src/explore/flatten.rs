@@ -107,7 +107,9 @@ impl<'p> Flat<'p> {
                 memory: *memory,
             },
             Node::Decorator { kind, .. } => FlatKind::Decorator(*kind),
-            Node::Leaf { decl, args, span } => {
+            Node::Leaf {
+                decl, args, span, ..
+            } => {
                 let leaf = self.program.leaf(*decl);
                 self.uses.push(Use {
                     decl: *decl,

@@ -449,6 +449,7 @@ impl Printer<'_> {
         }
         if let Some(state) = &decl.state {
             self.token(self.next_token(self.params_end(decl)), "state", true);
+            self.mode(decl.state_mode.as_ref());
             self.atom(&state.span, &state.text, true);
         }
     }
@@ -497,7 +498,28 @@ impl Printer<'_> {
     fn param(&mut self, param: &Param, space: bool) {
         self.token(param.name.span.start, &param.name.name, space);
         self.glue(":");
+        self.mode(param.mode.as_ref());
         self.atom(&param.ty.span, &param.ty.text, true);
+    }
+
+    /// `in`, `out` or `inout` before a type or an argument, spaced from what precedes.
+    fn mode(&mut self, mode: Option<&ModeSpec>) {
+        if let Some(mode) = mode {
+            self.token(mode.span.start, mode.mode.keyword(), true);
+        }
+    }
+
+    /// `var name: Type = value`.
+    fn var(&mut self, var: &VarDecl) {
+        self.token(var.keyword.start, "var", false);
+        self.token(var.name.span.start, &var.name.name, true);
+        self.glue(":");
+        self.mode(var.mode.as_ref());
+        self.atom(&var.ty.span, &var.ty.text, true);
+        if let Some(value) = &var.value {
+            self.token(self.next_token(var.ty.span.end), "=", true);
+            self.atom(&value.span, &value.text, true);
+        }
     }
 
     fn tree(&mut self, tree: &TreeDef) {
@@ -511,15 +533,32 @@ impl Printer<'_> {
         let open = tree.body_span.start;
         let close = self.real_end(&tree.body_span) - 1;
         self.token(open, "{", true);
-        if tree.body.is_empty() && self.no_comments_before(close) {
+        if tree.body.is_empty() && tree.vars.is_empty() && self.no_comments_before(close) {
             self.token(close, "}", false);
             return;
         }
         self.indent += 1;
         let mut blank = Blank::No;
-        for node in &tree.body {
-            self.break_before(node.span.start, blank, true);
-            self.node(node, true, false);
+        // Variables and nodes in source order: a `var` after the root is an error, and
+        // printing it where it was keeps the comments around it in their places.
+        let mut vars = tree.vars.iter().peekable();
+        let mut nodes = tree.body.iter().peekable();
+        loop {
+            let var_first = match (vars.peek(), nodes.peek()) {
+                (Some(var), Some(node)) => var.span.start < node.span.start,
+                (Some(_), None) => true,
+                (None, Some(_)) => false,
+                (None, None) => break,
+            };
+            if var_first {
+                let var = vars.next().expect("peeked");
+                self.break_before(var.span.start, blank, true);
+                self.var(var);
+            } else {
+                let node = nodes.next().expect("peeked");
+                self.break_before(node.span.start, blank, true);
+                self.node(node, true, false);
+            }
             blank = Blank::Keep;
         }
         self.break_before(close, blank, false);
@@ -599,11 +638,17 @@ impl Printer<'_> {
         let close = self.real_end(&args.span) - 1;
         let mark = self.mark();
         self.token(open, "(", false);
+        let mode = |i: usize| args.modes.iter().find(|(at, _)| *at == i).map(|(_, m)| m);
         for (i, arg) in args.items.iter().enumerate() {
             if i > 0 {
                 self.glue(",");
             }
-            self.atom(&arg.span, &arg.text, i > 0);
+            if let Some(mode) = mode(i) {
+                self.token(mode.span.start, mode.mode.keyword(), i > 0);
+                self.atom(&arg.span, &arg.text, true);
+            } else {
+                self.atom(&arg.span, &arg.text, i > 0);
+            }
         }
         self.token(close, ")", false);
         if self.fits(&mark) || args.items.is_empty() {
@@ -613,9 +658,18 @@ impl Printer<'_> {
         self.token(open, "(", false);
         self.indent += 1;
         let mut blank = Blank::No;
-        for arg in &args.items {
-            self.break_before(arg.span.start, blank, true);
-            self.atom(&arg.span, &arg.text, false);
+        for (i, arg) in args.items.iter().enumerate() {
+            match mode(i) {
+                Some(mode) => {
+                    self.break_before(mode.span.start, blank, true);
+                    self.token(mode.span.start, mode.mode.keyword(), false);
+                    self.atom(&arg.span, &arg.text, true);
+                }
+                None => {
+                    self.break_before(arg.span.start, blank, true);
+                    self.atom(&arg.span, &arg.text, false);
+                }
+            }
             self.glue(",");
             blank = Blank::Keep;
         }

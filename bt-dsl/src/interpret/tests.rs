@@ -36,6 +36,7 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
                 kind,
                 name: ident(name),
                 params,
+                modes: Vec::new(),
                 state: None,
                 ensures: Vec::new(),
                 span: 0..0,
@@ -55,6 +56,8 @@ fn program(decls: &[&str], trees: Vec<(&str, Node)>) -> Program {
                 vis: None,
                 name: ident(name),
                 params: Vec::new(),
+                modes: Vec::new(),
+                vars: Vec::new(),
                 root,
                 span: 0..0,
                 instance_of: None,
@@ -68,6 +71,7 @@ fn leaf(decl: usize) -> Node {
     Node::Leaf {
         decl,
         args: Vec::new(),
+        binds: Vec::new(),
         span: 0..0,
     }
 }
@@ -81,6 +85,7 @@ fn leaf_with(decl: usize, arg: &str) -> Node {
     Node::Leaf {
         decl,
         args: vec![arg],
+        binds: Vec::new(),
         span: 0..0,
     }
 }
@@ -138,6 +143,7 @@ fn sub(tree: usize) -> Node {
     Node::Subtree {
         tree,
         args: Vec::new(),
+        binds: Vec::new(),
         span: 0..0,
     }
 }

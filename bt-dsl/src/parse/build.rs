@@ -131,6 +131,7 @@ impl Builder<'_> {
         let name = self.ident(inner.next().expect("ident"));
         let mut params = Vec::new();
         let mut state = None;
+        let mut state_mode = None;
         let mut ensures = Vec::new();
         for part in inner {
             match part.as_rule() {
@@ -142,8 +143,10 @@ impl Builder<'_> {
                         .collect();
                 }
                 Rule::leaf_state => {
-                    let ty = part.into_inner().nth(1).expect("type");
-                    state = Some(self.type_text(ty));
+                    let moded = part.into_inner().nth(1).expect("type");
+                    let (mode, ty) = self.moded_type(moded);
+                    state_mode = mode;
+                    state = Some(ty);
                 }
                 Rule::ensures => ensures = self.literals(part),
                 _ => {}
@@ -154,6 +157,7 @@ impl Builder<'_> {
             name,
             params,
             state,
+            state_mode,
             ensures,
             span,
         }
@@ -239,10 +243,68 @@ impl Builder<'_> {
         let span = self.span(&pair);
         let mut inner = pair.into_inner();
         let name = self.ident(inner.next().expect("ident"));
-        let ty = inner.find(|p| p.as_rule() == Rule::type_).expect("type");
+        let moded = inner
+            .find(|p| p.as_rule() == Rule::moded_type)
+            .expect("type");
+        let (mode, ty) = self.moded_type(moded);
         Param {
             name,
-            ty: self.type_text(ty),
+            mode,
+            ty,
+            span,
+        }
+    }
+
+    /// `mode? type_`: the mode, if written, and the type.
+    fn moded_type(&mut self, pair: Pair<'_, Rule>) -> (Option<ModeSpec>, TypeText) {
+        let mut mode = None;
+        let mut ty = None;
+        for part in pair.into_inner() {
+            match part.as_rule() {
+                Rule::mode => mode = Some(self.mode(part)),
+                Rule::type_ => ty = Some(self.type_text(part)),
+                _ => {}
+            }
+        }
+        (mode, ty.expect("type"))
+    }
+
+    fn mode(&self, pair: Pair<'_, Rule>) -> ModeSpec {
+        let span = self.span(&pair);
+        let mode = match pair.as_str().trim() {
+            "in" => Mode::In,
+            "out" => Mode::Out,
+            _ => Mode::InOut,
+        };
+        ModeSpec { mode, span }
+    }
+
+    /// `var name: Type [= value]`.
+    fn var_decl(&mut self, pair: Pair<'_, Rule>) -> VarDecl {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let keyword = self.span(&inner.next().expect("kw_var"));
+        let name = self.ident(inner.next().expect("ident"));
+        let mut mode = None;
+        let mut ty = None;
+        let mut value = None;
+        for part in inner {
+            match part.as_rule() {
+                Rule::moded_type => {
+                    let (m, t) = self.moded_type(part);
+                    mode = m;
+                    ty = Some(t);
+                }
+                Rule::arg => value = Some(self.arg(part)),
+                _ => {}
+            }
+        }
+        VarDecl {
+            keyword,
+            name,
+            mode,
+            ty: ty.expect("type"),
+            value,
             span,
         }
     }
@@ -303,14 +365,20 @@ impl Builder<'_> {
         }
         let body_span = self.span(&body_pair);
         let mut body = Vec::new();
-        for node in body_pair.into_inner().filter(|p| p.as_rule() == Rule::node) {
-            body.push(self.node(node, 1)?);
+        let mut vars = Vec::new();
+        for part in body_pair.into_inner() {
+            match part.as_rule() {
+                Rule::node => body.push(self.node(part, 1)?),
+                Rule::var_decl => vars.push(self.var_decl(part)),
+                _ => {}
+            }
         }
         Some(TreeDef {
             vis,
             keyword,
             name,
             params,
+            vars,
             body,
             body_span,
             span,
@@ -417,12 +485,17 @@ impl Builder<'_> {
 
     fn args(&self, pair: Pair<'_, Rule>) -> Args {
         let span = self.span(&pair);
-        let items = pair
-            .into_inner()
-            .filter(|p| p.as_rule() == Rule::arg)
-            .map(|p| self.arg(p))
-            .collect();
-        Args { items, span }
+        let mut items = Vec::new();
+        let mut modes = Vec::new();
+        for moded in pair.into_inner().filter(|p| p.as_rule() == Rule::moded_arg) {
+            for part in moded.into_inner() {
+                match part.as_rule() {
+                    Rule::mode => modes.push((items.len(), self.mode(part))),
+                    _ => items.push(self.arg(part)),
+                }
+            }
+        }
+        Args { items, modes, span }
     }
 
     fn arg(&self, pair: Pair<'_, Rule>) -> Arg {

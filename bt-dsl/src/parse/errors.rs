@@ -40,6 +40,10 @@ fn expected_words(rule: Rule) -> Option<&'static str> {
         Rule::clock_decl | Rule::kw_clock => "`clock name`",
         Rule::leaf_state | Rule::kw_state => "`state Type`",
         Rule::param => "a parameter — `name: Type`",
+        Rule::mode | Rule::kw_inout | Rule::kw_out => "a mode — `in`, `out` or `inout`",
+        Rule::moded_type => "a type",
+        Rule::eq => "`=`",
+        Rule::moded_arg => "an argument — a literal or a path",
         Rule::type_
         | Rule::ref_type
         | Rule::tuple_type

@@ -5,6 +5,7 @@
 //! reported and left out of its parent, so the checks after it still see the rest.
 
 mod args;
+mod data;
 pub mod duration;
 mod nodes;
 mod properties;
@@ -38,6 +39,8 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             )
         })
         .collect();
+    let tree_modes: Vec<_> = kept.iter().map(|def| data::modes(&def.params)).collect();
+    data::misplaced_modes(file, diagnostics);
     let effects = {
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
@@ -45,25 +48,34 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
             params: &[],
+            tree_modes: &tree_modes,
+            modes: &[],
+            vars: &[],
         };
         properties::effects(file, &scope, diagnostics)
     };
     let mut program_trees = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
-    for (def, (_, params)) in kept.iter().zip(&tree_params) {
+    for ((def, (_, params)), modes) in kept.iter().zip(&tree_params).zip(&tree_modes) {
         check_visibility(def.vis.as_ref(), diagnostics);
+        let vars = data::vars(def, params, diagnostics);
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
             trees: &trees,
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
             params,
+            tree_modes: &tree_modes,
+            modes,
+            vars: &vars,
         };
         let root = root(def, &scope, diagnostics);
         program_trees.push(ir::Tree {
             vis: def.vis.clone(),
             name: def.name.clone(),
             params: params.clone(),
+            modes: modes.clone(),
+            vars,
             root,
             span: def.span.clone(),
             instance_of: None,
@@ -85,6 +97,9 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         unparsed: &file.unparsed_names,
         tree_params: &tree_params,
         params: &[],
+        tree_modes: &tree_modes,
+        modes: &[],
+        vars: &[],
     };
     let asserts = properties::asserts(file, &scope, &program, diagnostics);
     program.asserts = asserts;
@@ -154,6 +169,7 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
                 kind: decl.kind,
                 name: decl.name.clone(),
                 params,
+                modes: data::modes(&decl.params),
                 state,
                 ensures: Vec::new(),
                 span: decl.span.clone(),
@@ -437,7 +453,7 @@ fn check_visibility(vis: Option<&ast::Visibility>, diagnostics: &mut Vec<Diagnos
 /// Every name the generated code turns into a Rust identifier passes through here, so
 /// that code generation never meets a name it cannot write (see
 /// [`names::is_rust_identifier`]).
-fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
+pub(crate) fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
     if name.name == "_" {
         diagnostics.push(
             Diagnostic::new(

@@ -19,6 +19,12 @@ pub struct Scope<'a> {
     pub tree_params: &'a [(ast::Ident, Vec<(ast::Ident, ast::TypeText)>)],
     /// The parameters of the tree being resolved.
     pub params: &'a [(ast::Ident, ast::TypeText)],
+    /// Each tree's parameter modes, by its index in the program.
+    pub tree_modes: &'a [Vec<Option<ast::Mode>>],
+    /// The modes of the parameters of the tree being resolved.
+    pub modes: &'a [Option<ast::Mode>],
+    /// The variables of the tree being resolved.
+    pub vars: &'a [ir::Var],
 }
 
 impl Scope<'_> {
@@ -33,40 +39,6 @@ impl Scope<'_> {
     /// The index of the leaf called `name`.
     pub fn leaf_index(&self, name: &str) -> Option<usize> {
         self.leaf(name).map(|(index, _)| index)
-    }
-
-    /// Inside a tree with parameters, a one-segment path in lower case that names no
-    /// parameter is a misspelt parameter: Rust constants and variants are capitalised,
-    /// and without this rustc would report a missing value deep in the generated code.
-    fn check_params(&self, args: &[ast::Arg], diagnostics: &mut Vec<Diagnostic>) {
-        if self.params.is_empty() {
-            return;
-        }
-        let names = || self.params.iter().map(|(name, _)| name.name.as_str());
-        for arg in args {
-            let lower = arg.text.starts_with(|c: char| c.is_lowercase() || c == '_');
-            if arg.kind != ArgKind::Path
-                || arg.text.contains("::")
-                || !lower
-                || names().any(|name| name == arg.text)
-            {
-                continue;
-            }
-            let diagnostic = Diagnostic::new(
-                Code::UnknownParam,
-                format!("this tree has no parameter `{}`", arg.text),
-                arg.span.clone(),
-                "not a parameter",
-            );
-            let list = names()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ");
-            diagnostics.push(match names::did_you_mean(&arg.text, names()) {
-                Some(close) => diagnostic.with_help(format!("did you mean `{close}`?")),
-                None => diagnostic.with_help(format!("the parameters are {list}")),
-            });
-        }
     }
 
     /// Resolves `node`; `None` when it cannot be (already reported).
@@ -403,10 +375,19 @@ impl Scope<'_> {
         let name = use_.name.name.as_str();
         if let Some((index, decl)) = self.leaf(name) {
             let args = Signature::leaf(decl).args(use_, diagnostics)?;
-            self.check_params(&args, diagnostics);
+            let binds = self.bind(
+                &args,
+                &super::data::Params {
+                    owner: name,
+                    params: &decl.params,
+                    modes: &decl.modes,
+                },
+                diagnostics,
+            )?;
             return Some(ir::Node::Leaf {
                 decl: index,
                 args,
+                binds,
                 span,
             });
         }
@@ -418,8 +399,21 @@ impl Scope<'_> {
                 params,
             };
             let args = signature.args(use_, diagnostics)?;
-            self.check_params(&args, diagnostics);
-            return Some(ir::Node::Subtree { tree, args, span });
+            let binds = self.bind(
+                &args,
+                &super::data::Params {
+                    owner: name,
+                    params,
+                    modes: self.tree_modes.get(tree).map_or(&[], Vec::as_slice),
+                },
+                diagnostics,
+            )?;
+            return Some(ir::Node::Subtree {
+                tree,
+                args,
+                binds,
+                span,
+            });
         }
         // A name declared in an item with a syntax error is not unknown, only unchecked.
         if !self.unparsed.iter().any(|unparsed| unparsed == name) {
