@@ -18,6 +18,8 @@ pub(crate) struct LeafSig<'a> {
     pub kind: LeafKind,
     pub name: &'a ast::Ident,
     pub params: Vec<(&'a ast::Ident, &'a ast::TypeText)>,
+    /// The mode of each parameter (`None` or missing: a constant, passed by value).
+    pub modes: Vec<Option<ast::Mode>>,
     /// The per-use state type, for an action declared with `state Type`.
     pub state: Option<&'a ast::TypeText>,
 }
@@ -90,9 +92,9 @@ fn method(
     let bool = primitive("bool");
     let name = ident(&leaf.name.name, spans.span(&leaf.name.span))?;
     let mut params = Vec::new();
-    for (param, ty) in &leaf.params {
+    for (i, (param, ty)) in leaf.params.iter().enumerate() {
         let param = ident(&param.name, spans.span(&param.span))?;
-        let ty = user_text(&ty.text, &ty.span, spans)?;
+        let ty = param_type(ty, leaf.modes.get(i).copied().flatten(), spans)?;
         params.push(quote! { #param: #ty });
     }
     let style = allow_style_of_method(&leaf.name.name);
@@ -142,5 +144,20 @@ fn method(
                 fn #halt(&mut self, #(#params),*) {}
             }
         }
+    })
+}
+
+/// The type a method takes for a parameter: the type itself for a constant, `&T` for an
+/// `in` port, `&mut T` for an `out` or `inout` one (LANGUAGE.md §7).
+pub(crate) fn param_type(
+    ty: &ast::TypeText,
+    mode: Option<ast::Mode>,
+    spans: &dyn SpanMap,
+) -> Option<TokenStream> {
+    let ty = user_text(&ty.text, &ty.span, spans)?;
+    Some(match mode {
+        None => ty,
+        Some(ast::Mode::In) => quote! { &#ty },
+        Some(ast::Mode::Out | ast::Mode::InOut) => quote! { &mut #ty },
     })
 }

@@ -6,6 +6,7 @@
 //! errors, [`skeleton`] gives the same items with no behaviour, so code around a `bt!`
 //! call keeps type-checking.
 
+mod data;
 mod docs;
 mod info;
 mod layout;
@@ -64,6 +65,7 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
                 kind: decl.kind,
                 name: &decl.name,
                 params: decl.params.iter().map(|(name, ty)| (name, ty)).collect(),
+                modes: decl.modes.clone(),
                 state: decl.state.as_ref(),
             })
             .collect();
@@ -79,9 +81,20 @@ pub fn generate(program: &Program, source: &str, spans: &dyn SpanMap) -> TokenSt
     });
     // A tree with parameters has no struct of its own: its instances do.
     let clock_readers = program.clock_readers();
+    let const_new = data::use_const(program);
     let trees = (0..program.trees.len())
         .filter(|&index| !program.trees[index].is_template())
-        .map(|index| tree::tree(program, index, &clock_readers, source, &docs, spans));
+        .map(|index| {
+            tree::tree(
+                program,
+                index,
+                &clock_readers,
+                &const_new,
+                source,
+                &docs,
+                spans,
+            )
+        });
     quote! {
         #leaves
         #(#trees)*

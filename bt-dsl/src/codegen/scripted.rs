@@ -51,9 +51,9 @@ fn methods(leaf: &LeafSig<'_>, spans: &dyn SpanMap) -> Option<TokenStream> {
     let name = ident(&leaf.name.name, spans.span(&leaf.name.span))?;
     let mut params = Vec::new();
     let mut args = Vec::new();
-    for (param, ty) in &leaf.params {
+    for (i, (param, ty)) in leaf.params.iter().enumerate() {
         let param = ident(&param.name, spans.span(&param.span))?;
-        let ty = user_text(&ty.text, &ty.span, spans)?;
+        let ty = super::leaves::param_type(ty, leaf.modes.get(i).copied().flatten(), spans)?;
         params.push(quote! { #param: #ty });
         args.push(quote! { (&#rt::testing::__BtArg(&#param)).__bt_arg() });
     }

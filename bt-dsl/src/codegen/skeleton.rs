@@ -67,6 +67,11 @@ pub fn skeleton(file: &File, spans: &dyn SpanMap) -> TokenStream {
                 kind: decl.kind,
                 name: &decl.name,
                 params: decl.params.iter().map(|p| (&p.name, &p.ty)).collect(),
+                modes: decl
+                    .params
+                    .iter()
+                    .map(|p| p.mode.as_ref().map(|m| m.mode))
+                    .collect(),
                 state: decl.state.as_ref(),
             })
             .collect();

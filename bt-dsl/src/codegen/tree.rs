@@ -24,6 +24,7 @@ pub(crate) fn tree(
     program: &Program,
     index: usize,
     clock_readers: &[bool],
+    const_new: &[bool],
     source: &str,
     docs: &super::docs::Docs<'_>,
     spans: &dyn SpanMap,
@@ -44,10 +45,13 @@ pub(crate) fn tree(
         })
         .flatten()
         .map(|clock| checked_ident(&clock.name, spans.span(&clock.span)));
+    let data = tree.has_data().then(|| quote! { __BtRefs });
     let generator = Generator {
         clock: clock.clone(),
         clock_readers,
         program,
+        tree,
+        data: data.clone(),
         layout: &layout,
         spans,
         sizes: subtree_sizes(&layout),
@@ -72,7 +76,10 @@ pub(crate) fn tree(
     }
     for (element, subtree) in layout.subtrees() {
         let field = internal("__bt_s", element);
-        let ty = struct_name(program, subtree, &super::CallSite);
+        let ty = match program.trees[subtree].has_data() {
+            true => super::data::use_name(program, subtree),
+            false => struct_name(program, subtree, &super::CallSite),
+        };
         fields.push(quote! { #field: #ty });
         inits.push(quote! { #field: #ty::new() });
     }
@@ -113,16 +120,41 @@ pub(crate) fn tree(
     let (halt_body, halt_fn) = if layout.elements == 0 {
         (quote! { let _ = (#vl, #vo); }, TokenStream::new())
     } else {
+        let va = generator.varg();
         let body = quote! {
             let __bt_id = self.__bt_r0;
             self.__bt_r0 = 0;
             if __bt_id != 0 {
-                self.__bt_halt(#vl, #vo, __bt_id);
+                self.__bt_halt(#vl, #vo, __bt_id #va);
             }
         };
         (body, generator.halt_fn(&bound, &id_ty, (&gl, &go)))
     };
     let node_fns = generator.methods.take();
+    let new_const = super::data::root_const(program, const_new, index).then(|| quote! { const });
+    if tree.has_data() {
+        let parts = super::data::Parts {
+            name: &name,
+            vis: visibility(tree.vis.as_ref(), spans),
+            fields,
+            inits,
+            tick_body,
+            halt_body,
+            halt_fn,
+            node_fns,
+            info: tree_info(program, &tree.name.name, &layout, source, spans),
+            doc: struct_doc(tree, source, spans),
+            written: docs.before(tree.name.span.start),
+            arg_consts: generator.arg_consts.items.clone(),
+            style: super::tokens::allow_style_of_type(&tree.name.name),
+            new_const,
+            use_const: const_new[index],
+            clock: clock.is_some(),
+            bound,
+            names: (gl, go, vl, vo),
+        };
+        return super::data::data_tree(program, index, parts, spans);
+    }
     // A tree that reads the clock keeps the time of the tick in `__bt_now`, shared with
     // the subtrees it ticks, so that the clock is read at most once per tick.
     let (tick_body, tick_at) = match &clock {
@@ -170,7 +202,7 @@ pub(crate) fn tree(
                 pub const INFO: &'static #rt::TreeInfo = &__BT_INFO;
 
                 /// A tree that nothing has ticked yet.
-                pub const fn new() -> Self {
+                pub #new_const fn new() -> Self {
                     #name { #(#inits,)* }
                 }
 
@@ -374,6 +406,9 @@ impl ArgConsts {
             };
             let decl = program.leaf(*decl);
             for (i, (arg, (param, ty))) in args.iter().zip(&decl.params).enumerate() {
+                if slot.node.binding(i) != crate::ir::Binding::Const {
+                    continue;
+                }
                 let key = (arg.span.clone(), arg.text.as_str(), ty.text.as_str());
                 let index = *shared.entry(key).or_insert_with(|| {
                     let value = user_text(&arg.text, &arg.span, spans)
@@ -411,6 +446,11 @@ fn uint(ty: UInt) -> TokenStream {
 struct Generator<'a> {
     /// The clock method, when this tree or a tree it uses has a timing node.
     clock: Option<proc_macro2::Ident>,
+    /// The tree generated.
+    tree: &'a Tree,
+    /// For a tree with variables or ports, the type of the references to them that
+    /// every method of its state takes (`__bt_v`, see `super::data`).
+    data: Option<TokenStream>,
     /// Whether each tree of the program reads the clock ([`Program::clock_readers`]).
     clock_readers: &'a [bool],
     program: &'a Program,
@@ -522,6 +562,8 @@ impl Generator<'_> {
                 .extend(quote! { , __bt_now: &mut ::core::option::Option<::core::time::Duration> });
             arg.extend(quote! { , __bt_now });
         }
+        param.extend(self.vparam());
+        arg.extend(self.varg());
         self.methods.borrow_mut().push(quote! {
             #[doc = #doc]
             #[inline(never)]
@@ -574,9 +616,17 @@ impl Generator<'_> {
             Node::Subtree { tree, .. } => {
                 let field = internal("__bt_s", slot.element.expect("subtree uses are elements"));
                 let store = self.store(id);
-                let tick = match self.clock_readers[*tree] {
-                    true => quote! { self.#field.__bt_tick_at(#vl, #vo, __bt_now) },
-                    false => quote! { self.#field.tick_with(#vl, #vo) },
+                let now = self.clock_readers[*tree].then(|| quote! { , __bt_now });
+                let tick = match (
+                    self.program.trees[*tree].has_data(),
+                    self.clock_readers[*tree],
+                ) {
+                    (true, _) => {
+                        let ports = self.port_args(id);
+                        quote! { self.#field.__bt_tick_ports(#vl, #vo #now #(, #ports)*) }
+                    }
+                    (false, true) => quote! { self.#field.__bt_tick_at(#vl, #vo, __bt_now) },
+                    (false, false) => quote! { self.#field.tick_with(#vl, #vo) },
                 };
                 quote! {
                     let __bt_s = #tick;
@@ -600,12 +650,69 @@ impl Generator<'_> {
     /// The arguments of the leaf use `id`, as the names of their constants (see
     /// [`ArgConsts`]).
     fn args(&self, id: usize, count: usize) -> Vec<TokenStream> {
+        let node = self.layout.nodes[id].node;
+        let Node::Leaf { decl, .. } = node else {
+            return Vec::new();
+        };
+        let decl = self.program.leaf(*decl);
         (0..count)
-            .map(|i| {
-                let name = &self.arg_consts.names[&(id, i)];
-                quote! { #name }
+            .map(|i| match node.binding(i) {
+                crate::ir::Binding::Const => {
+                    let name = &self.arg_consts.names[&(id, i)];
+                    match decl.mode(i) {
+                        None => quote! { #name },
+                        Some(_) => quote! { &#name },
+                    }
+                }
+                binding => self.place(binding, decl.mode(i)),
             })
             .collect()
+    }
+
+    /// `&*__bt_v.x` or `&mut *__bt_v.x`: the variable or port `binding` names, borrowed
+    /// as a parameter of `mode` takes it.
+    fn place(&self, binding: crate::ir::Binding, mode: Option<crate::ast::Mode>) -> TokenStream {
+        let name = super::data::binding_field(self.tree, binding);
+        match mode {
+            Some(crate::ast::Mode::Out | crate::ast::Mode::InOut) => quote! { &mut *__bt_v.#name },
+            _ => quote! { &*__bt_v.#name },
+        }
+    }
+
+    /// The references the subtree use `id` passes to the ports of the tree it uses, in
+    /// the order of its ports: a variable or port of this tree, or a constant.
+    fn port_args(&self, id: usize) -> Vec<TokenStream> {
+        let node = self.layout.nodes[id].node;
+        let Node::Subtree { tree, args, .. } = node else {
+            return Vec::new();
+        };
+        let used = &self.program.trees[*tree];
+        used.ports()
+            .map(|p| match node.binding(p) {
+                crate::ir::Binding::Const => {
+                    let value = user_text(&args[p].text, &args[p].span, self.spans)
+                        .expect("the parser accepts only literals and paths as arguments");
+                    quote! { &#value }
+                }
+                binding => self.place(binding, used.mode(p)),
+            })
+            .collect()
+    }
+
+    /// `, __bt_v: &mut __BtRefs<'_>` for a tree with data, else nothing.
+    fn vparam(&self) -> TokenStream {
+        match &self.data {
+            Some(refs) => quote! { , __bt_v: &mut #refs<'_> },
+            None => TokenStream::new(),
+        }
+    }
+
+    /// `, __bt_v` for a tree with data, else nothing.
+    fn varg(&self) -> TokenStream {
+        match &self.data {
+            Some(_) => quote! { , __bt_v },
+            None => TokenStream::new(),
+        }
     }
 
     /// An action use: on a start (the use was not its region's Running element after
@@ -690,6 +797,7 @@ impl Generator<'_> {
         let limit = duration(limit);
         let child = self.node(slot.children[0]);
         let rt = runtime();
+        let va = self.varg();
         quote! {
             #now
             let __bt_expired = if !(#running_before) {
@@ -699,7 +807,7 @@ impl Generator<'_> {
                 __bt_t >= self.#field
             };
             let __bt_s = if __bt_expired {
-                self.__bt_halt(#vl, #vo, #prev);
+                self.__bt_halt(#vl, #vo, #prev #va);
                 #rt::Status::Failure
             } else {
                 #child
@@ -876,9 +984,10 @@ impl Generator<'_> {
                 Some(range) if !memory => {
                     let check = self.in_range(id, range);
                     let prev = self.prev(id);
+                    let va = self.varg();
                     quote! {
                         if #check {
-                            self.__bt_halt(#vl, #vo, #prev);
+                            self.__bt_halt(#vl, #vo, #prev #va);
                         }
                     }
                 }
@@ -929,11 +1038,12 @@ impl Generator<'_> {
         }
         body.extend(self.parallel_children(id, memory, 0..slot.children.len()));
         let element = int(element);
+        let va = self.varg();
         let halt = slot
             .child_regions
             .iter()
             .any(|&r| self.layout.regions[r])
-            .then(|| quote! { self.__bt_halt(#vl, #vo, #element); });
+            .then(|| quote! { self.__bt_halt(#vl, #vo, #element #va); });
         let needed = int(threshold as u64);
         let tolerated = int((slot.children.len() - threshold) as u64);
         let store = internal("__bt_r", slot.region);
@@ -1151,6 +1261,11 @@ impl Generator<'_> {
                             #vo.on_halt(Self::INFO, #node);
                         }
                     }
+                    Node::Subtree { tree, .. } if self.program.trees[*tree].has_data() => {
+                        let field = internal("__bt_s", slot.element?);
+                        let ports = self.port_args(node);
+                        quote! { self.#field.__bt_halt_ports(#vl, #vo #(, #ports)*); }
+                    }
                     Node::Subtree { .. } => {
                         let field = internal("__bt_s", slot.element?);
                         quote! { self.#field.halt_with(#vl, #vo); }
@@ -1160,13 +1275,14 @@ impl Generator<'_> {
                             .child_regions
                             .iter()
                             .filter(|&&r| self.layout.regions[r]);
+                        let va = self.varg();
                         let halts = regions.map(|&r| {
                             let field = internal("__bt_r", r);
                             quote! {
                                 let __bt_child = self.#field;
                                 self.#field = 0;
                                 if __bt_child != 0 {
-                                    self.__bt_halt(#vl, #vo, __bt_child);
+                                    self.__bt_halt(#vl, #vo, __bt_child #va);
                                 }
                             }
                         });
@@ -1188,13 +1304,15 @@ impl Generator<'_> {
                 }
             }
         };
+        let vp = self.vparam();
         quote! {
             /// Halts element `__bt_id`, the Running one of its region.
             fn __bt_halt<#gl: #bound, #go: #rt::Observer>(
                 &mut self,
                 #vl: &mut #gl,
                 #vo: &mut #go,
-                __bt_id: #id_ty,
+                __bt_id: #id_ty
+                #vp
             ) {
                 #body
             }
