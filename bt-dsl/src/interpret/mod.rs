@@ -10,6 +10,7 @@
 //! and [`run_script`] runs one for a number of ticks, for dry runs (`btc run`) and for
 //! unit tests of trees written in the language.
 
+mod data;
 mod nodes;
 // Scripts are JSON: they come with the `cli` feature.
 #[cfg(feature = "cli")]
@@ -22,6 +23,7 @@ mod uses;
 #[cfg(all(test, feature = "cli"))]
 mod tests;
 
+pub use data::Variables;
 pub use nodes::NodeStatuses;
 #[cfg(feature = "cli")]
 pub use script::{Script, ScriptError, ScriptErrorKind};
@@ -249,27 +251,41 @@ struct NodeState {
     finished: Option<Status>,
     /// A leaf use: its [`LeafCall::instance`].
     instance: usize,
+    /// A leaf use that binds variables: which it reads and writes.
+    data: Option<Box<data::UseData>>,
     /// The children's states, in order.
     children: Vec<NodeState>,
 }
 
 impl NodeState {
-    /// The state of `node`, numbering its leaf uses from `*instances` on.
-    fn new(program: &Program, node: &Node, instances: &mut usize) -> NodeState {
+    /// The state of `node`, numbering its leaf uses from `*instances` on, and the
+    /// variables of its subtree uses in `vars`; `scope` numbers those it sees.
+    fn new(
+        program: &Program,
+        node: &Node,
+        instances: &mut usize,
+        vars: &mut data::Variables,
+        scope: &data::Scope,
+    ) -> NodeState {
         let instance = *instances;
         if let Node::Leaf { .. } = node {
             *instances += 1;
         }
         let children = match node {
-            Node::Subtree { tree, .. } => vec![NodeState::new(
-                program,
-                &program.trees[*tree].root,
-                instances,
-            )],
+            Node::Subtree { tree, .. } => {
+                let inner = vars.subtree(program, node, scope);
+                vec![NodeState::new(
+                    program,
+                    &program.trees[*tree].root,
+                    instances,
+                    vars,
+                    &inner,
+                )]
+            }
             _ => node
                 .children()
                 .iter()
-                .map(|child| NodeState::new(program, child, instances))
+                .map(|child| NodeState::new(program, child, instances, vars, scope))
                 .collect(),
         };
         NodeState {
@@ -278,6 +294,7 @@ impl NodeState {
             deadline: Duration::ZERO,
             finished: None,
             instance,
+            data: data::UseData::of(program, node, scope),
             children,
         }
     }
@@ -289,6 +306,7 @@ pub struct Interpreter<'p> {
     program: &'p Program,
     tree: usize,
     state: NodeState,
+    vars: data::Variables,
 }
 
 impl<'p> Interpreter<'p> {
@@ -297,12 +315,33 @@ impl<'p> Interpreter<'p> {
     /// # Panics
     /// When `tree` is not an index into `program.trees`.
     pub fn new(program: &'p Program, tree: usize) -> Self {
-        let state = NodeState::new(program, &program.trees[tree].root, &mut 0);
+        let mut vars = data::Variables::default();
+        let scope = vars.root(&program.trees[tree]);
+        let state = NodeState::new(
+            program,
+            &program.trees[tree].root,
+            &mut 0,
+            &mut vars,
+            &scope,
+        );
         Interpreter {
             program,
             tree,
             state,
+            vars,
         }
+    }
+
+    /// The variables of the run (LANGUAGE.md §7): which are written, which were first
+    /// written since the last look, and which reads found them unwritten.
+    pub fn variables(&mut self) -> &mut data::Variables {
+        &mut self.vars
+    }
+
+    /// For a record of the tick just run: the variables first written in it, or `None`
+    /// when the tree has no variables or ports (its records then say nothing of them).
+    pub fn take_written(&mut self) -> Option<Vec<String>> {
+        (!self.vars.names.is_empty()).then(|| self.vars.take_written())
     }
 
     /// The program being run.
@@ -332,6 +371,7 @@ impl<'p> Interpreter<'p> {
             leaves,
             observer,
             now: None,
+            vars: &mut self.vars,
         };
         run.tick(&self.program.trees[self.tree].root, &mut self.state, 0)
     }
@@ -349,6 +389,7 @@ impl<'p> Interpreter<'p> {
             leaves,
             observer,
             now: None,
+            vars: &mut self.vars,
         };
         run.halt(&self.program.trees[self.tree].root, &mut self.state, 0);
     }
@@ -361,6 +402,8 @@ struct Run<'a, L, O> {
     observer: &'a mut O,
     /// The time this tick read from the clock, once a timing node needed it.
     now: Option<Duration>,
+    /// Which variables are written.
+    vars: &'a mut data::Variables,
 }
 
 impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
@@ -371,7 +414,10 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
         let status = match node {
             Node::Leaf { decl, args, .. } => {
                 let call = self.call(node, *decl, args, state);
-                match call.kind() {
+                if let Some(data) = &state.data {
+                    self.vars.read(data);
+                }
+                let status = match call.kind() {
                     LeafKind::Condition => Status::from_bool(self.leaves.condition(call)),
                     LeafKind::Action => {
                         if started {
@@ -380,7 +426,11 @@ impl<'a, L: Leaves, O: Observer> Run<'a, L, O> {
                         }
                         self.leaves.action(call)
                     }
+                };
+                if let (Some(data), Status::Success) = (&state.data, status) {
+                    self.vars.wrote(data);
                 }
+                status
             }
             Node::Sequence {
                 memory, children, ..

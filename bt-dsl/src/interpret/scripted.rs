@@ -28,6 +28,10 @@ pub struct TickRecord {
     /// Every node's status in the tick, by node id, as [`NodeStatuses`] records it;
     /// `None` when the run did not observe the nodes.
     pub nodes: Option<String>,
+    /// The variables first written in the tick, in order, as
+    /// [`super::Variables::take_written`] names them; `None` for a tree without
+    /// variables or ports, whose records then have no `"written"`.
+    pub written: Option<Vec<String>>,
 }
 
 impl TickRecord {
@@ -52,8 +56,15 @@ impl TickRecord {
             Some(nodes) => format!(r#","nodes":"{nodes}""#),
             None => String::new(),
         };
+        let written = match &self.written {
+            Some(written) => {
+                let written: Vec<&str> = written.iter().map(String::as_str).collect();
+                format!(r#","written":{}"#, list(&written))
+            }
+            None => String::new(),
+        };
         format!(
-            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{},"started":{}{nodes}}}"#,
+            r#"{{"tick":{},"status":"{}","ticked":{},"statuses":{},"halted":{},"started":{}{written}{nodes}}}"#,
             self.tick,
             self.status.letter(),
             list(&ticked),
@@ -396,6 +407,7 @@ impl ScriptedLeaves {
             halted: std::mem::take(&mut self.halted),
             started: std::mem::take(&mut self.started),
             nodes: None,
+            written: None,
         }
     }
 
@@ -494,6 +506,7 @@ pub fn run_script(
         let status = interpreter.tick_with(&mut leaves, &mut nodes);
         let mut record = leaves.take_record(tick, status);
         record.nodes = Some(nodes.take());
+        record.written = interpreter.take_written();
         records.push(record);
         if ticks.stops_after(status) {
             break;

@@ -110,6 +110,7 @@ fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
         let status = interpreter.tick_with(&mut leaves, &mut observers);
         let mut record = leaves.take_record(tick, status);
         record.nodes = Some(observers.1.take());
+        record.written = interpreter.take_written();
         let trace = &observers.0;
         if args.json {
             out.line(&record.to_json());
