@@ -130,6 +130,10 @@ codes! {
     DuplicateVariable = "E0186", Error, "duplicate variable";
     /// A variable's initial value that is not a constant.
     VariableValue = "E0187", Error, "variable value is not a constant";
+    /// A read of a variable that, on some history, nothing has written yet.
+    ReadBeforeWrite = "E0188", Error, "variable may be read before it is written";
+    /// `btc export` of a tree with variables or ports, which it does not write yet.
+    ExportData = "E0189", Error, "variables and ports are not exported yet";
     /// A lower-case name in the arguments of a tree with parameters that names none of them.
     UnknownParam = "E0150", Error, "unknown tree parameter";
     /// An `import` whose file cannot be read.
@@ -176,6 +180,8 @@ codes! {
     VariableNeverRead = "W0250", Warning, "variable never read";
     /// A variable that no use writes.
     VariableNeverWritten = "W0251", Warning, "variable never written";
+    /// A read whose proof of a prior write stopped at the exploration's limits.
+    ReadNotProved = "W0252", Warning, "read not proved to follow a write";
     /// A tree parameter that the tree's body never uses.
     UnusedParam = "W0225", Warning, "unused tree parameter";
     /// An ID whose name is taken (`HaltFoo` beside the action `foo`): imported with a number.

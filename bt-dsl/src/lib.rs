@@ -85,10 +85,30 @@ pub fn compile_and_prove(source: &str) -> Compilation {
     with_proofs(compile(source))
 }
 
+/// `compilation` with the proof that no variable is read before it is written
+/// ([`explore::written::prove`]): what `btc check` adds to [`compile`]. A read that may
+/// find its variable unwritten is an error, so the program is then `None`. `btc run`
+/// and the other tools compile without it, so that the run it gives as a counterexample
+/// can be replayed.
+pub fn with_data_proofs(mut compilation: Compilation) -> Compilation {
+    if let Some(program) = &compilation.program {
+        let proofs = explore::written::prove(program);
+        if proofs.iter().any(Diagnostic::is_error) {
+            compilation.program = None;
+        }
+        compilation.diagnostics.extend(proofs);
+        compilation
+            .diagnostics
+            .sort_by_key(|d| (d.span().start, d.code));
+    }
+    compilation
+}
+
 /// `compilation` with the properties of its `assert` items proved, as
 /// [`compile_and_prove`] does (for a compilation of a file with its imports, from
-/// [`sources::compile_file`]).
-pub fn with_proofs(mut compilation: Compilation) -> Compilation {
+/// [`sources::compile_file`]), and with [`with_data_proofs`].
+pub fn with_proofs(compilation: Compilation) -> Compilation {
+    let mut compilation = with_data_proofs(compilation);
     if let Some(program) = &compilation.program {
         let proofs = explore::verify::prove(program);
         if proofs.iter().any(Diagnostic::is_error) {

@@ -368,6 +368,14 @@ fn collect_args(node: &Node, out: &mut String) {
     }
 }
 
+/// The arguments of a leaf or subtree use.
+fn args_of(node: &Node) -> &[crate::ast::Arg] {
+    match node {
+        Node::Leaf { args, .. } | Node::Subtree { args, .. } => args,
+        _ => &[],
+    }
+}
+
 /// A `Duration` constant: `Duration::from_millis(250)`, or from whole nanoseconds.
 fn duration(value: std::time::Duration) -> TokenStream {
     let nanos = value.as_nanos();
@@ -664,19 +672,33 @@ impl Generator<'_> {
                         Some(_) => quote! { &#name },
                     }
                 }
-                binding => self.place(binding, decl.mode(i)),
+                binding => self.place(binding, decl.mode(i), &args_of(node)[i].span),
             })
             .collect()
     }
 
     /// `&*__bt_v.x` or `&mut *__bt_v.x`: the variable or port `binding` names, borrowed
-    /// as a parameter of `mode` takes it.
-    fn place(&self, binding: crate::ir::Binding, mode: Option<crate::ast::Mode>) -> TokenStream {
-        let name = super::data::binding_field(self.tree, binding);
-        match mode {
-            Some(crate::ast::Mode::Out | crate::ast::Mode::InOut) => quote! { &mut *__bt_v.#name },
-            _ => quote! { &*__bt_v.#name },
-        }
+    /// as a parameter of `mode` takes it, spanned at the argument `at` so that rustc's
+    /// type errors land there.
+    fn place(
+        &self,
+        binding: crate::ir::Binding,
+        mode: Option<crate::ast::Mode>,
+        at: &crate::ast::Span,
+    ) -> TokenStream {
+        let mut name = super::data::binding_field(self.tree, binding);
+        let span = self.spans.span(at);
+        name.set_span(span);
+        // `__bt_v` keeps the call-site span, which the parameter has: an input token's
+        // span would not see it (hygiene). The tokens around it carry the argument's.
+        let borrow = match mode {
+            Some(crate::ast::Mode::Out | crate::ast::Mode::InOut) => {
+                quote::quote_spanned! { span=> &mut * }
+            }
+            _ => quote::quote_spanned! { span=> &* },
+        };
+        let dot = quote::quote_spanned! { span=> . };
+        quote! { #borrow __bt_v #dot #name }
     }
 
     /// The references the subtree use `id` passes to the ports of the tree it uses, in
@@ -694,7 +716,7 @@ impl Generator<'_> {
                         .expect("the parser accepts only literals and paths as arguments");
                     quote! { &#value }
                 }
-                binding => self.place(binding, used.mode(p)),
+                binding => self.place(binding, used.mode(p), &args[p].span),
             })
             .collect()
     }

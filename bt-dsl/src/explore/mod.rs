@@ -25,6 +25,7 @@ mod transfer;
 pub mod fsm;
 pub mod verify;
 mod walk;
+pub mod written;
 
 use std::collections::HashMap;
 use std::fmt;

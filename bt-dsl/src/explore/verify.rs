@@ -70,7 +70,10 @@ pub struct Counterexample {
 
 impl Counterexample {
     /// The counterexample of `ticks`: for each, the state it starts from and its results.
-    fn new(exploration: &Exploration<'_>, ticks: Vec<(usize, Vec<Lit>)>) -> Counterexample {
+    pub(crate) fn new(
+        exploration: &Exploration<'_>,
+        ticks: Vec<(usize, Vec<Lit>)>,
+    ) -> Counterexample {
         let uses = leaf_uses(exploration.program, exploration.tree);
         let mut script: Vec<(String, Vec<Status>)> = uses
             .into_iter()

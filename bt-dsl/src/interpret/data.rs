@@ -125,13 +125,41 @@ impl Variables {
     }
 }
 
+/// For each leaf use of tree `tree` run as the root, in pre-order with every subtree use
+/// in place (the order of the explorer's uses), what it reads and writes; and the
+/// variables, numbered as an interpreter of the tree numbers them.
+pub fn use_data(program: &Program, tree: usize) -> (Variables, Vec<UseData>) {
+    let mut vars = Variables::default();
+    let scope = vars.root(&program.trees[tree]);
+    let mut out = Vec::new();
+    let mut pending = vec![(&program.trees[tree].root, scope)];
+    while let Some((node, scope)) = pending.pop() {
+        match node {
+            Node::Leaf { .. } => out.push(
+                UseData::of(program, node, &scope).map_or_else(UseData::default, |data| *data),
+            ),
+            Node::Subtree { tree, .. } => {
+                let inner = vars.subtree(program, node, &scope);
+                pending.push((&program.trees[*tree].root, inner));
+            }
+            _ => pending.extend(
+                node.children()
+                    .iter()
+                    .rev()
+                    .map(|child| (child, scope.clone())),
+            ),
+        }
+    }
+    (vars, out)
+}
+
 /// What one leaf use reads and writes, by variable number.
 #[derive(Debug, Clone, Default)]
-pub(super) struct UseData {
+pub struct UseData {
     /// The variables read (`in` and `inout` bindings), with the reading argument's span.
-    reads: Vec<(usize, Span)>,
+    pub reads: Vec<(usize, Span)>,
     /// The variables written (`out` and `inout` bindings).
-    writes: Vec<usize>,
+    pub writes: Vec<usize>,
 }
 
 impl UseData {

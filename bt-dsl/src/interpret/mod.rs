@@ -23,7 +23,7 @@ mod uses;
 #[cfg(all(test, feature = "cli"))]
 mod tests;
 
-pub use data::Variables;
+pub use data::{UseData, Variables, use_data};
 pub use nodes::NodeStatuses;
 #[cfg(feature = "cli")]
 pub use script::{Script, ScriptError, ScriptErrorKind};
@@ -336,6 +336,13 @@ impl<'p> Interpreter<'p> {
     /// written since the last look, and which reads found them unwritten.
     pub fn variables(&mut self) -> &mut data::Variables {
         &mut self.vars
+    }
+
+    /// The interpreter's state and which variables are written, as text: equal exactly
+    /// when every later tick behaves the same. For tests that merge equal histories.
+    #[doc(hidden)]
+    pub fn state_text(&self) -> String {
+        format!("{:?}{:?}", self.state, self.vars.written)
     }
 
     /// For a record of the tick just run: the variables first written in it, or `None`

@@ -163,8 +163,32 @@ pub fn unwritable(program: &Program) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     for (_, tree) in program.source_trees() {
         unwritable_in(&tree.root, &mut out);
+        out.extend(data_not_exported(tree));
     }
     out
+}
+
+/// Variables and ports (LANGUAGE.md §7) are not written to BehaviorTree.CPP yet: rather
+/// than export their names as constants, export refuses the tree, at each variable and
+/// port.
+fn data_not_exported(tree: &crate::ir::Tree) -> Vec<Diagnostic> {
+    let ports = tree.ports().map(|p| &tree.params[p].0);
+    let vars = tree.vars.iter().map(|var| &var.name);
+    ports
+        .chain(vars)
+        .map(|name| {
+            Diagnostic::new(
+                Code::ExportData,
+                format!(
+                    "`btc export` does not write variables and ports yet: `{}` of `{}`",
+                    name.name, tree.name.name
+                ),
+                name.span.clone(),
+                "not exported",
+            )
+            .with_help("export a tree without variables and ports, or write its blackboard ports in the XML by hand")
+        })
+        .collect()
 }
 
 fn unwritable_in(node: &Node, out: &mut Vec<Diagnostic>) {

@@ -70,7 +70,7 @@ pub fn main(args: CheckArgs) -> ExitCode {
     let mut err = Sink::stderr();
     let mut totals = Totals::default();
     for path in &args.files {
-        let Ok((loaded, unreadable)) = input::load(path) else {
+        let Ok((loaded, unreadable)) = input::load_proved(path) else {
             totals.unreadable += 1;
             continue;
         };

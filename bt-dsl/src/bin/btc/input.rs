@@ -249,11 +249,25 @@ pub fn units(path: &Path) -> Result<Units, Failure> {
 /// Reads `path` (or standard input for `-`) as [`units`] does and compiles each source
 /// with the files it imports; with them, how many `bt_file!` files could not be read.
 pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
+    load_as(path, false)
+}
+
+/// [`load`], each compilation with the proof that no variable is read before it is
+/// written ([`bt_dsl::with_data_proofs`]): what `btc check` reports.
+pub fn load_proved(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
+    load_as(path, true)
+}
+
+fn load_as(path: &Path, prove: bool) -> Result<(Vec<Loaded>, usize), Failure> {
     let mut loaded = Vec::new();
     let Units { units, unreadable } = units(path)?;
     for unit in units {
         let (compilation, sources) =
             bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem);
+        let compilation = match prove {
+            true => bt_dsl::with_data_proofs(compilation),
+            false => compilation,
+        };
         let reports = compilation
             .diagnostics
             .iter()
