@@ -79,10 +79,10 @@ impl Instances {
         // The ports stay parameters, bound at each use; the constants are in place.
         let mut vars = source.vars.clone();
         for var in &mut vars {
-            if let Some(value) = &mut var.value {
-                if let Some(param) = source.param(value).filter(|&p| source.mode(p).is_none()) {
-                    *value = args[param].clone();
-                }
+            if let Some(value) = &mut var.value
+                && let Some(param) = source.param(value).filter(|&p| source.mode(p).is_none())
+            {
+                *value = args[param].clone();
             }
         }
         let (params, modes) = (source.params.clone(), source.modes.clone());

@@ -284,11 +284,9 @@ impl Scope<'_> {
                     );
                     ok = false;
                 }
-                (m, None) => {
-                    if m.is_some() || self.has_names() {
-                        diagnostics.push(self.unknown_variable(arg, m.is_some()));
-                        ok = false;
-                    }
+                (m, None) if m.is_some() || self.has_names() => {
+                    diagnostics.push(self.unknown_variable(arg, m.is_some()));
+                    ok = false;
                 }
                 _ => {}
             }
