@@ -222,3 +222,29 @@ fn start_and_halt_hooks_see_the_ports() {
     );
     let _ = Failure;
 }
+
+/// A script that logs each call with its arguments as `Debug` shows them.
+struct Log(Vec<String>);
+
+impl bt_runtime::testing::Script for Log {
+    fn tick(&mut self, leaf: bt_runtime::testing::Leaf<'_>) -> Status {
+        self.0.push(format!("{} {:?}", leaf.name, leaf.args));
+        Success
+    }
+}
+
+#[test]
+fn scripted_leaves_see_the_values_of_the_ports() {
+    let mut leaves = bt_runtime::testing::Scripted(Log(Vec::new()));
+    let mut tree = GoTo::new();
+    tree.vars.goal = Pose(4);
+    tree.vars.path = Path(vec![1, 2]);
+    assert_eq!(tree.tick(&mut leaves), Success);
+    assert_eq!(
+        leaves.0.0,
+        [
+            "compute_path [Pose(4), Path([1, 2])]",
+            "follow_path [Path([1, 2]), 2]"
+        ]
+    );
+}

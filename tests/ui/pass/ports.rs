@@ -1,5 +1,5 @@
-// A tree with variables and ports compiles with scripted leaves, and a tree whose
-// variables all have values keeps a `const fn new`.
+// A tree with variables and ports compiles, with `vars` on the trees that are run.
+// `Fetch::new` is not a `const fn`: the `GoTo` it uses has a variable without a value.
 #[derive(Debug, Clone, Default)]
 pub struct Pose(pub i32);
 
@@ -10,11 +10,12 @@ impl Pose {
 bt_runtime::bt! {
     pub leaves Nav {
         action compute_path(goal: in Pose, path: out Vec<i32>)
+        action follow(path: in Vec<i32>)
         action bump(n: inout u32)
     }
     tree GoTo(goal: in Pose) {
         var path: Vec<i32>
-        compute_path(goal, path)
+        sequence { compute_path(goal, path) follow(path) }
     }
     pub tree Fetch {
         var n: u32 = 1
@@ -22,9 +23,7 @@ bt_runtime::bt! {
     }
 }
 
-const FETCH: Fetch = Fetch::new();
-
 fn main() {
-    let _ = FETCH.vars.n;
+    let _ = Fetch::new().vars.n;
     let _ = GoTo::new().vars.goal;
 }
