@@ -22,6 +22,7 @@ bt_runtime::bt! {
         action compute_path(goal: in Pose, path: out Path)
         action follow_path(path: in Path, speed: u8)
         action pick_target(target: out Pose)
+        action pick_at(at: i32, target: out Pose)
         action bump(count: inout u32)
         action wait_for(path: in Path) state u32
     }
@@ -52,6 +53,19 @@ bt_runtime::bt! {
         var a: u32 = 10
         var b: u32 = 20
         sequence { Count(a) Count(b) Count(a) }
+    }
+
+    // A tree with a constant parameter and a port: an instance per constant, each with
+    // its own variable, the port bound to the caller's.
+    tree Leg(to: i32, path: out Path) {
+        var goal: Pose
+        sequence { pick_at(to, goal) compute_path(goal, path) }
+    }
+
+    pub tree Legs {
+        var first: Path
+        var second: Path
+        sequence { Leg(1, first) Leg(2, second) Leg(1, second) }
     }
 
     // Halt hooks see the ports too.
@@ -97,6 +111,11 @@ impl Nav for Robot {
     fn pick_target(&mut self, target: &mut Pose) -> Status {
         self.log.push(format!("pick_target, was {}", target.0));
         target.0 = self.next_target;
+        Success
+    }
+
+    fn pick_at(&mut self, at: i32, target: &mut Pose) -> Status {
+        target.0 = at * 10;
         Success
     }
 
@@ -200,6 +219,20 @@ fn an_inout_port_writes_the_callers_variable_of_each_use() {
     // Valued variables and no ports: `new` is still a `const fn`.
     const COUNTS: Counts = Counts::new();
     assert_eq!(COUNTS.vars.a, 10);
+}
+
+#[test]
+fn instances_of_a_tree_with_constants_bind_their_ports_at_each_use() {
+    let mut robot = Robot::default();
+    let mut tree = Legs::new();
+    assert_eq!(tree.tick(&mut robot), Success);
+    assert_eq!(tree.vars.first, Path(vec![0, 10]));
+    // The third use, the instance for 1 again, wrote `second` last.
+    assert_eq!(tree.vars.second, Path(vec![0, 10]));
+    assert_eq!(
+        robot.log,
+        ["compute_path(10)", "compute_path(20)", "compute_path(10)"]
+    );
 }
 
 #[test]
