@@ -78,6 +78,7 @@ pub fn compile_with_use(
                     span: span.clone(),
                 },
                 params: Vec::new(),
+                vars: Vec::new(),
                 body: vec![ast::Node {
                     kind: ast::NodeKind::Use(use_),
                     span: span.clone(),

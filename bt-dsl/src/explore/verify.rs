@@ -71,7 +71,7 @@ pub struct Counterexample {
 
 impl Counterexample {
     /// The counterexample of `ticks`: for each, the state it starts from and its results.
-    pub(super) fn new(
+    pub(crate) fn new(
         exploration: &Exploration<'_>,
         ticks: Vec<(usize, Vec<Lit>)>,
     ) -> Counterexample {

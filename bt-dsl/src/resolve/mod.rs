@@ -5,6 +5,7 @@
 //! reported and left out of its parent, so the checks after it still see the rest.
 
 pub(crate) mod args;
+mod data;
 pub mod duration;
 mod nodes;
 mod properties;
@@ -38,6 +39,8 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             )
         })
         .collect();
+    let tree_modes: Vec<_> = kept.iter().map(|def| data::modes(&def.params)).collect();
+    data::misplaced_modes(file, diagnostics);
     let effects = {
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
@@ -45,6 +48,9 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
             params: &[],
+            tree_modes: &tree_modes,
+            modes: &[],
+            vars: &[],
         };
         properties::effects(file, &scope, diagnostics)
     };
@@ -53,14 +59,18 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     // one left out with the node.
     let mut broken = Vec::new();
     // Trees keep their source order; a duplicate is left out (uses resolve to the first).
-    for (def, (_, params)) in kept.iter().zip(&tree_params) {
+    for ((def, (_, params)), modes) in kept.iter().zip(&tree_params).zip(&tree_modes) {
         check_visibility(def.vis.as_ref(), diagnostics);
+        let vars = data::vars(def, params, diagnostics);
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
             trees: &trees,
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
             params,
+            tree_modes: &tree_modes,
+            modes,
+            vars: &vars,
         };
         let errors = diagnostics.iter().filter(|d| d.is_error()).count();
         let root = root(def, &scope, diagnostics);
@@ -69,6 +79,8 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             vis: def.vis.clone(),
             name: def.name.clone(),
             params: params.clone(),
+            modes: modes.clone(),
+            vars,
             root,
             span: def.span.clone(),
             instance_of: None,
@@ -90,6 +102,9 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         unparsed: &file.unparsed_names,
         tree_params: &tree_params,
         params: &[],
+        tree_modes: &tree_modes,
+        modes: &[],
+        vars: &[],
     };
     let asserts = properties::asserts(file, &scope, &program, &broken, diagnostics);
     program.asserts = asserts;
@@ -159,6 +174,7 @@ fn leaves(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Option<ir::Leaves> 
                 kind: decl.kind,
                 name: decl.name.clone(),
                 params,
+                modes: data::modes(&decl.params),
                 state,
                 ensures: Vec::new(),
                 span: decl.span.clone(),
@@ -442,7 +458,7 @@ fn check_visibility(vis: Option<&ast::Visibility>, diagnostics: &mut Vec<Diagnos
 /// Every name the generated code turns into a Rust identifier passes through here, so
 /// that code generation never meets a name it cannot write (see
 /// [`names::is_rust_identifier`]).
-fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
+pub(crate) fn check_not_keyword(name: &Ident, what: &str, diagnostics: &mut Vec<Diagnostic>) {
     if name.name == "_" {
         diagnostics.push(
             Diagnostic::new(

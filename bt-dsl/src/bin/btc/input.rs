@@ -132,7 +132,7 @@ pub struct Compiled {
     pub program: bt_dsl::ir::Program,
 }
 
-/// Why [`open`], [`load`] or [`compile`] gave nothing back; what went wrong has been printed.
+/// Why [`open`], [`load_with`] or [`compile`] gave nothing back; what went wrong has been printed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Failure {
     /// The file could not be read.
@@ -285,14 +285,23 @@ pub fn units(path: &Path) -> Result<Units, Failure> {
 
 /// Reads `path` (or standard input for `-`) as [`units`] does and compiles each source
 /// with the files it imports; with them, how many `bt_file!` files could not be read.
-pub fn load(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
-    load_with(path, None)
-}
-
-/// Reads and compiles `path` as [`load`] does; with `tree` a use of a tree with its
-/// arguments (`--tree 'GoTo(Place::ShelfA)'`), each source is compiled with that use
+/// With `tree` a use of a tree with its arguments (`--tree 'GoTo(Place::ShelfA)'`), each source is compiled with that use
 /// added ([`bt_dsl::select::compile_with_use`]).
 pub fn load_with(path: &Path, tree: Option<&str>) -> Result<(Vec<Loaded>, usize), Failure> {
+    load_as(path, tree, false)
+}
+
+/// [`load_with`] without a use, each compilation with the proof that no variable is read before it is
+/// written ([`bt_dsl::with_data_proofs`]): what `btc check` reports.
+pub fn load_proved(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
+    load_as(path, None, true)
+}
+
+fn load_as(
+    path: &Path,
+    tree: Option<&str>,
+    prove: bool,
+) -> Result<(Vec<Loaded>, usize), Failure> {
     let mut loaded = Vec::new();
     let Units { units, unreadable } = units(path)?;
     let use_text = tree.filter(|tree| bt_dsl::select::is_use(tree));
@@ -308,6 +317,10 @@ pub fn load_with(path: &Path, tree: Option<&str>) -> Result<(Vec<Loaded>, usize)
             None => {
                 bt_dsl::sources::compile_file(&unit.name, &unit.path, &unit.text, &mut FileSystem)
             }
+        };
+        let compilation = match prove {
+            true => bt_dsl::with_data_proofs(compilation),
+            false => compilation,
         };
         // One shared copy of each file's text, however many diagnostics point into it.
         let mut texts: std::collections::HashMap<usize, std::rc::Rc<Source>> =
@@ -373,7 +386,7 @@ impl Compiled {
     }
 }
 
-/// Reads and compiles `path` as [`load`] does, printing every diagnostic on stderr in
+/// Reads and compiles `path` as [`load_with`] does, printing every diagnostic on stderr in
 /// `style`; the checked program, or [`Failure::Errors`] when the source has errors.
 pub fn compile(path: &Path, style: Style) -> Result<Compiled, Failure> {
     compile_tree(path, style, None)
