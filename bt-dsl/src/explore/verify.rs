@@ -292,11 +292,12 @@ pub fn verify(program: &Program, tree: usize, limits: Limits) -> Result<Report<'
                     requires(&exploration, leaf, conditions, limits.work)?
                 }
                 PropertyKind::Exclusive(uses) => exclusive(&exploration, uses),
-                PropertyKind::Converges => converges(&exploration, limits.pairs)
-                    .unwrap_or_else(|error| {
+                PropertyKind::Converges => {
+                    converges(&exploration, limits.pairs).unwrap_or_else(|error| {
                         undecided = Some(error);
                         None
-                    }),
+                    })
+                }
             };
             if counterexample.is_some() {
                 undecided = None;

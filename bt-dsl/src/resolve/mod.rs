@@ -38,9 +38,11 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
             )
         })
         .collect();
+    let leaf_names = leaf_names(leaves.as_ref());
     let effects = {
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
+            leaf_names: &leaf_names,
             trees: &trees,
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
@@ -57,6 +59,7 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         check_visibility(def.vis.as_ref(), diagnostics);
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
+            leaf_names: &leaf_names,
             trees: &trees,
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
@@ -86,6 +89,7 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     };
     let scope = nodes::Scope {
         leaves: program.leaves.as_ref(),
+        leaf_names: &leaf_names,
         trees: &trees,
         unparsed: &file.unparsed_names,
         tree_params: &tree_params,
@@ -94,6 +98,16 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     let asserts = properties::asserts(file, &scope, &program, &broken, diagnostics);
     program.asserts = asserts;
     Resolved { program }
+}
+
+/// Each leaf name's index in `leaves`; a name declared twice is its first declaration,
+/// the one uses resolve to.
+fn leaf_names(leaves: Option<&ir::Leaves>) -> HashMap<String, usize> {
+    let mut names = HashMap::new();
+    for (index, decl) in leaves.iter().flat_map(|l| l.decls.iter().enumerate()) {
+        names.entry(decl.name.name.clone()).or_insert(index);
+    }
+    names
 }
 
 fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {

@@ -11,6 +11,9 @@ use crate::names;
 pub struct Scope<'a> {
     /// The declared leaves.
     pub leaves: Option<&'a ir::Leaves>,
+    /// Each leaf name's first declaration in `leaves`, built once: a search of the
+    /// declarations per lookup made 20,000 declarations quadratic.
+    pub leaf_names: &'a HashMap<String, usize>,
     /// Tree names and their index in the program.
     pub trees: &'a HashMap<&'a str, usize>,
     /// Names declared by items that failed to parse.
@@ -23,11 +26,8 @@ pub struct Scope<'a> {
 
 impl Scope<'_> {
     fn leaf(&self, name: &str) -> Option<(usize, &ir::LeafDecl)> {
-        self.leaves?
-            .decls
-            .iter()
-            .enumerate()
-            .find(|(_, decl)| decl.name.name == name)
+        let index = *self.leaf_names.get(name)?;
+        Some((index, &self.leaves?.decls[index]))
     }
 
     /// The index of the leaf called `name`.
