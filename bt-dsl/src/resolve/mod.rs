@@ -41,9 +41,11 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         .collect();
     let tree_modes: Vec<_> = kept.iter().map(|def| data::modes(&def.params)).collect();
     data::misplaced_modes(file, diagnostics);
+    let leaf_names = leaf_names(leaves.as_ref());
     let effects = {
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
+            leaf_names: &leaf_names,
             trees: &trees,
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
@@ -64,6 +66,7 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
         let vars = data::vars(def, params, diagnostics);
         let scope = nodes::Scope {
             leaves: leaves.as_ref(),
+            leaf_names: &leaf_names,
             trees: &trees,
             unparsed: &file.unparsed_names,
             tree_params: &tree_params,
@@ -98,6 +101,7 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     };
     let scope = nodes::Scope {
         leaves: program.leaves.as_ref(),
+        leaf_names: &leaf_names,
         trees: &trees,
         unparsed: &file.unparsed_names,
         tree_params: &tree_params,
@@ -109,6 +113,16 @@ pub fn resolve(file: &File, diagnostics: &mut Vec<Diagnostic>) -> Resolved {
     let asserts = properties::asserts(file, &scope, &program, &broken, diagnostics);
     program.asserts = asserts;
     Resolved { program }
+}
+
+/// Each leaf name's index in `leaves`; a name declared twice is its first declaration,
+/// the one uses resolve to.
+fn leaf_names(leaves: Option<&ir::Leaves>) -> HashMap<String, usize> {
+    let mut names = HashMap::new();
+    for (index, decl) in leaves.iter().flat_map(|l| l.decls.iter().enumerate()) {
+        names.entry(decl.name.name.clone()).or_insert(index);
+    }
+    names
 }
 
 fn tree_defs(file: &File) -> Vec<&ast::TreeDef> {
