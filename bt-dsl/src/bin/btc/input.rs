@@ -297,11 +297,7 @@ pub fn load_proved(path: &Path) -> Result<(Vec<Loaded>, usize), Failure> {
     load_as(path, None, true)
 }
 
-fn load_as(
-    path: &Path,
-    tree: Option<&str>,
-    prove: bool,
-) -> Result<(Vec<Loaded>, usize), Failure> {
+fn load_as(path: &Path, tree: Option<&str>, prove: bool) -> Result<(Vec<Loaded>, usize), Failure> {
     let mut loaded = Vec::new();
     let Units { units, unreadable } = units(path)?;
     let use_text = tree.filter(|tree| bt_dsl::select::is_use(tree));
