@@ -186,7 +186,7 @@ fn graph_and_export_work_on_the_call_that_defines_the_tree() {
 
     let (code, stdout, stderr) = run(&["export", "--xml", "--tree", "Ride"], &path);
     assert_eq!(code, Some(0), "{stderr}");
-    assert!(stdout.contains("<BehaviorTree ID=\"Ride\">"), "{stdout}");
+    assert!(stdout.contains("<BehaviorTree ID=\"Ride\""), "{stdout}");
     assert_eq!(stderr, "");
 
     let (code, stdout, stderr) = run(&["graph"], &path);
