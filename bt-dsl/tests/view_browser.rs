@@ -413,6 +413,9 @@ fn subtrees_are_drawn_expanded_with_their_statuses_and_fold() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
+    if !chromium_here() {
+        return;
+    }
     // Drawn ids, depth first: 3 is the use of FetchTask, 8 its use of GoTo(Place::ShelfA),
     // 17 that instance's navigate_to, 24 the use of GoTo(Place::ShelfB), 31 its
     // path_blocked; 63 the use of Recharge, 79 its repeat(3), 80 the charge under it.
